@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(certgrasp VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CERTGRASP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CERTGRASP_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
+
+find_package(CGAL 5.5 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+include(CGAL_Eigen3_support)
+find_package(Qhull CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+find_library(GMPXX_LIBRARY gmpxx REQUIRED)
+find_library(GMP_LIBRARY gmp REQUIRED)
+
+# The library. CGAL dD and qhull are included only from the hull engines' translation units.
+file(GLOB_RECURSE CERTGRASP_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(FILTER CERTGRASP_LIB_SOURCES EXCLUDE REGEX "/src/cli/")
+add_library(certgrasp ${CERTGRASP_LIB_SOURCES})
+target_include_directories(certgrasp PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_compile_options(certgrasp PRIVATE -Wall -Wextra)
+target_link_libraries(certgrasp
+  PUBLIC ${GMPXX_LIBRARY} ${GMP_LIBRARY} Threads::Threads
+  PRIVATE CGAL::CGAL CGAL::Eigen3_support Qhull::qhull_r)
+
+# The command-line tool.
+file(GLOB CERTGRASP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
+add_executable(certgrasp_cli ${CERTGRASP_CLI_SOURCES})
+set_target_properties(certgrasp_cli PROPERTIES OUTPUT_NAME certgrasp)
+target_compile_options(certgrasp_cli PRIVATE -Wall -Wextra)
+target_link_libraries(certgrasp_cli PRIVATE certgrasp nlohmann_json::nlohmann_json CLI11::CLI11)
+
+if(CERTGRASP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CERTGRASP_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,67 @@
+#pragma once
+// The closed set of arithmetic modes (design.md section 5) and exact rational parsing/printing
+// (design.md section 7).
+//
+//   Exact = mpq_class  every decision in GMP rationals; the certified path, no tolerance.
+//   Float = double     the same algorithms in double; qhull-class speed, no certificate.
+//
+// Algorithms are templates over the scalar type T with explicit instantiations for both in src/.
+
+#include <gmpxx.h>
+
+#include <cmath>
+#include <string>
+#include <string_view>
+#include <type_traits>
+
+namespace certgrasp {
+
+using Exact = mpq_class;
+using Float = double;
+
+enum class Arithmetic { exact, floating };
+
+/// "exact" or "float".
+std::string to_string(Arithmetic a);
+/// Parses "exact" or "float"; throws InputError otherwise.
+Arithmetic parse_arithmetic(std::string_view text);
+
+template <class T>
+inline constexpr bool is_exact_v = std::is_same_v<T, Exact>;
+
+/// Parses a decimal ("0.3", "-1.5e-3", "7") or a rational "p/q" exactly: "0.3" is 3/10.
+/// Throws InputError(field, text, reason) on anything else (empty, nan, inf, junk, q = 0).
+Exact parse_rational(std::string_view text, const std::string& field = "number");
+
+/// The exact rational value of a finite double. Throws InputError for NaN or infinity.
+Exact exact_from_double(double x, const std::string& field = "number");
+
+/// The double nearest to q (correctly rounded).
+double to_double(const Exact& q);
+inline double to_double(double x) { return x; }
+
+/// "p/q", or "p" when q = 1 (design.md section 7).
+std::string to_string(const Exact& q);
+/// 17 significant digits, enough to round-trip any double.
+std::string format_double(double x);
+
+/// Converts an exact value to the scalar type T (rounds to nearest for double).
+template <class T>
+T from_exact(const Exact& q) {
+  if constexpr (is_exact_v<T>) {
+    return q;
+  } else {
+    return static_cast<T>(to_double(q));
+  }
+}
+
+/// Sign of a scalar: -1, 0 or +1.
+inline int sign_of(const Exact& q) { return sgn(q); }
+inline int sign_of(double x) { return (x > 0) - (x < 0); }
+
+/// The smallest double >= q (a certified upper rounding).
+double round_up(const Exact& q);
+/// The largest double <= q (a certified lower rounding).
+double round_down(const Exact& q);
+
+}  // namespace certgrasp

@@ -1,0 +1,40 @@
+#pragma once
+// Force-closure status and Ferrari-Canny quality (design.md section 3).
+
+#include <cstddef>
+#include <string>
+
+#include "certgrasp/hull/convex_hull.hpp"
+#include "certgrasp/wrench.hpp"
+
+namespace certgrasp {
+
+/// Where the origin lies with respect to CH(W). Force closure <=> interior.
+enum class ClosureStatus {
+  interior,   ///< origin strictly inside: force closure
+  boundary,   ///< origin on a facet
+  outside,    ///< origin outside CH(W)
+  degenerate  ///< affine rank of W < 6 (see ClosureResult::rank)
+};
+
+std::string to_string(ClosureStatus s);
+
+template <class T>
+struct ClosureResult {
+  ClosureStatus status = ClosureStatus::degenerate;
+  int rank = -1;                 ///< affine rank of W (0..6)
+  T quality_squared = T(0);      ///< Q^2 = min_k offset_k^2 / |normal_k|^2 when interior, else 0
+  double quality = 0;            ///< Q as the nearest double (exact mode: correctly rounded sqrt)
+  int closest_facet = -1;        ///< a facet reaching the minimum, -1 unless interior
+  std::size_t num_facets = 0;
+  bool force_closure() const { return status == ClosureStatus::interior; }
+};
+
+/// Status and quality from a computed hull.
+template <class T>
+ClosureResult<T> evaluate_closure(const ConvexHull<T>& hull);
+
+/// The nearest double to sqrt(q), q >= 0, correctly rounded.
+double sqrt_nearest(const Exact& q);
+
+}  // namespace certgrasp

@@ -1,0 +1,71 @@
+#pragma once
+// Contact models and their linearisations (design.md section 2, paper eqs. 1, 4-7).
+
+#include <array>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "certgrasp/arithmetic.hpp"
+
+namespace certgrasp {
+
+enum class ContactType {
+  hard,  ///< hard finger, linearised Coulomb cone with m edges (eq. 1)
+  sfl,   ///< soft finger, linear model (eq. 4), eq. 7 primitives: m edges + 2 torsion wrenches
+  sfe    ///< soft finger, elliptic model (eq. 5 in design.md's form), eq. 6 primitives
+};
+enum class Linearisation {
+  inner,  ///< every primitive inside the ideal contact set (certified force closure)
+  outer   ///< the primitives' hull contains the ideal set truncated at f.n <= 1
+};
+
+std::string to_string(ContactType t);
+std::string to_string(Linearisation l);
+ContactType parse_contact_type(std::string_view text);
+Linearisation parse_linearisation(std::string_view text);
+
+/// Validated settings of one contact model; immutable once built.
+class ContactModel {
+public:
+  /// Hard finger, friction mu > 0, m >= 3 cone edges.
+  static ContactModel hard(const Exact& mu, int edges, Linearisation lin = Linearisation::inner);
+  /// SFL: friction mu > 0, torsional coefficient mu_l > 0, m >= 3 edges (m + 2 primitives).
+  static ContactModel sfl(const Exact& mu, const Exact& mu_l, int edges,
+                          Linearisation lin = Linearisation::inner);
+  /// SFE: mu > 0, mu_e > 0, J >= 3, K >= 1 ((2K - 1) J + 2 primitives).
+  static ContactModel sfe(const Exact& mu, const Exact& mu_e, int J, int K,
+                          Linearisation lin = Linearisation::inner);
+
+  ContactType type() const { return type_; }
+  Linearisation linearisation() const { return lin_; }
+  const Exact& mu() const { return mu_; }
+  const Exact& mu_torsion() const { return mu_t_; }  ///< mu_l or mu_e; 0 for hard
+  int edges() const { return edges_; }                ///< m (hard, SFL) or J (SFE)
+  int latitudes() const { return latitudes_; }        ///< K (SFE), 0 otherwise
+  int primitives_per_contact() const { return static_cast<int>(sphere_points_.size()); }
+
+  /// Same model with another friction coefficient (used for mu_min / mu_max under uncertainty).
+  ContactModel with_mu(const Exact& mu) const;
+
+  /// The model's primitives in normalised local coordinates (a, b, c) with a^2 + b^2 + c^2 = 1
+  /// exactly: force n + mu (a t1 + b t2), torsion mu_t c about n. Rational points on the circle
+  /// ((1 - s^2)/(1 + s^2), 2 s/(1 + s^2)) and products of them for the sphere.
+  const std::vector<std::array<Exact, 3>>& sphere_points() const { return sphere_points_; }
+
+  /// Outer linearisation only: the rational growth factor Lambda (>= 1) applied to the
+  /// tangential and torsional parts so that the hull contains the ideal set; proven exactly.
+  const Exact& outer_scale() const { return outer_scale_; }
+
+private:
+  ContactModel() = default;
+  void build();
+  ContactType type_ = ContactType::hard;
+  Linearisation lin_ = Linearisation::inner;
+  Exact mu_, mu_t_;
+  int edges_ = 0, latitudes_ = 0;
+  std::vector<std::array<Exact, 3>> sphere_points_;
+  Exact outer_scale_ = 1;
+};
+
+}  // namespace certgrasp

@@ -1,0 +1,25 @@
+#pragma once
+// Runs the exact and the float path on the same wrenches and reports where they disagree:
+// the float path sees the wrenches rounded to double, as every double-precision tool does.
+
+#include <string>
+#include <vector>
+
+#include "certgrasp/closure.hpp"
+
+namespace certgrasp {
+
+struct CrossCheck {
+  ClosureResult<Exact> exact;
+  ClosureResult<Float> floating;
+  bool float_failed = false;          ///< the float engine threw (message in float_error)
+  std::string float_error;
+  std::vector<std::string> disagreements;  ///< empty when both agree
+  bool agree() const { return disagreements.empty(); }
+};
+
+/// Exact vs float on `wrenches`. Qualities disagree when |Q_float - Q_exact| > relative_tolerance
+/// * max(Q_exact, 1e-300); statuses, ranks and facet counts are compared as they are.
+CrossCheck cross_check(const std::vector<Wrench<Exact>>& wrenches, double relative_tolerance = 1e-9);
+
+}  // namespace certgrasp

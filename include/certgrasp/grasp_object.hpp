@@ -1,0 +1,66 @@
+#pragma once
+// The object model shared by quality, ICR and synthesis: a mesh, its contact points (faces or
+// vertices) with inward normals and neighbours, the reference point c and the torque scale rho
+// (design.md section 1). Immutable once built; safe to share between threads.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "certgrasp/contact/primitive_wrenches.hpp"
+#include "certgrasp/mesh/contact_points.hpp"
+#include "certgrasp/mesh/mesh.hpp"
+
+namespace certgrasp {
+
+struct ObjectOptions {
+  PointKind points = PointKind::faces;
+  std::optional<Vec3<Exact>> center;  ///< required for open or inconsistently oriented meshes
+  std::optional<Exact> rho;           ///< torque scale, mesh units; default 1
+  bool rho_auto = false;              ///< rho = max distance from c to a vertex, rounded up
+};
+
+class GraspObject {
+public:
+  /// Builds the model. Repairs it only by reorienting an inward-facing closed mesh (noted).
+  /// Throws GeometryError for an open or inconsistent mesh without a centre, zero volume, or
+  /// rho <= 0.
+  static GraspObject from_mesh(Mesh mesh, const ObjectOptions& options = {});
+
+  const Mesh& mesh() const { return mesh_; }
+  const MeshTopology& topology() const { return topology_; }
+  PointKind point_kind() const { return kind_; }
+  const ContactPointSet<Exact>& exact_points() const { return exact_points_; }
+  const ContactPointSet<Float>& float_points() const { return float_points_; }
+  std::size_t num_points() const { return exact_points_.size(); }
+
+  const Vec3<Exact>& center() const { return center_; }
+  bool center_given() const { return center_given_; }
+  const Exact& rho() const { return rho_; }
+  /// Human-readable notes: repairs done, estimates used (vertex normals are not exact).
+  const std::vector<std::string>& notes() const { return notes_; }
+
+  /// Contacts at the given point indices. Throws InputError for an index out of range, a
+  /// duplicate index, or a point with a zero normal (degenerate face).
+  template <class T>
+  std::vector<Contact<T>> contacts(const std::vector<int>& indices) const;
+  /// The contact at one point (no validation beyond the range check).
+  template <class T>
+  Contact<T> contact(int index) const;
+  template <class T>
+  TorqueFrame<T> torque_frame() const;
+
+private:
+  GraspObject() = default;
+  Mesh mesh_;
+  MeshTopology topology_;
+  PointKind kind_ = PointKind::faces;
+  ContactPointSet<Exact> exact_points_;
+  ContactPointSet<Float> float_points_;
+  Vec3<Exact> center_{0, 0, 0};
+  bool center_given_ = false;
+  Exact rho_ = 1;
+  std::vector<std::string> notes_;
+};
+
+}  // namespace certgrasp

@@ -1,0 +1,58 @@
+#pragma once
+// The convex hull CH(W) of a set of 6D wrenches (design.md section 3): its affine rank and, when
+// the rank is 6, its distinct facet hyperplanes with the wrenches lying on each.
+//
+// Exact (T = Exact): CGAL dD triangulation with exact predicates for the combinatorics, facet
+// hyperplanes recomputed from the input by fraction-free integer elimination, coplanar simplices
+// merged, incidence decided exactly, every input re-checked against every facet (a certificate).
+// Float (T = Float): qhull in double with its default facet merging; qhull errors are reported,
+// never hidden.
+
+#include <cstddef>
+#include <vector>
+
+#include "certgrasp/wrench.hpp"
+
+namespace certgrasp {
+
+/// One facet: the hyperplane normal . x = offset, normal pointing out of the hull, so that
+/// normal . x <= offset for every input wrench x.
+/// Exact: normal and offset are coprime integers (as rationals), a canonical form.
+/// Float: normal is a unit vector (qhull's).
+template <class T>
+struct HullFacet {
+  Wrench<T> normal;
+  T offset;
+  std::vector<int> on_facet;  ///< input indices on the hyperplane (exact: all of them)
+};
+
+template <class T>
+struct ConvexHull {
+  std::size_t num_points = 0;
+  /// Dimension of the affine hull of the points: 6 for a full-dimensional hull, -1 for no points.
+  int affine_rank = -1;
+  /// Distinct facets; empty unless affine_rank == 6.
+  std::vector<HullFacet<T>> facets;
+};
+
+/// Affine rank (dimension of the affine hull) of the points, 0..6, or -1 for an empty set.
+/// Exact: rational elimination. Float: relative tolerance 1e-12 on the pivots.
+template <class T>
+int affine_rank(const std::vector<Wrench<T>>& points);
+
+/// CH(points). Exact: decided without tolerance. Float: qhull; throws HullError on qhull failures
+/// other than a flat input (which is reported as affine_rank < 6).
+template <class T>
+ConvexHull<T> convex_hull(const std::vector<Wrench<T>>& points);
+
+// The two engines (src/hull/exact_hull.cpp, src/hull/float_hull.cpp).
+template <>
+int affine_rank<Exact>(const std::vector<Wrench<Exact>>& points);
+template <>
+int affine_rank<Float>(const std::vector<Wrench<Float>>& points);
+template <>
+ConvexHull<Exact> convex_hull<Exact>(const std::vector<Wrench<Exact>>& points);
+template <>
+ConvexHull<Float> convex_hull<Float>(const std::vector<Wrench<Float>>& points);
+
+}  // namespace certgrasp

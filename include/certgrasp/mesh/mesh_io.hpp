@@ -1,0 +1,30 @@
+#pragma once
+// Reading triangle meshes (OFF, OBJ, PLY, STL) and writing ASCII PLY (design.md section 1).
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "certgrasp/mesh/mesh.hpp"
+
+namespace certgrasp {
+
+/// Reads a triangle mesh; the format is chosen by the extension, case-insensitive:
+/// .off (ASCII or binary OFF), .obj, .ply (ASCII or binary), .stl (ASCII or binary).
+/// Parsing is CGAL's. Text coordinates become the nearest double; binary floats are taken as
+/// stored (an ASCII PLY property declared `float` is rounded to float, as the file declares).
+/// STL corners are merged into vertices by exact coordinate equality (a note says how many).
+/// Throws FileError(path, line, reason) (line 0 when unknown or binary) when the file is missing
+/// or unreadable, the extension is unknown, parsing fails, there is no face, a face is not a
+/// triangle (the message gives its index and vertex count), a vertex index is out of range, or a
+/// coordinate is NaN or infinite. Vertices no face uses are kept.
+Mesh read_mesh(const std::string& path);
+
+/// Writes `mesh` as ASCII PLY (double coordinates printed with 17 significant digits, so they
+/// read back exactly), with per-face `red green blue` when face_colors is given (one per face).
+/// Atomic: writes path + ".tmp-XXXXXX" in the same directory, then renames it over `path`.
+/// Throws FileError when the file cannot be written.
+void write_ply(const std::string& path, const Mesh& mesh,
+               const std::vector<std::array<unsigned char, 3>>* face_colors = nullptr);
+
+}  // namespace certgrasp

@@ -1,0 +1,115 @@
+#include "cli_common.hpp"
+
+#include <iostream>
+#include <sstream>
+
+#include "certgrasp/errors.hpp"
+#include "certgrasp/io/atomic_file.hpp"
+#include "certgrasp/mesh/mesh_io.hpp"
+
+namespace certgrasp::cli {
+
+void ModelOptions::add_to(CLI::App& app, bool mesh_required) {
+  auto* m = app.add_option("--mesh", mesh, "object mesh (OFF, OBJ, PLY, STL)");
+  if (mesh_required) m->required();
+  app.add_option("--points", points, "contact points: faces (centroids, exact normals) or vertices")
+      ->capture_default_str();
+  app.add_option("--model", model, "contact model: hard, sfl or sfe")->capture_default_str();
+  app.add_option("--mu", mu, "friction coefficient (decimal or p/q, exact)");
+  app.add_option("--edges,-m", edges, "cone edges m (hard, sfl)")->capture_default_str();
+  app.add_option("--mu-torsion", mu_torsion, "torsional coefficient: mu_l (sfl) or mu_e (sfe)");
+  app.add_option("--J", J, "SFE: points per latitude")->capture_default_str();
+  app.add_option("--K", K, "SFE: latitudes per hemisphere")->capture_default_str();
+  app.add_option("--linearisation", linearisation, "inner (inscribed) or outer (circumscribed)")
+      ->capture_default_str();
+  app.add_option("--rho", rho, "torque scale (length unit of the mesh) or 'auto'")->capture_default_str();
+  app.add_option("--center", center, "reference point x,y,z (default: exact solid centroid)");
+}
+
+int parse_int(const std::string& text, const std::string& field, long lo, long hi) {
+  Exact q = parse_rational(text, field);
+  if (q.get_den() != 1) throw InputError(field, text, "must be an integer");
+  if (q < lo || q > hi)
+    throw InputError(field, text, "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
+  return static_cast<int>(q.get_num().get_si());
+}
+
+std::vector<int> parse_index_list(const std::string& text, const std::string& field) {
+  std::vector<int> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');)
+    out.push_back(parse_int(item, field, 0, 2000000000));
+  if (out.empty()) throw InputError(field, text, "empty list");
+  return out;
+}
+
+Vec3<Exact> parse_point(const std::string& text, const std::string& field) {
+  std::vector<std::string> parts;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) parts.push_back(item);
+  if (parts.size() != 3) throw InputError(field, text, "expected three numbers x,y,z");
+  return {parse_rational(parts[0], field), parse_rational(parts[1], field), parse_rational(parts[2], field)};
+}
+
+ContactModel ModelOptions::contact_model() const {
+  if (mu.empty()) throw InputError("mu", "", "the friction coefficient --mu is required");
+  const Exact m = parse_rational(mu, "mu");
+  const ContactType type = parse_contact_type(model);
+  const Linearisation lin = parse_linearisation(linearisation);
+  auto torsion = [&]() {
+    if (mu_torsion.empty())
+      throw InputError("mu-torsion", "", "soft-finger models need --mu-torsion");
+    return parse_rational(mu_torsion, "mu-torsion");
+  };
+  switch (type) {
+    case ContactType::hard:
+      return ContactModel::hard(m, parse_int(edges, "edges", 3, 4096), lin);
+    case ContactType::sfl:
+      return ContactModel::sfl(m, torsion(), parse_int(edges, "edges", 3, 4096), lin);
+    case ContactType::sfe:
+      return ContactModel::sfe(m, torsion(), parse_int(J, "J", 3, 4096), parse_int(K, "K", 1, 512), lin);
+  }
+  throw InternalError("unknown contact type");
+}
+
+GraspObject ModelOptions::object() const {
+  ObjectOptions o;
+  o.points = parse_point_kind(points);
+  if (!center.empty()) o.center = parse_point(center, "center");
+  if (rho == "auto") {
+    o.rho_auto = true;
+  } else {
+    o.rho = parse_rational(rho, "rho");
+    if (sgn(*o.rho) <= 0) throw InputError("rho", rho, "must be > 0");
+  }
+  return GraspObject::from_mesh(read_mesh(mesh), o);
+}
+
+Json ModelOptions::to_json() const {
+  Json j;
+  j["model"] = model;
+  j["mu"] = mu;
+  if (model != "sfe") j["edges"] = edges;
+  if (model != "hard") j["mu_torsion"] = mu_torsion;
+  if (model == "sfe") {
+    j["J"] = J;
+    j["K"] = K;
+  }
+  j["linearisation"] = linearisation;
+  j["points"] = points;
+  return j;
+}
+
+Json exact_json(const Exact& q) { return to_string(q); }
+
+Json vec3_json(const Vec3<Exact>& v) { return Json::array({to_string(v[0]), to_string(v[1]), to_string(v[2])}); }
+
+void write_json(const std::string& path, const Json& j) {
+  if (path == "-") {
+    std::cout << j.dump(2) << '\n';
+    return;
+  }
+  write_file_atomically(path, [&](std::ostream& out) { out << j.dump(2) << '\n'; });
+}
+
+}  // namespace certgrasp::cli

@@ -1,0 +1,58 @@
+#pragma once
+// Shared pieces of the certgrasp subcommands: option sets, parsing of exact numbers and lists,
+// and the construction of models and objects from options.
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "certgrasp/contact/contact_model.hpp"
+#include "certgrasp/grasp_object.hpp"
+
+namespace certgrasp::cli {
+
+using Json = nlohmann::ordered_json;
+
+/// Exit codes (documented in the README).
+enum ExitCode : int {
+  kOk = 0,
+  kUsage = 1,     ///< bad command line (unknown option, missing value)
+  kInput = 2,     ///< bad input value or file
+  kGeometry = 3,  ///< the geometry does not allow the computation (open mesh, not force closure)
+  kInternal = 4   ///< a bug: an internal invariant failed
+};
+
+/// Options that describe the object and the contact model (shared by quality, icr, grasp).
+struct ModelOptions {
+  std::string mesh;
+  std::string points = "faces";
+  std::string model = "hard";
+  std::string mu;
+  std::string edges = "8";
+  std::string mu_torsion;
+  std::string J = "8";
+  std::string K = "3";
+  std::string linearisation = "inner";
+  std::string rho = "1";
+  std::string center;
+
+  void add_to(CLI::App& app, bool mesh_required);
+  ContactModel contact_model() const;
+  GraspObject object() const;
+  Json to_json() const;
+};
+
+int parse_int(const std::string& text, const std::string& field, long lo, long hi);
+std::vector<int> parse_index_list(const std::string& text, const std::string& field);
+Vec3<Exact> parse_point(const std::string& text, const std::string& field);
+
+Json exact_json(const Exact& q);
+Json vec3_json(const Vec3<Exact>& v);
+
+/// Writes JSON to `path` atomically (or to stdout when path is "-").
+void write_json(const std::string& path, const Json& j);
+
+}  // namespace certgrasp::cli

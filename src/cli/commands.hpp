@@ -1,0 +1,10 @@
+#pragma once
+// One registration function per subcommand; each returns the callback's exit code via `result`.
+
+#include <CLI/CLI.hpp>
+
+namespace certgrasp::cli {
+
+void register_quality(CLI::App& app, int& result);
+
+}  // namespace certgrasp::cli

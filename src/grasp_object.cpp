@@ -1,0 +1,89 @@
+#include "certgrasp/grasp_object.hpp"
+
+#include <algorithm>
+#include <set>
+
+#include "certgrasp/errors.hpp"
+#include "certgrasp/mesh/mass_properties.hpp"
+
+namespace certgrasp {
+
+GraspObject GraspObject::from_mesh(Mesh mesh, const ObjectOptions& options) {
+  GraspObject g;
+  g.kind_ = options.points;
+  g.topology_ = mesh_topology(mesh);
+  if (g.topology_.closed() && g.topology_.consistently_oriented()) {
+    orient_outward(mesh);
+    if (!options.center) g.center_ = solid_properties(mesh).centroid;
+  } else if (!options.center) {
+    throw GeometryError(
+        "the mesh is open or inconsistently oriented (" +
+        std::to_string(g.topology_.boundary_edges) + " boundary, " +
+        std::to_string(g.topology_.non_manifold_edges) + " non-manifold, " +
+        std::to_string(g.topology_.inconsistent_edges) +
+        " inconsistently oriented edges): its solid centroid is undefined; give --center x,y,z");
+  } else {
+    g.notes_.push_back("mesh is open or inconsistently oriented: normals follow the file's face "
+                       "order and the reference point is the given centre");
+  }
+  if (options.center) {
+    g.center_ = *options.center;
+    g.center_given_ = true;
+  }
+  g.mesh_ = std::move(mesh);
+  for (const auto& n : g.mesh_.notes) g.notes_.push_back(n);
+  g.exact_points_ = contact_points<Exact>(g.mesh_, g.topology_, g.kind_);
+  g.float_points_ = contact_points<Float>(g.mesh_, g.topology_, g.kind_);
+  if (g.kind_ == PointKind::vertices)
+    g.notes_.push_back("vertex normals are area-weighted estimates, not exact surface normals");
+  if (options.rho_auto) {
+    g.rho_ = auto_rho(g.mesh_, g.center_);
+  } else if (options.rho) {
+    g.rho_ = *options.rho;
+  }
+  if (sgn(g.rho_) <= 0) throw InputError("rho", to_string(g.rho_), "must be > 0");
+  return g;
+}
+
+template <class T>
+Contact<T> GraspObject::contact(int index) const {
+  if (index < 0 || static_cast<std::size_t>(index) >= num_points())
+    throw InputError("contacts", std::to_string(index),
+                     "index out of range (the object has " + std::to_string(num_points()) + " " +
+                         to_string(kind_) + ")");
+  if constexpr (is_exact_v<T>) {
+    return {exact_points_.points[index], exact_points_.normals[index]};
+  } else {
+    return {float_points_.points[index], float_points_.normals[index]};
+  }
+}
+
+template <class T>
+std::vector<Contact<T>> GraspObject::contacts(const std::vector<int>& indices) const {
+  std::set<int> seen;
+  std::vector<Contact<T>> out;
+  for (int i : indices) {
+    if (!seen.insert(i).second) throw InputError("contacts", std::to_string(i), "duplicate contact");
+    Contact<T> c = contact<T>(i);
+    const auto& en = exact_points_.normals[i];
+    if (sgn(en[0]) == 0 && sgn(en[1]) == 0 && sgn(en[2]) == 0)
+      throw InputError("contacts", std::to_string(i),
+                       "point has a zero normal (degenerate, zero-area face)");
+    out.push_back(c);
+  }
+  return out;
+}
+
+template <class T>
+TorqueFrame<T> GraspObject::torque_frame() const {
+  return {vec3_from_exact<T>(center_), from_exact<T>(rho_)};
+}
+
+template Contact<Exact> GraspObject::contact<Exact>(int) const;
+template Contact<Float> GraspObject::contact<Float>(int) const;
+template std::vector<Contact<Exact>> GraspObject::contacts<Exact>(const std::vector<int>&) const;
+template std::vector<Contact<Float>> GraspObject::contacts<Float>(const std::vector<int>&) const;
+template TorqueFrame<Exact> GraspObject::torque_frame<Exact>() const;
+template TorqueFrame<Float> GraspObject::torque_frame<Float>() const;
+
+}  // namespace certgrasp

@@ -1,0 +1,484 @@
+// Tests of include/certgrasp/mesh/mesh_io.hpp: reading OFF/OBJ/PLY/STL, errors, writing PLY.
+
+#include "certgrasp/mesh/mesh_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "certgrasp/errors.hpp"
+#include "certgrasp/mesh/mass_properties.hpp"
+#include "certgrasp/mesh/mesh.hpp"
+
+namespace certgrasp {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string data_file(const std::string& name) { return std::string(CERTGRASP_SOURCE_DIR) + "/data/" + name; }
+
+// Real meshes from CGAL's demo data, fetched once by scripts/fetch_test_data.sh.
+std::string real_mesh(const std::string& name) {
+  const std::string dir = CERTGRASP_TEST_DATA_DIR;
+  const std::string path = dir + "/" + name;
+  if (!fs::exists(path)) {
+    const std::string cmd = std::string("sh '") + CERTGRASP_SOURCE_DIR + "/scripts/fetch_test_data.sh' '" + dir + "'";
+    const int rc = std::system(cmd.c_str());
+    EXPECT_EQ(rc, 0) << "fetch_test_data.sh failed";
+  }
+  return path;
+}
+
+class TempDir : public ::testing::Test {
+protected:
+  void SetUp() override {
+    char tmpl[] = "/tmp/certgrasp-mesh-io-XXXXXX";
+    ASSERT_NE(::mkdtemp(tmpl), nullptr);
+    dir_ = tmpl;
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  std::string path(const std::string& name) const { return dir_ + "/" + name; }
+  std::string write(const std::string& name, const std::string& content) const {
+    const std::string p = path(name);
+    std::ofstream out(p, std::ios::binary);
+    out << content;
+    return p;
+  }
+  std::string dir_;
+};
+
+// Reference geometry: a cube with float-exact, non-trivial coordinates.
+struct Soup {
+  std::vector<Vec3<double>> v;
+  std::vector<std::array<int, 3>> f;
+};
+Soup reference_cube() {
+  Soup s;
+  const double lo[3] = {-1.25, -0.375, 0.5}, hi[3] = {0.75, 1.625, 2.5};
+  for (int i = 0; i < 8; ++i)
+    s.v.push_back({(i & 4) ? hi[0] : lo[0], (i & 2) ? hi[1] : lo[1], (i & 1) ? hi[2] : lo[2]});
+  const int quads[6][4] = {{0, 2, 6, 4}, {1, 5, 7, 3}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 6, 7, 5}};
+  for (const auto& q : quads) {
+    s.f.push_back({q[0], q[1], q[2]});
+    s.f.push_back({q[0], q[2], q[3]});
+  }
+  return s;
+}
+
+std::string num(double x) {
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
+}
+
+std::string as_off(const Soup& s) {
+  std::ostringstream o;
+  o << "OFF\n# a comment\n" << s.v.size() << " " << s.f.size() << " 0\n";
+  for (const auto& p : s.v) o << num(p[0]) << " " << num(p[1]) << " " << num(p[2]) << "\n";
+  for (const auto& t : s.f) o << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
+  return o.str();
+}
+std::string as_obj(const Soup& s) {
+  std::ostringstream o;
+  o << "# cube\no cube\n";
+  for (const auto& p : s.v) o << "v " << num(p[0]) << " " << num(p[1]) << " " << num(p[2]) << "\n";
+  for (const auto& t : s.f) o << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
+  return o.str();
+}
+std::string as_ply_ascii(const Soup& s) {
+  std::ostringstream o;
+  o << "ply\nformat ascii 1.0\nelement vertex " << s.v.size()
+    << "\nproperty double x\nproperty double y\nproperty double z\nelement face " << s.f.size()
+    << "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const auto& p : s.v) o << num(p[0]) << " " << num(p[1]) << " " << num(p[2]) << "\n";
+  for (const auto& t : s.f) o << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
+  return o.str();
+}
+template <class T>
+void put(std::string& out, T x) {
+  char b[sizeof(T)];
+  std::memcpy(b, &x, sizeof(T));  // little endian host (x86-64 / aarch64)
+  out.append(b, sizeof(T));
+}
+std::string as_ply_binary(const Soup& s) {
+  std::ostringstream o;
+  o << "ply\nformat binary_little_endian 1.0\nelement vertex " << s.v.size()
+    << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << s.f.size()
+    << "\nproperty list uchar int vertex_indices\nend_header\n";
+  std::string out = o.str();
+  for (const auto& p : s.v)
+    for (double x : p) put(out, static_cast<float>(x));
+  for (const auto& t : s.f) {
+    put(out, static_cast<unsigned char>(3));
+    for (int i : t) put(out, static_cast<std::int32_t>(i));
+  }
+  return out;
+}
+std::string as_stl_ascii(const Soup& s) {
+  std::ostringstream o;
+  o << "solid cube\n";
+  for (const auto& t : s.f) {
+    o << "  facet normal 0 0 0\n    outer loop\n";
+    for (int i : t) o << "      vertex " << num(s.v[i][0]) << " " << num(s.v[i][1]) << " " << num(s.v[i][2]) << "\n";
+    o << "    endloop\n  endfacet\n";
+  }
+  o << "endsolid cube\n";
+  return o.str();
+}
+std::string as_stl_binary(const Soup& s, float poison = 0, int poison_at = -1) {
+  std::string out(80, ' ');
+  put(out, static_cast<std::uint32_t>(s.f.size()));
+  int corner = 0;
+  for (const auto& t : s.f) {
+    for (int k = 0; k < 3; ++k) put(out, 0.0f);
+    for (int i : t) {
+      for (int c = 0; c < 3; ++c) put(out, corner == poison_at && c == 1 ? poison : static_cast<float>(s.v[i][c]));
+      ++corner;
+    }
+    put(out, static_cast<std::uint16_t>(0));
+  }
+  return out;
+}
+
+// Faces as coordinate triples, each rotated to start at its smallest corner, sorted: identical
+// geometry and orientation regardless of vertex numbering.
+std::vector<std::array<Vec3<double>, 3>> geometry(const Mesh& m) {
+  std::vector<std::array<Vec3<double>, 3>> out;
+  for (const auto& f : m.faces) {
+    std::array<Vec3<double>, 3> t{m.vertices[f[0]], m.vertices[f[1]], m.vertices[f[2]]};
+    auto mn = std::min_element(t.begin(), t.end()) - t.begin();
+    std::rotate(t.begin(), t.begin() + mn, t.end());
+    out.push_back(t);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+std::vector<std::array<Vec3<double>, 3>> geometry(const Soup& s) {
+  Mesh m;
+  m.vertices = s.v;
+  m.faces = s.f;
+  return geometry(m);
+}
+
+using MeshIo = TempDir;
+
+TEST_F(MeshIo, SameCubeInEveryFormat) {
+  const Soup s = reference_cube();
+  const auto expected = geometry(s);
+  struct Case {
+    std::string name, content;
+    bool same_numbering;
+  };
+  const std::vector<Case> cases = {
+      {"cube.off", as_off(s), true},          {"cube.obj", as_obj(s), true},
+      {"cube.ply", as_ply_ascii(s), true},    {"cube_bin.ply", as_ply_binary(s), true},
+      {"cube.stl", as_stl_ascii(s), false},   {"cube_bin.stl", as_stl_binary(s), false},
+      {"CUBE_UPPER.OFF", as_off(s), true},    {"cube_mixed.Stl", as_stl_binary(s), false},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    Mesh m = read_mesh(write(c.name, c.content));
+    EXPECT_EQ(m.vertices.size(), 8u);
+    EXPECT_EQ(m.faces.size(), 12u);
+    EXPECT_EQ(geometry(m), expected);
+    if (c.same_numbering) {
+      EXPECT_EQ(m.vertices, s.v);
+      EXPECT_EQ(m.faces, s.f);
+      EXPECT_TRUE(m.notes.empty());
+    } else {
+      ASSERT_EQ(m.notes.size(), 1u);
+      EXPECT_NE(m.notes[0].find("36 facet corners merged into 8 vertices"), std::string::npos) << m.notes[0];
+    }
+    SolidProperties sp = solid_properties(m);
+    EXPECT_EQ(sp.volume, Exact(8));
+    EXPECT_EQ(sp.centroid[0], Exact(-1, 4));
+    EXPECT_EQ(sp.centroid[1], Exact(5, 8));
+    EXPECT_EQ(sp.centroid[2], Exact(3, 2));
+  }
+}
+
+TEST_F(MeshIo, StlMergesExactlyEqualCornersOnly) {
+  Soup s = reference_cube();
+  std::string text = as_stl_ascii(s);
+  // Perturb one occurrence of a corner by one ulp: it must become a separate vertex.
+  const std::string needle = "vertex " + num(s.v[0][0]) + " " + num(s.v[0][1]) + " " + num(s.v[0][2]);
+  auto pos = text.find(needle);
+  ASSERT_NE(pos, std::string::npos);
+  const double nudged = std::nextafter(s.v[0][0], 0.0);
+  text.replace(pos, needle.size(), "vertex " + num(nudged) + " " + num(s.v[0][1]) + " " + num(s.v[0][2]));
+  Mesh m = read_mesh(write("nudged.stl", text));
+  EXPECT_EQ(m.vertices.size(), 9u);
+  // -0 and +0 are the same number: merged.
+  Soup z;
+  z.v = {{0.0, 0.0, 0.0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  z.f = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  std::string t2 = as_stl_ascii(z);
+  auto p2 = t2.find("vertex 0 0 0");
+  ASSERT_NE(p2, std::string::npos);
+  t2.replace(p2, 12, "vertex -0 0 -0");
+  Mesh mz = read_mesh(write("zeros.stl", t2));
+  EXPECT_EQ(mz.vertices.size(), 4u);
+  EXPECT_EQ(solid_properties(mz).volume, Exact(1, 6));
+}
+
+TEST_F(MeshIo, TextCoordinatesAreTheNearestDouble) {
+  const char* texts[] = {"0.1", "0.30000000000000004", "9007199254740993", "2.2250738585072011e-308",
+                         "-1.00000000000000011102230246251565404236316680908203125",
+                         "1.00000000000000011102230246251565404236316680908203126", "1e-320",
+                         "123456789012345678901234567890"};
+  std::ostringstream o;
+  const int n = static_cast<int>(std::size(texts));
+  o << "OFF\n" << n + 2 << " 1 0\n";
+  for (const char* t : texts) o << t << " " << t << " " << t << "\n";
+  o << "5 0 0\n0 5 0\n3 " << n << " " << n + 1 << " 0\n";
+  Mesh m = read_mesh(write("digits.off", o.str()));
+  for (int i = 0; i < n; ++i) {
+    double expect = 0;
+    const std::string t = texts[i];
+    auto r = std::from_chars(t.data(), t.data() + t.size(), expect);  // correctly rounded
+    ASSERT_EQ(r.ec, std::errc()) << t;
+    EXPECT_EQ(m.vertices[i][0], expect) << t;
+    EXPECT_EQ(m.vertices[i][2], expect) << t;
+  }
+  EXPECT_EQ(m.vertices[2][0], 9007199254740992.0);  // tie rounds to even
+  EXPECT_EQ(m.vertices[5][0], std::nextafter(1.0, 2.0));  // just above the midpoint
+}
+
+TEST_F(MeshIo, MissingFile) {
+  try {
+    read_mesh(path("nope.off"));
+    FAIL() << "no exception";
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.path(), path("nope.off"));
+    EXPECT_NE(std::string(e.what()).find("no such file"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(read_mesh(dir_ + "/sub.off/"), FileError);
+  fs::create_directory(path("dir.off"));
+  EXPECT_THROW(read_mesh(path("dir.off")), FileError);
+}
+
+TEST_F(MeshIo, UnknownExtension) {
+  const std::string p = write("cube.xyz", as_off(reference_cube()));
+  try {
+    read_mesh(p);
+    FAIL() << "no exception";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find(".xyz"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(read_mesh(write("noext", as_off(reference_cube()))), FileError);
+}
+
+TEST_F(MeshIo, NonTriangleFace) {
+  const std::string off = "OFF\n5 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n3 0 1 4\n4 0 1 2 3\n";
+  try {
+    read_mesh(write("quad.off", off));
+    FAIL() << "no exception";
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.line(), 9);
+    EXPECT_NE(std::string(e.what()).find("face 1 has 4 vertices"), std::string::npos) << e.what();
+  }
+  const std::string obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
+  try {
+    read_mesh(write("quad.obj", obj));
+    FAIL() << "no exception";
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.line(), 5);
+    EXPECT_NE(std::string(e.what()).find("face 0 has 4 vertices"), std::string::npos) << e.what();
+  }
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 2\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n"
+      "3 0 1 2\n4 0 1 2 3\n";
+  try {
+    read_mesh(write("quad.ply", ply));
+    FAIL() << "no exception";
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.line(), 15);
+    EXPECT_NE(std::string(e.what()).find("face 1 has 4 vertices"), std::string::npos) << e.what();
+  }
+  std::string stl = as_stl_ascii(reference_cube());
+  stl.insert(stl.find("    endloop"), "      vertex 9 9 9\n");
+  try {
+    read_mesh(write("quad.stl", stl));
+    FAIL() << "no exception";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("4 vertices"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(MeshIo, IndexOutOfRange) {
+  const std::string off = "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 4\n3 1 2 3\n";
+  try {
+    read_mesh(write("range.off", off));
+    FAIL() << "no exception";
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.line(), 9);
+    EXPECT_NE(std::string(e.what()).find("vertex index 4, out of range"), std::string::npos) << e.what();
+  }
+  // OBJ: index n + 1 (CGAL 5.5's own check is off by one), and index 0.
+  const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 5\n";
+  try {
+    read_mesh(write("range.obj", obj));
+    FAIL() << "no exception";
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.line(), 6);
+    EXPECT_NE(std::string(e.what()).find("vertex index 5, out of range"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(read_mesh(write("zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n")), FileError);
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n";
+  try {
+    read_mesh(write("range.ply", ply));
+    FAIL() << "no exception";
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.line(), 13);
+    EXPECT_NE(std::string(e.what()).find("out of range"), std::string::npos) << e.what();
+  }
+  const std::string neg =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 -1\n";
+  EXPECT_THROW(read_mesh(write("neg.ply", neg)), FileError);
+}
+
+TEST_F(MeshIo, NonFiniteCoordinate) {
+  // Text NaN: CGAL cannot parse it; the message names the line and the token.
+  const std::string off = "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n";
+  try {
+    read_mesh(write("nan.off", off));
+    FAIL() << "no exception";
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.line(), 4);
+    EXPECT_NE(std::string(e.what()).find("'nan'"), std::string::npos) << e.what();
+  }
+  // Overflow: CGAL reads 1e999 as infinity.
+  const std::string inf = "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1e999 0\n3 0 1 2\n";
+  try {
+    read_mesh(write("inf.off", inf));
+    FAIL() << "no exception";
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.line(), 5);
+  }
+  EXPECT_THROW(read_mesh(write("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n")), FileError);
+  EXPECT_THROW(read_mesh(write("inf.obj", "v 0 0 0\nv 1e400 0 0\nv 0 1 0\nf 1 2 3\n")), FileError);
+  // Binary NaN: read as stored, rejected afterwards.
+  const Soup s = reference_cube();
+  try {
+    read_mesh(write("nan.stl", as_stl_binary(s, std::numeric_limits<float>::quiet_NaN(), 7)));
+    FAIL() << "no exception";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(read_mesh(write("inf.stl", as_stl_binary(s, std::numeric_limits<float>::infinity(), 0))), FileError);
+  std::string ply = as_ply_binary(s);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(&ply[ply.find("end_header\n") + 11 + 4], &nan, 4);
+  EXPECT_THROW(read_mesh(write("nan.ply", ply)), FileError);
+}
+
+TEST_F(MeshIo, ParseFailuresAndEmptyMeshes) {
+  EXPECT_THROW(read_mesh(write("garbage.off", "this is not a mesh\n")), FileError);
+  EXPECT_THROW(read_mesh(write("short.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n")), FileError);
+  EXPECT_THROW(read_mesh(write("empty.off", "")), FileError);
+  EXPECT_THROW(read_mesh(write("noface.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n")), FileError);
+  EXPECT_THROW(read_mesh(write("empty.stl", "")), FileError);
+  EXPECT_THROW(read_mesh(write("empty.obj", "# nothing\n")), FileError);
+  EXPECT_THROW(read_mesh(write("bad.obj", "v 0 0 0\nl 1 2\n")), FileError);
+  EXPECT_THROW(read_mesh(write("bad.ply", "ply\nformat ascii 1.0\nelement vertex 3\n")), FileError);
+  EXPECT_THROW(read_mesh(write("huge.off", "OFF\n1000000000000 1 0\n0 0 0\n")), FileError);
+  try {
+    read_mesh(write("noface2.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n"));
+    FAIL();
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("no faces"), std::string::npos) << e.what();
+  }
+  try {
+    read_mesh(write("short2.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n"));
+    FAIL();
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("ends after 2 of 4 vertices"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(MeshIo, WritePlyRoundTripsExactly) {
+  Mesh m;
+  m.vertices = {{0.1, 1.0 / 3.0, -1e-300}, {1e300, -0.0, 5e-324}, {std::nextafter(1.0, 2.0), -2.5, 7.0},
+                {0.0, 0.0, 1.0}};
+  m.faces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  const std::string p = path("out.ply");
+  write_ply(p, m);
+  Mesh back = read_mesh(p);
+  EXPECT_EQ(back.vertices, m.vertices);
+  EXPECT_EQ(back.faces, m.faces);
+  // Overwrite with colours; nothing else is left in the directory.
+  std::vector<std::array<unsigned char, 3>> colors = {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {1, 2, 3}};
+  write_ply(p, m, &colors);
+  std::ifstream in(p);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("property uchar red"), std::string::npos);
+  EXPECT_NE(text.str().find("\n3 1 2 3 1 2 3\n"), std::string::npos) << text.str();
+  Mesh back2 = read_mesh(p);
+  EXPECT_EQ(back2.vertices, m.vertices);
+  EXPECT_EQ(back2.faces, m.faces);
+  int entries = 0;
+  for (const auto& e : fs::directory_iterator(dir_)) {
+    ++entries;
+    EXPECT_EQ(e.path().filename(), "out.ply");
+  }
+  EXPECT_EQ(entries, 1);
+  EXPECT_THROW(write_ply(dir_ + "/no/such/dir/out.ply", m), FileError);
+  std::vector<std::array<unsigned char, 3>> wrong(2);
+  EXPECT_THROW(write_ply(p, m, &wrong), InternalError);
+}
+
+TEST_F(MeshIo, WritePlyOfGeneratedMesh) {
+  Mesh m = read_mesh(data_file("ellipsoid.off"));
+  write_ply(path("e.ply"), m);
+  Mesh back = read_mesh(path("e.ply"));
+  EXPECT_EQ(back.vertices, m.vertices);
+  EXPECT_EQ(back.faces, m.faces);
+}
+
+TEST(MeshIoData, GeneratedMeshesLoad) {
+  for (const char* name : {"box.off", "ellipsoid.off", "cylinder.off", "tetra.off", "cube.off"}) {
+    Mesh m = read_mesh(data_file(name));
+    EXPECT_GT(m.faces.size(), 3u) << name;
+    EXPECT_TRUE(m.notes.empty()) << name;
+  }
+  EXPECT_EQ(read_mesh(data_file("cube.off")).faces.size(), 12u);
+  const auto box = read_mesh(data_file("box.off"));
+  EXPECT_GE(box.faces.size(), 1200u);
+  EXPECT_LE(box.faces.size(), 3500u);
+}
+
+TEST(MeshIoData, RealMeshesLoad) {
+  struct Expect {
+    const char* name;
+    std::size_t vertices, faces;
+  };
+  for (const Expect& e : {Expect{"elephant.off", 2775, 5558}, Expect{"fandisk.off", 6475, 12946},
+                          Expect{"bunny00.off", 37706, 75408}, Expect{"cube-shuffled.off", 8, 12},
+                          Expect{"elephant-with-holes.off", 2798, 4463}}) {
+    Mesh m = read_mesh(real_mesh(e.name));
+    EXPECT_EQ(m.vertices.size(), e.vertices) << e.name;
+    EXPECT_EQ(m.faces.size(), e.faces) << e.name;
+  }
+}
+
+}  // namespace
+}  // namespace certgrasp
