@@ -6,7 +6,7 @@
 # Source: /usr/share/doc/libcgal-demo/data.tar.gz (members data/meshes/NAME). When that file is
 # missing (e.g. a Docker image that drops /usr/share/doc), the package is fetched with
 # `apt-get download libcgal-demo` into a temporary directory and data.tar.gz is taken out of the
-# .deb with `dpkg-deb --fsys-tarfile`.
+# .deb with `dpkg-deb --fsys-tarfile`. CGAL_DEMO_DATA_TARBALL overrides the first path (tests).
 #
 # Idempotent (does nothing when every file is present), quiet on success, safe to run
 # concurrently (files are moved into place atomically). Exits non-zero with a message when the
@@ -16,7 +16,7 @@ set -eu
 dest=${1:-build/test-data}
 names="elephant.off fandisk.off bunny00.off cube-shuffled.off elephant-with-holes.off"
 member_dir=data/meshes
-doc_tarball=/usr/share/doc/libcgal-demo/data.tar.gz
+doc_tarball=${CGAL_DEMO_DATA_TARBALL:-/usr/share/doc/libcgal-demo/data.tar.gz}  # override for testing
 
 die() {
   echo "fetch_test_data.sh: $*" >&2
@@ -42,9 +42,12 @@ if [ ! -r "$tarball" ]; then
   deb=$(ls "$work"/libcgal-demo_*.deb 2>/dev/null | head -n 1)
   [ -n "$deb" ] || die "apt-get download produced no libcgal-demo .deb"
   mkdir "$work/deb"
-  dpkg-deb --fsys-tarfile "$deb" | tar -x -C "$work/deb" "./usr/share/doc/libcgal-demo/data.tar.gz" 2>/dev/null ||
-    die "the libcgal-demo package has no usr/share/doc/libcgal-demo/data.tar.gz"
-  tarball=$work/deb/usr/share/doc/libcgal-demo/data.tar.gz
+  # The package keeps the tarball in its doc directory (libcgal-dev's in 5.5.1-2, reached through
+  # a symlink /usr/share/doc/libcgal-demo when installed).
+  dpkg-deb --fsys-tarfile "$deb" | tar -x -C "$work/deb" --wildcards './usr/share/doc/*/data.tar.gz' 2>/dev/null ||
+    die "the libcgal-demo package has no usr/share/doc/*/data.tar.gz"
+  tarball=$(ls "$work"/deb/usr/share/doc/*/data.tar.gz 2>/dev/null | head -n 1)
+  [ -n "$tarball" ] || die "the libcgal-demo package has no usr/share/doc/*/data.tar.gz"
 fi
 
 members=""

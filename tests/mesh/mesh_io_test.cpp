@@ -258,6 +258,27 @@ TEST_F(MeshIo, TextCoordinatesAreTheNearestDouble) {
   EXPECT_EQ(m.vertices[5][0], std::nextafter(1.0, 2.0));  // just above the midpoint
 }
 
+TEST_F(MeshIo, ObjCornerSyntaxAndRelativeIndices) {
+  const std::string obj =
+      "mtllib x.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\ng part\nusemtl m\n"
+      "f 1/1/1 3/1/1 2/1/1\nv 0 0 1\nf -4//1 -3//1 -1//1\nf 1/1 4/1 3/1\nf -3 -2 -1\n";
+  Mesh m = read_mesh(write("variants.obj", obj));
+  ASSERT_EQ(m.vertices.size(), 4u);
+  const std::vector<std::array<int, 3>> faces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  EXPECT_EQ(m.faces, faces);
+  EXPECT_EQ(solid_properties(m).volume, Exact(1, 6));
+}
+
+TEST_F(MeshIo, AsciiPlyFloatPropertyIsRoundedToFloat) {
+  // The file declares float: CGAL reads the text as the nearest float (as declared).
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty double z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n0.1 0 0.1\n1 0 0\n0 1 0\n3 0 1 2\n";
+  Mesh m = read_mesh(write("float.ply", ply));
+  EXPECT_EQ(m.vertices[0][0], static_cast<double>(0.1f));
+  EXPECT_EQ(m.vertices[0][2], 0.1);
+}
+
 TEST_F(MeshIo, MissingFile) {
   try {
     read_mesh(path("nope.off"));

@@ -1,0 +1,68 @@
+#pragma once
+// Search zones of Algorithm 1 (paper step 4a, design.md section 4) and the exact zone tests.
+//
+// A facet k of CH(W) is a . x = b with a pointing out of the hull; its zone half-space is
+// H_k = {x : a . x > Q_r |a|}, decided without roots as a . x > 0 and (a . x)^2 > Q_r^2 |a|^2.
+// Under position uncertainty dp the robust half-space is
+// {x : a . x - (dp |f| / rho) |a_tau| > Q_r |a|}, f the force part of x and a_tau the torque part
+// of a, decided exactly as A > sqrt(X) + sqrt(Y) <=> A > 0, D = A^2 - X - Y > 0, D^2 > 4 X Y.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "certgrasp/hull/convex_hull.hpp"
+#include "certgrasp/wrench.hpp"
+
+namespace certgrasp {
+
+enum class InclusionRule {
+  primitive,  ///< every primitive zone S_ij holds a wrench of the point (default, larger regions)
+  paper       ///< one wrench of the point in S_i = intersection of H_k over F(i) (Algorithm 1, 4d)
+};
+std::string to_string(InclusionRule r);
+InclusionRule parse_inclusion_rule(std::string_view text);
+
+/// The zones of one contact i: F(i) as indices into SearchZones::facets, and one primitive zone
+/// per primitive wrench of contact i on the hull boundary, as indices into `facets` (local).
+struct ContactZones {
+  std::vector<int> facets;
+  std::vector<std::vector<int>> primitive_zones;
+  std::vector<int> zone_primitive;  ///< the primitive j (0-based within the contact) of each zone
+};
+
+/// Precomputed per-facet data for the zone tests. Shape: facets x 6.
+template <class T>
+struct ZoneFacet {
+  Wrench<T> normal;   ///< a (exact: integers; float: unit)
+  T offset;           ///< b
+  T threshold;        ///< exact: Q_r^2 |a|^2; float: Q_r |a|
+  T torque_norm_sq;   ///< |a_tau|^2
+};
+
+template <class T>
+struct SearchZones {
+  std::vector<ZoneFacet<T>> facets;   ///< all hull facets (the global list)
+  std::vector<ContactZones> contacts; ///< in grasp order
+  Exact qr_squared;                   ///< Q_r^2 (float mode: the rational of the double)
+  InclusionRule rule = InclusionRule::primitive;
+  /// Position uncertainty: the robust test uses c = (dp / rho)^2 (exact) or dp / rho (float).
+  T position_term = T(0);
+  bool robust() const { return sign_of(position_term) != 0; }
+};
+
+/// Builds the zones from the hull of the starting grasp's wrenches `w`.
+/// qr: Q_r^2 (exact) and Q_r as a double (float mode uses the double). dp_over_rho: dp / rho.
+template <class T>
+SearchZones<T> search_zones(const ConvexHull<T>& hull, const WrenchSet<T>& w, const Exact& qr_squared,
+                            InclusionRule rule, const Exact& dp_over_rho = Exact(0));
+
+/// Whether wrench x lies in the (robust) half-space of facet k.
+template <class T>
+bool in_zone_halfspace(const SearchZones<T>& z, int facet, const Wrench<T>& x);
+
+/// Whether a point whose primitive wrenches are `point_wrenches` passes the rule for contact i.
+template <class T>
+bool passes_rule(const SearchZones<T>& z, int contact, const std::vector<Wrench<T>>& point_wrenches);
+
+}  // namespace certgrasp
