@@ -131,14 +131,20 @@ void expect_consistent(const ClosureResult<T>& r, const ConvexHull<T>& h) {
   T n2 = f.normal[0] * f.normal[0];
   for (int i = 1; i < 6; ++i) n2 += f.normal[i] * f.normal[i];
   const T q2 = f.offset * f.offset / n2;
-  if constexpr (is_exact_v<T>) EXPECT_EQ(q2, r.quality_squared);
-  else EXPECT_NEAR(q2, r.quality_squared, 1e-15);
+  if constexpr (is_exact_v<T>) {
+    EXPECT_EQ(q2, r.quality_squared);
+  } else {
+    EXPECT_NEAR(q2, r.quality_squared, 1e-15);
+  }
   for (const auto& g : h.facets) {
     T m2 = g.normal[0] * g.normal[0];
     for (int i = 1; i < 6; ++i) m2 += g.normal[i] * g.normal[i];
     const T p2 = g.offset * g.offset / m2;
-    if constexpr (is_exact_v<T>) EXPECT_GE(p2, r.quality_squared);
-    else EXPECT_GE(p2, r.quality_squared - 1e-15);
+    if constexpr (is_exact_v<T>) {
+      EXPECT_GE(p2, r.quality_squared);
+    } else {
+      EXPECT_GE(p2, r.quality_squared - 1e-15);
+    }
   }
 }
 
@@ -181,7 +187,7 @@ TYPED_TEST(ClosureTest, CrossPolytopeIsInteriorWithQSquaredOneSixth) {
 
 TYPED_TEST(ClosureTest, ScaledCrossPolytope) {
   using T = TypeParam;
-  for (const Exact s : {Exact(3), rat(1, 4), rat(5, 2)}) {
+  for (const Exact& s : {Exact(3), rat(1, 4), rat(5, 2)}) {
     SCOPED_TRACE("scale " + to_string(s));
     const auto r = closure_of<T>(affine(cross_polytope(), s, zero6()));
     EXPECT_EQ(r.status, ClosureStatus::interior);
@@ -287,7 +293,9 @@ TYPED_TEST(ClosureTest, DegenerateReportsTheRank) {
     EXPECT_EQ(r.rank, c.rank);
     EXPECT_EQ(r.num_facets, 0u);
     expect_consistent(r, h);
-    if (!c.pts.empty()) EXPECT_EQ(oracle::oracle_status(c.pts), oracle::Status::degenerate);
+    if (!c.pts.empty()) {
+      EXPECT_EQ(oracle::oracle_status(c.pts), oracle::Status::degenerate);
+    }
   }
   // The rank-5 set contains the origin in its relative interior: still degenerate, not
   // boundary (design.md section 3: rank < 6 comes first).

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int result = cli::kOk;
   cli::register_quality(app, result);
+  cli::register_icr(app, result);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -267,7 +267,9 @@ void expect_near(const ConvexHull<double>& h, const oracle::Hull& o, double tol,
     const auto& want = o.facets[best].on_facet;
     EXPECT_TRUE(std::includes(want.begin(), want.end(), on.begin(), on.end()))
         << "float vertices not on " << oracle::describe(o.facets[best]);
-    if (vertices_all) EXPECT_EQ(on, want);
+    if (vertices_all) {
+      EXPECT_EQ(on, want);
+    }
   }
   for (std::size_t j = 0; j < used.size(); ++j)
     EXPECT_EQ(used[j], 1) << oracle::describe(o.facets[j]);
@@ -288,7 +290,9 @@ void expect_matches_oracle(const ConvexHull<T>& h, const oracle::Hull& o, bool v
 template <class T>
 void expect_sound(const ConvexHull<T>& h, const std::vector<Wrench<T>>& pts) {
   EXPECT_EQ(h.num_points, pts.size());
-  if (h.affine_rank < 6) EXPECT_TRUE(h.facets.empty());
+  if (h.affine_rank < 6) {
+    EXPECT_TRUE(h.facets.empty());
+  }
   std::set<std::string> keys;
   for (const auto& f : h.facets) {
     std::vector<char> on(pts.size(), 0);
@@ -305,7 +309,9 @@ void expect_sound(const ConvexHull<T>& h, const std::vector<Wrench<T>>& pts) {
         EXPECT_EQ(v == 0, on[p] != 0) << "incidence of point " << p;
       } else {
         EXPECT_LE(v, 1e-9) << "point " << p << " above a facet";
-        if (on[p]) EXPECT_LE(std::abs(v), 1e-9) << "vertex " << p << " off its facet";
+        if (on[p]) {
+          EXPECT_LE(std::abs(v), 1e-9) << "vertex " << p << " off its facet";
+        }
       }
     }
     if constexpr (is_exact_v<T>) {
@@ -398,8 +404,11 @@ TYPED_TEST(ConvexHullTest, CrossPolytopeHas64SignVectorFacets) {
         expected_on.push_back(2 * i + 1);
       }
     }
-    if constexpr (is_exact_v<T>) EXPECT_EQ(f.offset, 1);
-    else EXPECT_NEAR(f.offset, 1 / std::sqrt(6.0), 1e-12);
+    if constexpr (is_exact_v<T>) {
+      EXPECT_EQ(f.offset, 1);
+    } else {
+      EXPECT_NEAR(f.offset, 1 / std::sqrt(6.0), 1e-12);
+    }
     std::vector<int> on = f.on_facet;
     std::sort(on.begin(), on.end());
     EXPECT_EQ(on, expected_on);
@@ -428,8 +437,11 @@ TYPED_TEST(ConvexHullTest, HypercubeHas12FacetsOf32Vertices) {
     ASSERT_GE(axis, 0);
     const int s = sign_of(f.normal[axis]);
     EXPECT_TRUE(near_equal<T>(abs_of(f.normal[axis]), f.offset));
-    if constexpr (is_exact_v<T>) EXPECT_EQ(f.offset, 1);
-    else EXPECT_NEAR(f.offset, 1.0, 1e-12);
+    if constexpr (is_exact_v<T>) {
+      EXPECT_EQ(f.offset, 1);
+    } else {
+      EXPECT_NEAR(f.offset, 1.0, 1e-12);
+    }
     std::vector<int> expected_on;
     for (int m = 0; m < 64; ++m)
       if (((m >> axis & 1) ? 1 : -1) == s) expected_on.push_back(m);
@@ -519,7 +531,9 @@ TYPED_TEST(ConvexHullTest, RankDeficientSetsHaveTheirRankAndNoFacets) {
     EXPECT_EQ(h.affine_rank, rank);
     EXPECT_TRUE(h.facets.empty());
     EXPECT_EQ(h.num_points, pts.size());
-    if (pts.size() <= oracle::kMaxPoints) EXPECT_TRUE(oracle::brute_force_hull(pts).facets.empty());
+    if (pts.size() <= oracle::kMaxPoints) {
+      EXPECT_TRUE(oracle::brute_force_hull(pts).facets.empty());
+    }
   }
   // The coordinate hyperplane x_6 = 0: exactly flat in both modes.
   Points flat = hypercube();

@@ -1,0 +1,62 @@
+#pragma once
+// Independent contact regions, Algorithm 1 end to end (paper section II-C, III, IV; design.md
+// section 4): nominal regions, and under uncertainty certified minimal regions and (normal
+// uncertainty) optimistic maximal regions.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "certgrasp/closure.hpp"
+#include "certgrasp/icr/region_growing.hpp"
+#include "certgrasp/icr/search_zones.hpp"
+#include "certgrasp/icr/uncertainty.hpp"
+
+namespace certgrasp {
+
+/// What to compute: immutable input of the ICR computation.
+struct IcrSettings {
+  ContactModel model;
+  std::vector<int> contacts;        ///< starting grasp, point indices of the object
+  std::optional<Exact> alpha;       ///< Q_r = alpha Q_s, 0 < alpha <= 1 (exactly one of alpha, qr)
+  std::optional<Exact> qr;          ///< absolute Q_r > 0
+  InclusionRule rule = InclusionRule::primitive;
+  Uncertainty uncertainty;
+};
+
+/// One family of regions (nominal, minimal or maximal) with everything needed to re-check it.
+template <class T>
+struct RegionSet {
+  std::string kind;                 ///< "nominal", "minimal" or "maximal"
+  bool certified = false;           ///< minimal, and nominal without uncertainty
+  Exact mu;                         ///< friction coefficient used
+  Exact dp = 0;                     ///< position uncertainty used in the zone tests
+  ClosureResult<T> start;           ///< the starting grasp under this mu
+  std::vector<std::vector<int>> regions;  ///< n lists of point indices, grasp order, start first
+  std::vector<std::string> empty_reasons; ///< per contact, empty unless the region is empty
+  std::optional<SearchZones<T>> zones;    ///< absent when the start grasp fails under this mu
+  std::vector<GrowthStats> stats;
+  double seconds_hull = 0, seconds_growing = 0;
+  bool empty() const;
+};
+
+template <class T>
+struct IcrResult {
+  ClosureResult<T> start;           ///< the starting grasp, nominal
+  Exact qs_squared, qr_squared;     ///< exact in exact mode; rationals of the doubles in float
+  double qs = 0, qr = 0;
+  std::optional<Exact> mu_min, mu_max;
+  RegionSet<T> nominal;
+  std::optional<RegionSet<T>> minimal;  ///< with any uncertainty
+  std::optional<RegionSet<T>> maximal;  ///< with normal uncertainty (not certified)
+  /// The certified regions: minimal under uncertainty, nominal otherwise.
+  const RegionSet<T>& certified() const { return minimal ? *minimal : nominal; }
+};
+
+/// Runs Algorithm 1. Throws InputError for bad settings (alpha outside (0, 1], Q_r <= 0,
+/// Q_r > Q_s, kappa < 1, theta < 0, dp < 0) and GeometryError when the starting grasp is not
+/// force closure (the message gives its status and rank).
+template <class T>
+IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSettings& settings);
+
+}  // namespace certgrasp

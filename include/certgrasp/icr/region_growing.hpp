@@ -1,0 +1,36 @@
+#pragma once
+// Region growing of Algorithm 1 (paper step 4b-4d): breadth-first search from the starting
+// contact over the object's neighbour graph, keeping the points that pass the inclusion rule.
+
+#include <cstddef>
+#include <vector>
+
+#include "certgrasp/grasp_object.hpp"
+#include "certgrasp/icr/search_zones.hpp"
+
+namespace certgrasp {
+
+/// Counters of one region's growth (the workspace side; the object is only read).
+struct GrowthStats {
+  std::size_t points_tested = 0;
+  std::size_t points_skipped = 0;  ///< zero-normal (degenerate) points never join
+};
+
+/// The primitive wrenches of the object's point `index` under `model` (primitives x 6).
+template <class T>
+std::vector<Wrench<T>> point_wrenches(const GraspObject& object, const ContactModel& model, int index);
+
+/// Whether point `index` passes contact i's rule.
+template <class T>
+bool point_in_zone(const GraspObject& object, const ContactModel& model, const SearchZones<T>& zones,
+                   int contact, int index);
+
+/// ICR_i grown from `start` (a point index). The start is kept without testing when
+/// `keep_start` (design.md section 4: no position uncertainty), otherwise it must pass the rule
+/// and the region is empty when it does not. Returns point indices in BFS order, start first.
+template <class T>
+std::vector<int> grow_region(const GraspObject& object, const ContactModel& model,
+                             const SearchZones<T>& zones, int contact, int start, bool keep_start,
+                             GrowthStats* stats = nullptr);
+
+}  // namespace certgrasp

@@ -1,0 +1,160 @@
+#include "certgrasp/icr/independent_contact_regions.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "certgrasp/errors.hpp"
+
+namespace certgrasp {
+
+template <class T>
+bool RegionSet<T>::empty() const {
+  for (const auto& r : regions)
+    if (r.empty()) return true;
+  return regions.empty();
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+template <class T>
+Exact quality_squared_exact(const ClosureResult<T>& r) {
+  if constexpr (is_exact_v<T>) {
+    return r.quality_squared;
+  } else {
+    return exact_from_double(r.quality) * exact_from_double(r.quality);
+  }
+}
+
+// Hull and closure of the starting grasp under `model`.
+template <class T>
+std::pair<ConvexHull<T>, WrenchSet<T>> start_hull(const GraspObject& object, const ContactModel& model,
+                                                  const std::vector<int>& contacts) {
+  WrenchSet<T> w = primitive_wrenches(object.contacts<T>(contacts), model, object.torque_frame<T>());
+  ConvexHull<T> hull = convex_hull(w.wrenches);
+  return {std::move(hull), std::move(w)};
+}
+
+// One family of regions: hull of the start grasp under model (computed unless given), zones,
+// growth.
+template <class T>
+RegionSet<T> region_set(const GraspObject& object, const IcrSettings& s, const ContactModel& model,
+                        const std::string& kind, bool certified, const Exact& qr_squared,
+                        const Exact& dp, std::optional<std::pair<ConvexHull<T>, WrenchSet<T>>> given = {}) {
+  RegionSet<T> rs;
+  rs.kind = kind;
+  rs.certified = certified;
+  rs.mu = model.mu();
+  rs.dp = dp;
+  const std::size_t n = s.contacts.size();
+  rs.regions.assign(n, {});
+  rs.empty_reasons.assign(n, "");
+  rs.stats.assign(n, {});
+  auto t0 = Clock::now();
+  auto [hull, w] = given ? std::move(*given) : start_hull<T>(object, model, s.contacts);
+  rs.start = evaluate_closure(hull);
+  rs.seconds_hull = since(t0);
+  if (!rs.start.force_closure()) {
+    for (auto& r : rs.empty_reasons)
+      r = "with mu = " + format_double(to_double(model.mu())) + " the starting grasp is not force closure (" +
+          to_string(rs.start.status) + ", rank " + std::to_string(rs.start.rank) + ")";
+    return rs;
+  }
+  if (quality_squared_exact(rs.start) < qr_squared) {
+    for (auto& r : rs.empty_reasons)
+      r = "with mu = " + format_double(to_double(model.mu())) + " the starting grasp has quality " +
+          format_double(rs.start.quality) + " < Q_r";
+    return rs;
+  }
+  t0 = Clock::now();
+  rs.zones = search_zones(hull, w, qr_squared, s.rule, Exact(dp / object.rho()));
+  const bool keep_start = sgn(dp) == 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    rs.regions[i] = grow_region(object, model, *rs.zones, static_cast<int>(i), s.contacts[i], keep_start,
+                                &rs.stats[i]);
+    if (rs.regions[i].empty())
+      rs.empty_reasons[i] = "the starting contact fails the robust zone test under position uncertainty dp = " +
+                            format_double(to_double(dp));
+  }
+  rs.seconds_growing = since(t0);
+  return rs;
+}
+
+}  // namespace
+
+template <class T>
+IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSettings& s) {
+  s.uncertainty.validate();
+  if (s.alpha.has_value() == s.qr.has_value())
+    throw InputError("quality", "", "give exactly one of alpha (Q_r = alpha Q_s) or an absolute Q_r");
+  if (s.alpha && (sgn(*s.alpha) <= 0 || *s.alpha > 1))
+    throw InputError("alpha", to_string(*s.alpha), "must be in (0, 1]");
+  if (s.qr && sgn(*s.qr) <= 0) throw InputError("qr", to_string(*s.qr), "must be > 0");
+  if (s.contacts.size() < 2) throw InputError("contacts", "", "at least two contacts are needed");
+
+  IcrResult<T> out;
+  // Nominal start grasp: must be force closure.
+  auto nominal_hull = start_hull<T>(object, s.model, s.contacts);
+  out.start = evaluate_closure(nominal_hull.first);
+  if (!out.start.force_closure())
+    throw GeometryError("the starting grasp is not force closure: status " + to_string(out.start.status) +
+                        ", affine rank " + std::to_string(out.start.rank));
+  out.qs_squared = quality_squared_exact(out.start);
+  out.qs = out.start.quality;
+  if (s.alpha) {
+    if constexpr (is_exact_v<T>) {
+      out.qr_squared = *s.alpha * *s.alpha * out.qs_squared;
+    } else {
+      const double qr = to_double(*s.alpha) * out.qs;
+      out.qr_squared = exact_from_double(qr) * exact_from_double(qr);
+    }
+  } else {
+    out.qr_squared = *s.qr * *s.qr;
+    if (out.qr_squared > out.qs_squared)
+      throw InputError("qr", to_string(*s.qr),
+                       "Q_r exceeds the starting grasp's quality Q_s = " + format_double(out.qs));
+  }
+  out.qr = sqrt_nearest(out.qr_squared);
+
+  const auto& u = s.uncertainty;
+  out.nominal = region_set<T>(object, s, s.model, "nominal", !u.any(), out.qr_squared, Exact(0),
+                              std::move(nominal_hull));
+  if (!u.any()) return out;
+
+  // Minimal (certified) regions: mu_min together with dp.
+  if (u.friction_changes()) {
+    out.mu_min = certified_mu_min(s.model.mu(), u);
+    if (sgn(u.theta_degrees) > 0) out.mu_max = mu_max_upper(s.model.mu(), u);
+  }
+  if (u.friction_changes() && !out.mu_min) {
+    RegionSet<T> rs;
+    rs.kind = "minimal";
+    rs.certified = true;
+    rs.mu = 0;
+    rs.dp = u.dp;
+    rs.regions.assign(s.contacts.size(), {});
+    rs.empty_reasons.assign(s.contacts.size(),
+                            "the normal uncertainty theta >= atan(mu / kappa) leaves no friction: no "
+                            "force-closure grasp with " + std::to_string(s.contacts.size()) +
+                                " frictionless contacts is certified");
+    rs.stats.assign(s.contacts.size(), {});
+    out.minimal = std::move(rs);
+  } else {
+    const ContactModel m = u.friction_changes() ? s.model.with_mu(*out.mu_min) : s.model;
+    out.minimal = region_set<T>(object, s, m, "minimal", true, out.qr_squared, u.dp);
+  }
+  if (sgn(u.theta_degrees) > 0 && out.mu_max) {
+    out.maximal = region_set<T>(object, s, s.model.with_mu(*out.mu_max), "maximal", false, out.qr_squared,
+                                Exact(0));
+  }
+  return out;
+}
+
+template struct RegionSet<Exact>;
+template struct RegionSet<Float>;
+template IcrResult<Exact> independent_contact_regions<Exact>(const GraspObject&, const IcrSettings&);
+template IcrResult<Float> independent_contact_regions<Float>(const GraspObject&, const IcrSettings&);
+
+}  // namespace certgrasp
