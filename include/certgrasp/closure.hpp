@@ -22,7 +22,7 @@ std::string to_string(ClosureStatus s);
 template <class T>
 struct ClosureResult {
   ClosureStatus status = ClosureStatus::degenerate;
-  int rank = -1;                 ///< affine rank of W (0..6)
+  int rank = -1;                 ///< affine rank of W (0..6; -1 for no wrenches)
   T quality_squared = T(0);      ///< Q^2 = min_k offset_k^2 / |normal_k|^2 when interior, else 0
   double quality = 0;            ///< Q as the nearest double (exact mode: correctly rounded sqrt)
   int closest_facet = -1;        ///< a facet reaching the minimum, -1 unless interior

@@ -36,7 +36,8 @@ struct ConvexHull {
 };
 
 /// Affine rank (dimension of the affine hull) of the points, 0..6, or -1 for an empty set.
-/// Exact: rational elimination. Float: relative tolerance 1e-12 on the pivots.
+/// Exact: rational elimination. Float: singular values of the differences to the first point,
+/// counted above 1e-12 * max(largest singular value, largest |coordinate|).
 template <class T>
 int affine_rank(const std::vector<Wrench<T>>& points);
 
