@@ -12,12 +12,20 @@ rational, the value is the same.
   tetra.off      (0,0,0), (1,0,0), (0,1,0), (0,0,1)
   cube.off       side 2 centred at the origin, 12 triangles
 
+and one point cloud (text, six columns x y z nx ny nz per line):
+
+  sphere_cloud.xyz  2000 points of the unit sphere (Fibonacci spiral), outward normals
+
 The ellipsoid and the cylinder are built symmetric under x -> -x (point reflection p -> -p with
 a matching triangulation), so their solid centroid is exactly the origin.
 
 Each mesh is checked exactly before it is written (integer arithmetic on coordinates scaled by
 2^20): every undirected edge is used once in each direction, no face has zero area, and the
 signed volume is positive.
+
+The cloud is point symmetric too (point 1999 - i is exactly -point i), so its mean is exactly
+the origin; each coordinate is written with 9 decimals, and each normal is written as the same
+text as its point, so the normal is exactly radial (unit up to the rounding, |n| - 1 < 1e-9).
 
 Usage: scripts/make_meshes.py [output directory, default: data/ next to scripts/]
 """
@@ -213,6 +221,50 @@ def cube():
     return verts, faces
 
 
+def fibonacci_sphere_cloud(n):
+    """n points (n even) on the unit sphere along the Fibonacci spiral, as 9-decimal integers.
+
+    Point i < n/2 has z = 1 - (2i + 1)/n and longitude i * golden angle; point n-1-i is its
+    antipode (the spiral's own z is antisymmetric already), so the cloud is point symmetric.
+    Returns integer triples: the coordinate is the integer / 10^9 (rounded half to even, which
+    is symmetric, so -x is exactly the antipode's text).
+    """
+    assert n % 2 == 0
+    golden = math.pi * (3.0 - math.sqrt(5.0))
+    half = []
+    for i in range(n // 2):
+        z = 1.0 - (2 * i + 1) / n
+        r = math.sqrt(1.0 - z * z)
+        phi = golden * i
+        half.append(tuple(round(c * 10**9) for c in (r * math.cos(phi), r * math.sin(phi), z)))
+    pts = half + [tuple(-c for c in p) for p in reversed(half)]
+    for p in pts:  # on the sphere up to the rounding, no two points equal
+        assert abs(sum(c * c for c in p) - 10**18) < 4 * 10**9, p
+    assert len(set(pts)) == n
+    return pts
+
+
+def nine_decimals(k):
+    """The integer k / 10^9 as a decimal with exactly 9 decimals ("-0.012345678")."""
+    sign = "-" if k < 0 else ""
+    whole, frac = divmod(abs(k), 10**9)
+    return f"{sign}{whole}.{frac:09d}"
+
+
+def write_xyz(path, comment, pts):
+    lines = [f"# {comment}", "# x y z nx ny nz (the normal is the outward unit normal, = the point)"]
+    for p in pts:
+        text = " ".join(nine_decimals(c) for c in p)
+        lines.append(text + " " + text)
+    tmp = path + ".tmp"
+    with open(tmp, "w", encoding="ascii", newline="\n") as out:
+        out.write("\n".join(lines) + "\n")
+    os.replace(tmp, path)
+    size = os.path.getsize(path)
+    if size >= 200 * 1024:
+        raise SystemExit(f"{path}: {size} bytes, over 200 KB")
+
+
 # --------------------------------------------------------------------------------------------
 # Exact checks
 
@@ -304,6 +356,11 @@ def main():
         vol = check(name, verts, faces)
         write_off(os.path.join(out, name + ".off"), comment, verts, faces)
         print(f"{name}.off: {len(verts)} vertices, {len(faces)} faces, volume {float(vol):.9g}")
+    cloud = fibonacci_sphere_cloud(2000)
+    write_xyz(os.path.join(out, "sphere_cloud.xyz"),
+              "unit sphere, 2000 points on the Fibonacci spiral, point symmetric (point 1999 - i = "
+              "-point i), outward normals", cloud)
+    print(f"sphere_cloud.xyz: {len(cloud)} points")
 
 
 if __name__ == "__main__":

@@ -10,6 +10,8 @@ namespace certgrasp {
 
 GraspObject GraspObject::from_mesh(Mesh mesh, const ObjectOptions& options) {
   GraspObject g;
+  if (options.points == PointKind::cloud)
+    throw InputError("points", "cloud", "a mesh gives 'faces' or 'vertices' points; use a cloud file for 'cloud'");
   g.kind_ = options.points;
   g.topology_ = mesh_topology(mesh);
   if (g.topology_.closed() && g.topology_.consistently_oriented()) {
@@ -36,6 +38,31 @@ GraspObject GraspObject::from_mesh(Mesh mesh, const ObjectOptions& options) {
   g.float_points_ = contact_points<Float>(g.mesh_, g.topology_, g.kind_);
   if (g.kind_ == PointKind::vertices)
     g.notes_.push_back("vertex normals are area-weighted estimates, not exact surface normals");
+  if (options.rho_auto) {
+    g.rho_ = auto_rho(g.mesh_, g.center_);
+  } else if (options.rho) {
+    g.rho_ = *options.rho;
+  }
+  if (sgn(g.rho_) <= 0) throw InputError("rho", to_string(g.rho_), "must be > 0");
+  return g;
+}
+
+GraspObject GraspObject::from_cloud(const PointCloud& cloud, const CloudOptions& cloud_options,
+                                    const ObjectOptions& options) {
+  GraspObject g;
+  g.kind_ = PointKind::cloud;
+  g.mesh_.vertices = cloud.points;
+  for (const auto& n : cloud.notes) g.notes_.push_back(n);
+  g.exact_points_ = cloud_contact_points<Exact>(cloud, cloud_options, &g.notes_);
+  g.float_points_ = cloud_contact_points<Float>(cloud, cloud_options, nullptr);
+  if (options.center) {
+    g.center_ = *options.center;
+    g.center_given_ = true;
+  } else {
+    g.center_ = cloud_centroid(cloud);
+    g.notes_.push_back("reference point: the exact mean of the cloud's points (a cloud has no centre "
+                       "of mass; give --center to choose another)");
+  }
   if (options.rho_auto) {
     g.rho_ = auto_rho(g.mesh_, g.center_);
   } else if (options.rho) {

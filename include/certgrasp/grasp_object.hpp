@@ -10,6 +10,7 @@
 #include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/mesh/contact_points.hpp"
 #include "certgrasp/mesh/mesh.hpp"
+#include "certgrasp/mesh/point_cloud.hpp"
 
 namespace certgrasp {
 
@@ -26,7 +27,14 @@ public:
   /// Throws GeometryError for an open or inconsistent mesh without a centre, zero volume, or
   /// rho <= 0.
   static GraspObject from_mesh(Mesh mesh, const ObjectOptions& options = {});
+  /// Builds the model of a point cloud with normals (paper: "a cloud or a mesh of points"):
+  /// neighbours by k nearest neighbours, normals as given (estimates, noted), reference point the
+  /// exact mean of the points unless options.center is given (a cloud has no centre of mass).
+  /// options.points is ignored (the kind is `cloud`).
+  static GraspObject from_cloud(const PointCloud& cloud, const CloudOptions& cloud_options,
+                                const ObjectOptions& options = {});
 
+  /// The mesh; for a point cloud, its points as vertices and no faces.
   const Mesh& mesh() const { return mesh_; }
   const MeshTopology& topology() const { return topology_; }
   PointKind point_kind() const { return kind_; }

@@ -9,9 +9,14 @@
 
 namespace certgrasp::cli {
 
-void ModelOptions::add_to(CLI::App& app, bool mesh_required) {
+void ModelOptions::add_to(CLI::App& app, bool object_required) {
   auto* m = app.add_option("--mesh", mesh, "object mesh (OFF, OBJ, PLY, STL)");
-  if (mesh_required) m->required();
+  auto* c = app.add_option("--cloud", cloud, "object as a point cloud with normals (PLY with nx ny nz, or x y z nx ny nz text)");
+  m->excludes(c);
+  (void)object_required;  // checked when the object is built: --mesh or --cloud
+  app.add_option("--neighbours", neighbours, "point clouds: k nearest neighbours")->capture_default_str();
+  app.add_option("--cloud-normals", cloud_normals, "point clouds: the file's normals point inward or outward")
+      ->capture_default_str();
   app.add_option("--points", points, "contact points: faces (centroids, exact normals) or vertices")
       ->capture_default_str();
   app.add_option("--model", model, "contact model: hard, sfl or sfe")->capture_default_str();
@@ -82,6 +87,15 @@ GraspObject ModelOptions::object() const {
     o.rho = parse_rational(rho, "rho");
     if (sgn(*o.rho) <= 0) throw InputError("rho", rho, "must be > 0");
   }
+  if (!cloud.empty()) {
+    CloudOptions co;
+    co.neighbours = parse_int(neighbours, "neighbours", 1, 64);
+    co.given = parse_cloud_normals(cloud_normals);
+    return GraspObject::from_cloud(read_point_cloud(cloud), co, o);
+  }
+  if (mesh.empty()) throw InputError("mesh", "", "give --mesh FILE or --cloud FILE");
+  if (o.points == PointKind::cloud)
+    throw InputError("points", points, "'cloud' points come from --cloud FILE, not from a mesh");
   return GraspObject::from_mesh(read_mesh(mesh), o);
 }
 
@@ -96,7 +110,11 @@ Json ModelOptions::to_json() const {
     j["K"] = K;
   }
   j["linearisation"] = linearisation;
-  j["points"] = points;
+  j["points"] = cloud.empty() ? points : std::string("cloud");
+  if (!cloud.empty()) {
+    j["neighbours"] = neighbours;
+    j["cloud_normals"] = cloud_normals;
+  }
   return j;
 }
 

@@ -28,6 +28,9 @@ enum ExitCode : int {
 /// Options that describe the object and the contact model (shared by quality, icr, grasp).
 struct ModelOptions {
   std::string mesh;
+  std::string cloud;
+  std::string neighbours = "8";
+  std::string cloud_normals = "outward";
   std::string points = "faces";
   std::string model = "hard";
   std::string mu;
@@ -39,7 +42,9 @@ struct ModelOptions {
   std::string rho = "1";
   std::string center;
 
-  void add_to(CLI::App& app, bool mesh_required);
+  void add_to(CLI::App& app, bool object_required);
+  bool has_object() const { return !mesh.empty() || !cloud.empty(); }
+  std::string object_path() const { return mesh.empty() ? cloud : mesh; }
   ContactModel contact_model() const;
   GraspObject object() const;
   Json to_json() const;

@@ -1,6 +1,7 @@
 // certgrasp icr: independent contact regions (Algorithm 1) with uncertainty, written as JSON
 // with every zone hyperplane so that each membership decision can be re-checked.
 #include <chrono>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 
@@ -107,7 +108,7 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
 
   Json j;
   j["command"] = "icr";
-  j["mesh"] = o.model.mesh;
+  j[o.model.mesh.empty() ? "cloud" : "mesh"] = o.model.object_path();
   Json settings = o.model.to_json();
   settings["rule"] = o.rule;
   if (s.alpha) settings["alpha"] = to_string(*s.alpha);
@@ -169,14 +170,18 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
   if (!notes.empty()) j["notes"] = notes;
 
   if (!o.ply.empty()) {
+    // One colour per finger's region, the starting points black; faces for `faces`, vertex
+    // colours for `vertices`, coloured points for clouds.
     const Mesh& mesh = object.mesh();
-    if (object.point_kind() != PointKind::faces)
-      throw InputError("ply", o.ply, "coloured PLY output is available for --points faces");
-    std::vector<std::array<unsigned char, 3>> colors(mesh.faces.size(), {200, 200, 200});
+    std::vector<std::array<unsigned char, 3>> colors(object.num_points(), {200, 200, 200});
     for (std::size_t i = 0; i < cert.regions.size(); ++i)
       for (int f : cert.regions[i]) colors[f] = kPalette[i % kPalette.size()];
     for (int f : s.contacts) colors[f] = {20, 20, 20};
-    write_ply(o.ply, mesh, &colors);
+    switch (object.point_kind()) {
+      case PointKind::faces: write_ply(o.ply, mesh, &colors); break;
+      case PointKind::vertices: write_ply(o.ply, mesh, nullptr, &colors); break;
+      case PointKind::cloud: write_points_ply(o.ply, mesh.vertices, colors); break;
+    }
   }
   write_json(o.out, j);
   if (!o.quiet) {
@@ -184,7 +189,7 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
               << cert.kind << " regions";
     for (auto n : sizes(cert.regions)) std::cerr << " " << n;
     std::cerr << (cert.empty() ? " (EMPTY: " + cert.empty_reasons.front() + ")" : "") << "; "
-              << format_double(total) << " s\n";
+              << std::fixed << std::setprecision(3) << total << " s\n";
   }
   return kOk;
 }

@@ -2,6 +2,7 @@
 // a grasp on a mesh.
 #include <chrono>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <memory>
 
@@ -53,9 +54,9 @@ std::string status_sentence(ClosureStatus s, int rank) {
 
 int run(const QualityOptions& o) {
   const Arithmetic arith = parse_arithmetic(o.arith);
-  const bool from_mesh = !o.model.mesh.empty();
+  const bool from_mesh = o.model.has_object();
   if (from_mesh == !o.wrenches.empty())
-    throw InputError("quality", "", "give exactly one of --wrenches FILE or --mesh FILE");
+    throw InputError("quality", "", "give exactly one of --wrenches FILE, --mesh FILE or --cloud FILE");
   Json out;
   out["arithmetic"] = to_string(arith);
   WrenchSet<Exact> exact_w;
@@ -63,11 +64,11 @@ int run(const QualityOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::string> notes;
   if (from_mesh) {
-    if (o.contacts.empty()) throw InputError("contacts", "", "--mesh needs --contacts i,j,k");
+    if (o.contacts.empty()) throw InputError("contacts", "", "--mesh and --cloud need --contacts i,j,k");
     const ContactModel model = o.model.contact_model();
     const GraspObject object = o.model.object();
     const std::vector<int> idx = parse_index_list(o.contacts, "contacts");
-    out["mesh"] = o.model.mesh;
+    out[o.model.mesh.empty() ? "cloud" : "mesh"] = o.model.object_path();
     out["contacts"] = idx;
     out["settings"] = o.model.to_json();
     out["center"] = vec3_json(object.center());
@@ -139,13 +140,17 @@ int run(const QualityOptions& o) {
   }
   std::cout << "certgrasp quality (" << to_string(arith) << " arithmetic)\n";
   if (from_mesh)
-    std::cout << "  object: " << o.model.mesh << ", contacts " << o.contacts << ", model "
+    std::cout << "  object: " << o.model.object_path() << ", contacts " << o.contacts << ", model "
               << o.model.model << ", mu " << o.model.mu << "\n";
   std::cout << "  wrenches: " << out["wrenches"].get<std::size_t>() << ", hull facets: "
             << out["facets"].get<std::size_t>() << ", affine rank: " << status_rank << "\n";
   std::cout << "  status: " << to_string(status) << " -- " << status_sentence(status, status_rank) << "\n";
   std::cout << "  quality Q = " << format_double(quality);
-  if (!q2.empty()) std::cout << "   (Q^2 = " << q2 << ", exact)";
+  if (q2.size() > 80) {
+    std::cout << "   (Q^2 exact: a rational of " << q2.size() << " characters; --json prints it)";
+  } else if (!q2.empty()) {
+    std::cout << "   (Q^2 = " << q2 << ", exact)";
+  }
   std::cout << "\n";
   for (const auto& n : notes) std::cout << "  note: " << n << "\n";
   if (o.cross) {
@@ -153,7 +158,7 @@ int run(const QualityOptions& o) {
     std::cout << "  cross-check exact vs float: " << (cj["agree"].get<bool>() ? "agree" : "DISAGREE") << "\n";
     for (const auto& d : cj["disagreements"]) std::cout << "    " << d.get<std::string>() << "\n";
   }
-  std::cout << "  time: " << format_double(seconds) << " s\n";
+  std::cout << "  time: " << std::fixed << std::setprecision(3) << seconds << " s\n";
   return kOk;
 }
 

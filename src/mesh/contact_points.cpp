@@ -7,13 +7,15 @@ namespace certgrasp {
 PointKind parse_point_kind(std::string_view text) {
   if (text == "faces") return PointKind::faces;
   if (text == "vertices") return PointKind::vertices;
-  throw InputError("points", std::string(text), "expected 'faces' or 'vertices'");
+  if (text == "cloud") return PointKind::cloud;
+  throw InputError("points", std::string(text), "expected 'faces' or 'vertices' (or 'cloud')");
 }
 
 std::string to_string(PointKind kind) {
   switch (kind) {
     case PointKind::faces: return "faces";
     case PointKind::vertices: return "vertices";
+    case PointKind::cloud: return "cloud";
   }
   return "?";
 }
@@ -125,6 +127,10 @@ ContactPointSet<double> double_points(const Mesh& mesh, PointKind kind) {
 
 template <class T>
 ContactPointSet<T> contact_points(const Mesh& mesh, const MeshTopology& topology, PointKind kind) {
+  if (kind != PointKind::faces && kind != PointKind::vertices)
+    throw InputError("points", to_string(kind),
+                     "a mesh's contact points are its faces or its vertices; point clouds are read "
+                     "with read_point_cloud and cloud_contact_points (--cloud FILE)");
   check_topology(mesh, topology);
   ContactPointSet<T> out;
   if constexpr (is_exact_v<T>)

@@ -541,37 +541,10 @@ Mesh read_mesh(const std::string& path) {
   return mesh;
 }
 
-void write_ply(const std::string& path, const Mesh& mesh,
-               const std::vector<std::array<unsigned char, 3>>* face_colors) {
-  CERTGRASP_ASSERT(face_colors == nullptr || face_colors->size() == mesh.faces.size(),
-                   "write_ply: one colour per face required");
-  std::string out;
-  out.reserve(64 * (mesh.vertices.size() + mesh.faces.size()) + 512);
-  out += "ply\nformat ascii 1.0\ncomment written by certgrasp\n";
-  out += "element vertex " + std::to_string(mesh.vertices.size()) + "\n";
-  out += "property double x\nproperty double y\nproperty double z\n";
-  out += "element face " + std::to_string(mesh.faces.size()) + "\n";
-  out += "property list uchar int vertex_indices\n";
-  if (face_colors) out += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
-  out += "end_header\n";
-  for (const auto& v : mesh.vertices) {
-    out += format_double(v[0]);
-    out += ' ';
-    out += format_double(v[1]);
-    out += ' ';
-    out += format_double(v[2]);
-    out += '\n';
-  }
-  for (std::size_t j = 0; j < mesh.faces.size(); ++j) {
-    const auto& f = mesh.faces[j];
-    out += "3 " + std::to_string(f[0]) + ' ' + std::to_string(f[1]) + ' ' + std::to_string(f[2]);
-    if (face_colors) {
-      const auto& c = (*face_colors)[j];
-      out += ' ' + std::to_string(c[0]) + ' ' + std::to_string(c[1]) + ' ' + std::to_string(c[2]);
-    }
-    out += '\n';
-  }
+namespace {
 
+// Writes `out` to path + ".tmp-XXXXXX" in the same directory, flushes it, renames it over path.
+void write_text_atomically(const std::string& path, const std::string& out) {
   std::string tmp = path + ".tmp-XXXXXX";
   std::vector<char> buf(tmp.begin(), tmp.end());
   buf.push_back('\0');
@@ -605,6 +578,73 @@ void write_ply(const std::string& path, const Mesh& mesh,
     ::unlink(tmp.c_str());
     throw FileError(path, 0, std::string("cannot rename the temporary file into place: ") + std::strerror(err));
   }
+}
+
+void append_point(std::string& out, const Vec3<double>& v) {
+  out += format_double(v[0]);
+  out += ' ';
+  out += format_double(v[1]);
+  out += ' ';
+  out += format_double(v[2]);
+}
+
+void append_color(std::string& out, const std::array<unsigned char, 3>& c) {
+  out += ' ' + std::to_string(c[0]) + ' ' + std::to_string(c[1]) + ' ' + std::to_string(c[2]);
+}
+
+constexpr const char* kColorProperties = "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+
+}  // namespace
+
+void write_ply(const std::string& path, const Mesh& mesh,
+               const std::vector<std::array<unsigned char, 3>>* face_colors,
+               const std::vector<std::array<unsigned char, 3>>* vertex_colors) {
+  CERTGRASP_ASSERT(face_colors == nullptr || face_colors->size() == mesh.faces.size(),
+                   "write_ply: one colour per face required");
+  CERTGRASP_ASSERT(vertex_colors == nullptr || vertex_colors->size() == mesh.vertices.size(),
+                   "write_ply: one colour per vertex required");
+  std::string out;
+  out.reserve(64 * (mesh.vertices.size() + mesh.faces.size()) + 512);
+  out += "ply\nformat ascii 1.0\ncomment written by certgrasp\n";
+  out += "element vertex " + std::to_string(mesh.vertices.size()) + "\n";
+  out += "property double x\nproperty double y\nproperty double z\n";
+  if (vertex_colors) out += kColorProperties;
+  out += "element face " + std::to_string(mesh.faces.size()) + "\n";
+  out += "property list uchar int vertex_indices\n";
+  if (face_colors) out += kColorProperties;
+  out += "end_header\n";
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    append_point(out, mesh.vertices[i]);
+    if (vertex_colors) append_color(out, (*vertex_colors)[i]);
+    out += '\n';
+  }
+  for (std::size_t j = 0; j < mesh.faces.size(); ++j) {
+    const auto& f = mesh.faces[j];
+    out += "3 " + std::to_string(f[0]) + ' ' + std::to_string(f[1]) + ' ' + std::to_string(f[2]);
+    if (face_colors) append_color(out, (*face_colors)[j]);
+    out += '\n';
+  }
+  write_text_atomically(path, out);
+}
+
+void write_points_ply(const std::string& path, const std::vector<Vec3<double>>& points,
+                      const std::vector<std::array<unsigned char, 3>>& colors) {
+  CERTGRASP_ASSERT(colors.empty() || colors.size() == points.size(),
+                   "write_points_ply: one colour per point (or none) required");
+  const bool with_colors = !colors.empty();
+  std::string out;
+  out.reserve(64 * points.size() + 256);
+  out += "ply\nformat ascii 1.0\ncomment written by certgrasp\n";
+  out += "element vertex " + std::to_string(points.size()) + "\n";
+  out += "property double x\nproperty double y\nproperty double z\n";
+  if (with_colors) out += kColorProperties;
+  out += "end_header\n";
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    append_point(out, points[i]);
+    if (with_colors) append_color(out, colors[i]);
+    out += '\n';
+  }
+  write_text_atomically(path, out);
 }
 
 }  // namespace certgrasp

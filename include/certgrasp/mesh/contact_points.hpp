@@ -1,6 +1,7 @@
 #pragma once
 // Candidate contact points on a mesh with their inward normals and neighbourhoods
-// (design.md section 1): face centroids (the default) or mesh vertices.
+// (design.md section 1): face centroids (the default) or mesh vertices. Point clouds build the
+// same structure in certgrasp/mesh/point_cloud.hpp (kind `cloud`).
 
 #include <cstddef>
 #include <string>
@@ -16,12 +17,14 @@ namespace certgrasp {
 /// Which mesh elements are contact points.
 enum class PointKind {
   faces,    ///< face centroids with exact inward face normals; neighbours share an edge
-  vertices  ///< mesh vertices with area-weighted normals (an estimate); neighbours share an edge
+  vertices, ///< mesh vertices with area-weighted normals (an estimate); neighbours share an edge
+  cloud     ///< points of a point cloud with the file's normals (estimates); neighbours by
+            ///< k nearest neighbours (cloud_contact_points in point_cloud.hpp, not contact_points)
 };
 
-/// Parses "faces" or "vertices"; throws InputError otherwise.
+/// Parses "faces", "vertices" or "cloud"; throws InputError otherwise.
 PointKind parse_point_kind(std::string_view text);
-/// "faces" or "vertices".
+/// "faces", "vertices" or "cloud".
 std::string to_string(PointKind kind);
 
 /// The contact points of a mesh. Point i is points[i] (file units) with normal normals[i].
@@ -30,11 +33,12 @@ struct ContactPointSet {
   PointKind kind = PointKind::faces;
   std::vector<Vec3<T>> points;
   /// Inward, NOT unit. Faces: (c-a) x (b-a), |n| = twice the face area. Vertices: the sum of the
-  /// incident faces' inward normals. A zero vector marks a degenerate point (zero area or no
-  /// incident face): callers must check (see is_zero).
+  /// incident faces' inward normals. Cloud: the file's normal, oriented inward, never zero.
+  /// A zero vector marks a degenerate point (zero area or no incident face): callers must check
+  /// (see is_zero).
   std::vector<Vec3<T>> normals;
   /// True when normals[i] is the surface normal itself (faces), false when it is an estimate
-  /// (vertices). For T = double the values are rounded either way.
+  /// (vertices, cloud). For T = double the values are rounded either way.
   bool exact_normals = true;
   /// CSR: the neighbours of point i are neighbours[neighbour_offsets[i] .. neighbour_offsets[i+1]),
   /// ascending. Size of neighbour_offsets: size() + 1.
@@ -46,6 +50,7 @@ struct ContactPointSet {
 
 /// Builds the contact points of `mesh` (whose topology is `topology = mesh_topology(mesh)`).
 /// T = Exact: exact rationals from the double coordinates. T = double: computed in double.
+/// Throws InputError for kind == cloud (a mesh is not a point cloud; see point_cloud.hpp).
 /// Explicitly instantiated for Exact and double.
 template <class T>
 ContactPointSet<T> contact_points(const Mesh& mesh, const MeshTopology& topology, PointKind kind);

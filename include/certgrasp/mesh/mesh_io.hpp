@@ -21,10 +21,21 @@ namespace certgrasp {
 Mesh read_mesh(const std::string& path);
 
 /// Writes `mesh` as ASCII PLY (double coordinates printed with 17 significant digits, so they
-/// read back exactly), with per-face `red green blue` when face_colors is given (one per face).
+/// read back exactly), with per-face `red green blue` when face_colors is given (one per face)
+/// and per-vertex `red green blue` when vertex_colors is given (one per vertex; for regions of
+/// vertex contact points). Either, both or neither may be given.
 /// Atomic: writes path + ".tmp-XXXXXX" in the same directory, then renames it over `path`.
-/// Throws FileError when the file cannot be written.
+/// Throws FileError when the file cannot be written, InternalError when a colour vector has the
+/// wrong size.
 void write_ply(const std::string& path, const Mesh& mesh,
-               const std::vector<std::array<unsigned char, 3>>* face_colors = nullptr);
+               const std::vector<std::array<unsigned char, 3>>* face_colors = nullptr,
+               const std::vector<std::array<unsigned char, 3>>* vertex_colors = nullptr);
+
+/// Writes a point set as ASCII PLY: a vertex element with double x y z (17 significant digits)
+/// and, when `colors` is not empty, uchar red green blue (one colour per point). No faces; for
+/// point-cloud regions, viewable in MeshLab. Atomic as write_ply. Throws FileError when the file
+/// cannot be written, InternalError when colors is neither empty nor of points.size().
+void write_points_ply(const std::string& path, const std::vector<Vec3<double>>& points,
+                      const std::vector<std::array<unsigned char, 3>>& colors);
 
 }  // namespace certgrasp

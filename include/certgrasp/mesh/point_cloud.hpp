@@ -1,0 +1,99 @@
+#pragma once
+// Point clouds with normals as grasp objects (issue 3, "a cloud or a mesh of points"): reading
+// PLY / XYZ files, the contact points of a cloud with k-nearest-neighbour adjacency, and the
+// cloud's reference point.
+//
+// A cloud's normals are taken as given: they are estimates (whatever produced the file), not
+// exact surface normals, and every output that uses them must say so. Coordinates are read as
+// the nearest double (text) or as stored (binary) and are exact rationals from there on, as for
+// meshes (design.md section 1).
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "certgrasp/arithmetic.hpp"
+#include "certgrasp/mesh/contact_points.hpp"
+#include "certgrasp/vec3.hpp"
+
+namespace certgrasp {
+
+/// Points with one normal each, as read from a file (normals in the file's orientation, not
+/// normalised).
+struct PointCloud {
+  std::vector<Vec3<double>> points;   ///< finite coordinates
+  std::vector<Vec3<double>> normals;  ///< finite, nonzero; normals.size() == points.size()
+  std::vector<std::string> notes;     ///< what the reader did (ignored elements, ...), in order
+
+  std::size_t size() const { return points.size(); }
+};
+
+/// Reads a point cloud with normals; the format is chosen by the extension, case-insensitive:
+///  - .ply (ASCII, binary_little_endian or binary_big_endian; parsing is CGAL's): the `vertex`
+///    element must have float or double properties x y z nx ny nz (other properties and
+///    elements, e.g. faces, are ignored; a note says so). ASCII values become the nearest double
+///    (a property declared `float` the nearest float); binary values are taken as stored.
+///  - .xyz, .txt, .pts (text): one point per line, six whitespace-separated numbers
+///    x y z nx ny nz, each the nearest double (decimal only: no hex, no nan/inf). '#' starts a
+///    comment to the end of the line; blank lines are skipped. A first data line holding a
+///    single integer equal to the number of points (the usual .pts count line) is accepted and
+///    noted.
+/// Throws FileError(path, line, reason) (line 0 when unknown or binary) when the file is missing
+/// or unreadable, the extension is unknown, the file holds no point, a line has the wrong number
+/// of columns (three columns: "no normals"), a number is malformed, NaN or infinite (or
+/// overflows a double), the PLY vertex element lacks nx/ny/nz or x/y/z (or declares them with
+/// an integer type), the PLY data ends early, or a normal is the zero vector.
+PointCloud read_point_cloud(const std::string& path);
+
+/// How the normals of a cloud file are oriented.
+enum class CloudNormals {
+  inward,  ///< normals point into the object: used as they are
+  outward  ///< normals point out of the object (the usual convention): negated
+};
+
+/// Parses "inward" or "outward"; throws InputError otherwise.
+CloudNormals parse_cloud_normals(std::string_view text);
+/// "inward" or "outward".
+std::string to_string(CloudNormals normals);
+
+struct CloudOptions {
+  int neighbours = 8;                          ///< k of the k-nearest-neighbour graph, [1, 64]
+  CloudNormals given = CloudNormals::outward;  ///< orientation of the file's normals
+};
+
+/// The contact points of a cloud: kind = PointKind::cloud, points[i] = cloud.points[i] (exactly,
+/// for T = Exact), normals[i] = the INWARD normal (cloud.normals[i], negated when
+/// options.given == outward), exact_normals = false.
+///
+/// Neighbours: the symmetric k-nearest-neighbour graph, i ~ j iff j is among the k nearest
+/// points of i or i among the k nearest of j (Euclidean distance evaluated in double by CGAL's
+/// Orthogonal_k_neighbor_search on a Kd_tree; ties broken arbitrarily but deterministically).
+/// A point is never its own neighbour; coincident points (duplicates, distance 0) are ordinary
+/// neighbours. Each point has at least k neighbours; lists are ascending, without repetitions.
+/// The graph only steers the region growing; no certificate depends on it.
+///
+/// Orientation check: with c = cloud_centroid(cloud) (exact; signs decided exactly, a double
+/// filter with exact fallback), a point is "away" when its inward normal n has n . (c - p) < 0.
+/// If more than half of the points are away, throws GeometryError (the normals look like the
+/// opposite orientation: use the other --cloud-normals value). Otherwise, if some are, a note
+/// gives their count (expected on non-convex objects).
+///
+/// Appends to *notes (when not null) that cloud normals are taken as given (not exact) and the
+/// orientation notes; cloud.notes are NOT copied (the caller reports them).
+/// Throws InputError when k is outside [1, 64] or k >= the number of points, or when `cloud`
+/// is malformed (sizes differ, a non-finite value, a zero normal). Explicitly instantiated for
+/// Exact and double.
+template <class T>
+ContactPointSet<T> cloud_contact_points(const PointCloud& cloud, const CloudOptions& options,
+                                        std::vector<std::string>* notes);
+
+/// The exact arithmetic mean of the points: the reference point c for clouds.
+///
+/// The paper (and design.md section 1, for meshes) uses the object's centre of mass. A cloud has
+/// no solid, hence no centre of mass; the mean of the sample points is the substitute (it equals
+/// the centre of mass only for suitably uniform samples of suitably symmetric objects). Users
+/// who know the centre of mass should give it explicitly (--center). Throws GeometryError for an
+/// empty cloud and InputError for a non-finite coordinate.
+Vec3<Exact> cloud_centroid(const PointCloud& cloud);
+
+}  // namespace certgrasp
