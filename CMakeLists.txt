@@ -20,6 +20,17 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_library(GMPXX_LIBRARY gmpxx REQUIRED)
 find_library(GMP_LIBRARY gmp REQUIRED)
+# Python module (python/): pybind11 for Debian's /usr/bin/python3 unless -DPython_EXECUTABLE=...
+include(cmake/certgrasp-python.cmake)
+option(CERTGRASP_BUILD_PYTHON "Build the Python module certgrasp (python/)" ${CERTGRASP_PYBIND11_FOUND})
+
+# Sanitizer and fuzzing builds (issue 8): scripts/sanitize.sh, scripts/fuzz.sh, docs/robustness.md.
+set(CERTGRASP_SANITIZE "" CACHE STRING "Build everything with -fsanitize=LIST, e.g. address,undefined or thread")
+option(CERTGRASP_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+if(CERTGRASP_SANITIZE)
+  add_compile_options(-fsanitize=${CERTGRASP_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${CERTGRASP_SANITIZE})
+endif()
 
 # The library. CGAL dD and qhull are included only from the hull engines' translation units.
 file(GLOB_RECURSE CERTGRASP_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
@@ -32,6 +43,9 @@ target_compile_options(certgrasp PRIVATE -Wall -Wextra)
 target_link_libraries(certgrasp
   PUBLIC ${GMPXX_LIBRARY} ${GMP_LIBRARY} Threads::Threads
   PRIVATE CGAL::CGAL CGAL::Eigen3_support Qhull::qhull_r)
+# C++20 for consumers of the installed package; PIC so the Python module can link the library.
+target_compile_features(certgrasp PUBLIC cxx_std_20)
+set_target_properties(certgrasp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The command-line tool.
 file(GLOB CERTGRASP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)
@@ -43,7 +57,21 @@ target_link_libraries(certgrasp_cli PRIVATE certgrasp nlohmann_json::nlohmann_js
 if(CERTGRASP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(tests/install)  # the installed package from a consumer project
 endif()
+if(CERTGRASP_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+# install(): headers, library, CLI (as certgrasp), package certgrasp-config.cmake (certgrasp::).
+include(cmake/certgrasp-install.cmake)
 if(CERTGRASP_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(CERTGRASP_FUZZ)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    add_subdirectory(fuzz)
+  else()
+    message(WARNING "CERTGRASP_FUZZ needs clang (libFuzzer): fuzz targets not built; "
+                    "tests/robustness/fuzz_smoke_test.cpp runs the same bodies with any compiler")
+  endif()
 endif()

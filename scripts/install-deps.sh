@@ -7,6 +7,7 @@ packages=(
   libqhull-dev                                                   # float hull engine (qhull)
   nlohmann-json3-dev libcli11-dev                                # JSON output, command line
   libgtest-dev libgmock-dev libbenchmark-dev                     # tests and benchmarks
+  pybind11-dev python3-dev python3-numpy                         # Python module (python/)
 )
 missing=()
 for p in "${packages[@]}"; do

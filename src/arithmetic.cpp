@@ -110,28 +110,48 @@ Exact exact_from_double(double x, const std::string& field) {
 
 double to_double(const Exact& q) {
   // mpq_get_d truncates towards zero; pick the nearest of the two candidates, ties to even.
+  // Beyond the largest double the result overflows to infinity, as strtod does.
+  if (sgn(q) == 0) return 0.0;
+  const double inf = std::numeric_limits<double>::infinity();
+  const double max = std::numeric_limits<double>::max();
   double d = q.get_d();
-  if (!std::isfinite(d)) return d;
+  if (std::isinf(d)) return d;
+  if (std::fabs(d) == max) {
+    // Halfway between DBL_MAX and 2^1024 rounds to infinity.
+    const Exact limit = Exact(max) + Exact(std::ldexp(1.0, 970));
+    if (abs(q) >= limit) return sgn(q) > 0 ? inf : -inf;
+    return d;
+  }
   if (Exact(d) == q) return d;
-  double away = std::nextafter(d, sgn(q) > 0 ? std::numeric_limits<double>::infinity()
-                                             : -std::numeric_limits<double>::infinity());
-  if (!std::isfinite(away)) return d;
-  Exact e1 = abs(q - Exact(d)), e2 = abs(Exact(away) - q);
-  if (e1 < e2) return d;
-  if (e2 < e1) return away;
-  std::uint64_t bits;
-  std::memcpy(&bits, &d, sizeof bits);
-  return (bits & 1u) ? away : d;
+  double away = std::nextafter(d, sgn(q) > 0 ? inf : -inf);
+  double result;
+  if (std::isinf(away)) {
+    result = d;
+  } else {
+    Exact e1 = abs(q - Exact(d)), e2 = abs(Exact(away) - q);
+    if (e1 < e2) {
+      result = d;
+    } else if (e2 < e1) {
+      result = away;
+    } else {
+      std::uint64_t bits;
+      std::memcpy(&bits, &d, sizeof bits);
+      result = (bits & 1u) ? away : d;
+    }
+  }
+  return result == 0 ? std::copysign(0.0, sgn(q)) : result;
 }
 
 double round_up(const Exact& q) {
   double d = to_double(q);
+  if (std::isinf(d)) return d > 0 ? d : -std::numeric_limits<double>::max();
   if (Exact(d) < q) d = std::nextafter(d, std::numeric_limits<double>::infinity());
   return d;
 }
 
 double round_down(const Exact& q) {
   double d = to_double(q);
+  if (std::isinf(d)) return d < 0 ? d : std::numeric_limits<double>::max();
   if (Exact(d) > q) d = std::nextafter(d, -std::numeric_limits<double>::infinity());
   return d;
 }

@@ -211,7 +211,7 @@ TEST(ArithmeticToDouble, RandomRationalsMatchStrtod) {
     if (!std::isfinite(expected)) continue;
     ++checked;
     const double got = to_double(x);
-    // +0 and -0 are compared as equal here (see DISABLED_NegativeUnderflowGivesMinusZero).
+    // +0 and -0 are compared as equal here (see NegativeUnderflowGivesMinusZero).
     ASSERT_TRUE(expected == 0 ? got == 0 : same_double(got, expected))
         << to_string(x) << ": got " << format_double(got) << ", strtod " << format_double(expected);
   }
@@ -269,10 +269,8 @@ TEST(ArithmeticToDouble, LargeButFinite) {
 }
 
 // IEEE 754 round-to-nearest (and glibc strtod) send every value >= DBL_MAX + ulp/2 = 2^1024 -
-// 2^970 to infinity. to_double returns DBL_MAX for values between that bound and 2^1024 when
-// mpq_get_d truncates to DBL_MAX (src/arithmetic.cpp: "if (!std::isfinite(away)) return d;").
-// Disabled: reported as a library bug (a minor one: such values are not meaningful inputs).
-TEST(ArithmeticToDouble, DISABLED_OverflowRoundsToInfinityLikeStrtod) {
+// 2^970 to infinity; so must to_double (regression: it used to return DBL_MAX there).
+TEST(ArithmeticToDouble, OverflowRoundsToInfinityLikeStrtod) {
   const double dmax = std::numeric_limits<double>::max();
   const Exact just_over = Exact(dmax) + pow2(970) + pow2(900);  // above the half-way point
   EXPECT_TRUE(std::isinf(strtod_of(long_decimal(just_over, 10))));
@@ -280,9 +278,9 @@ TEST(ArithmeticToDouble, DISABLED_OverflowRoundsToInfinityLikeStrtod) {
   EXPECT_TRUE(std::isinf(to_double(Exact(pow_z(10, 400)))));
 }
 
-// IEEE 754 (and strtod) round a negative value too small for a subnormal to -0; to_double gives
-// +0 (mpq_get_d truncates to +0 and the tie-to-even branch keeps it). Cosmetic; reported.
-TEST(ArithmeticToDouble, DISABLED_NegativeUnderflowGivesMinusZero) {
+// IEEE 754 (and strtod) round a negative value too small for a subnormal to -0 (regression:
+// to_double used to give +0).
+TEST(ArithmeticToDouble, NegativeUnderflowGivesMinusZero) {
   EXPECT_TRUE(std::signbit(strtod_of(long_decimal(-pow2(-1100)))));
   EXPECT_TRUE(std::signbit(to_double(-pow2(-1100))));
 }
@@ -329,11 +327,9 @@ TEST(ArithmeticRounding, OneThirdAndTenth) {
   EXPECT_EQ(round_up(-third), -round_down(third));
 }
 
-// round_up / round_down of a value beyond the double range: to_double gives inf and then
-// Exact(inf) (mpq_set_d of an infinity) raises SIGFPE inside GMP, killing the process
-// (src/arithmetic.cpp round_up/round_down). Expected: round_down(10^400) = DBL_MAX,
-// round_up(10^400) = +inf. Disabled because it crashes the whole test binary; reported.
-TEST(ArithmeticRounding, DISABLED_Overflow) {
+// round_up / round_down of a value beyond the double range (regression: Exact(inf) used to
+// raise SIGFPE inside GMP). Expected: round_down(10^400) = DBL_MAX, round_up(10^400) = +inf.
+TEST(ArithmeticRounding, Overflow) {
   const Exact huge = Exact(pow_z(10, 400));
   EXPECT_EQ(round_down(huge), std::numeric_limits<double>::max());
   EXPECT_TRUE(std::isinf(round_up(huge)) && round_up(huge) > 0);

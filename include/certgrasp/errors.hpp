@@ -31,12 +31,17 @@ private:
 class FileError : public Error {
 public:
   FileError(std::string path, int line, const std::string& reason)
-      : Error(path + (line > 0 ? ":" + std::to_string(line) : "") + ": " + reason),
-        path_(std::move(path)), line_(line) {}
+      : Error(compose(path, line, reason)), path_(std::move(path)), line_(line) {}
   const std::string& path() const { return path_; }
   int line() const { return line_; }
 
 private:
+  static std::string compose(const std::string& path, int line, const std::string& reason) {
+    std::string m = path;
+    if (line > 0) m.append(":").append(std::to_string(line));
+    m.append(": ").append(reason);
+    return m;
+  }
   std::string path_;
   int line_;
 };

@@ -41,6 +41,7 @@ int parse_int(const std::string& text, const std::string& field, long lo, long h
 
 std::vector<int> parse_index_list(const std::string& text, const std::string& field) {
   std::vector<int> out;
+  if (!text.empty() && text.back() == ',') throw InputError(field, text, "trailing comma");
   std::stringstream ss(text);
   for (std::string item; std::getline(ss, item, ',');)
     out.push_back(parse_int(item, field, 0, 2000000000));

@@ -8,6 +8,7 @@
 #include "certgrasp/errors.hpp"
 #include "certgrasp/icr/independent_contact_regions.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
+#include "certgrasp/synthesis/grasp_search.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 
@@ -24,6 +25,9 @@ struct IcrOptions {
   std::string arith = "exact";
   std::string out;
   std::string ply;
+  std::string fingers = "4";
+  std::string seed = "1";
+  std::string restarts = "8";
   bool quiet = false;
 };
 
@@ -94,7 +98,9 @@ template <class T>
 int run_mode(const IcrOptions& o, const Arithmetic arith) {
   const auto t0 = std::chrono::steady_clock::now();
   const ContactModel model = o.model.contact_model();
-  IcrSettings s{model, parse_index_list(o.contacts, "contacts"), {}, {}, parse_inclusion_rule(o.rule), {}};
+  const bool auto_contacts = o.contacts == "auto";
+  IcrSettings s{model, auto_contacts ? std::vector<int>{} : parse_index_list(o.contacts, "contacts"), {}, {},
+                parse_inclusion_rule(o.rule), {}};
   if (!o.alpha.empty()) s.alpha = parse_rational(o.alpha, "alpha");
   if (!o.qr.empty()) s.qr = parse_rational(o.qr, "qr");
   s.uncertainty.kappa = parse_rational(o.kappa, "kappa");
@@ -102,6 +108,20 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
   s.uncertainty.dp = parse_rational(o.dp, "position-uncertainty");
   s.uncertainty.validate();
   const GraspObject object = o.model.object();
+  Json synthesis;
+  if (auto_contacts) {
+    // Step 1 of Algorithm 1: find a starting force-closure grasp (local optimum of the quality).
+    SynthesisSettings ss{model, parse_int(o.fingers, "fingers", 2, 64)};
+    ss.seed = static_cast<std::uint64_t>(parse_int(o.seed, "seed", 0, 2000000000));
+    ss.restarts = parse_int(o.restarts, "restarts", 1, 100000);
+    const SynthesisResult found = synthesize(object, ss);
+    if (found.grasps.empty())
+      throw GeometryError("--contacts auto found no force-closure grasp: " + found.message);
+    s.contacts = found.grasps.front().contacts;
+    synthesis = {{"seed", ss.seed}, {"restarts", found.restarts_done}, {"evaluations", found.evaluations},
+                 {"local_optimum_verified", found.grasps.front().local_optimum_verified},
+                 {"seconds", found.seconds}};
+  }
   const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const IcrResult<T> r = independent_contact_regions<T>(object, s);
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -119,6 +139,7 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
   settings["arith"] = to_string(arith);
   j["settings"] = settings;
   j["contacts"] = s.contacts;
+  if (auto_contacts) j["synthesis"] = synthesis;
   j["num_points"] = object.num_points();
   j["center"] = vec3_json(object.center());
   j["rho"] = to_string(object.rho());
@@ -129,6 +150,10 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
   if (arith == Arithmetic::exact) {
     j["q_s_squared"] = to_string(r.qs_squared);
     j["q_r_squared"] = to_string(r.qr_squared);
+  } else {
+    // Float mode: the squares of the doubles, printed as decimals (not exact values).
+    j["q_s_squared"] = format_double(r.qs * r.qs);
+    j["q_r_squared"] = format_double(r.qr * r.qr);
   }
   if (r.mu_min) {
     j["mu_min"] = to_string(*r.mu_min);
@@ -208,12 +233,19 @@ void register_icr(CLI::App& app, int& result) {
   CLI::App* sub = app.add_subcommand("icr", "independent contact regions (Algorithm 1) with uncertainty");
   sub->footer(
       "Examples:\n"
-      "  certgrasp icr --mesh data/box.off --contacts 10,700,1500,2200 --model hard --mu 1/2 --alpha 1/2 \\\n"
+      "  certgrasp icr --mesh data/box.off --contacts 2140,2212,2408,2646 --model hard --mu 1/2 --alpha 1/2 \\\n"
       "      --out result.json --ply regions.ply\n"
-      "  certgrasp icr --mesh data/box.off --contacts 10,700,1500,2200 --mu 0.3 --qr 0.03 --kappa 2 \\\n"
+      "  certgrasp icr --mesh data/ellipsoid.off --contacts auto --fingers 4 --mu 1/2 --alpha 1/2 --out r.json\n"
+      "  certgrasp icr --mesh data/box.off --contacts 2140,2212,2408,2646 --mu 0.3 --qr 0.03 --kappa 2 \\\n"
       "      --normal-uncertainty 3 --position-uncertainty 0.01 --out result.json");
   opts->model.add_to(*sub, true);
-  sub->add_option("--contacts", opts->contacts, "starting grasp: point indices i,j,k,... (0-based)")->required();
+  sub->add_option("--contacts", opts->contacts,
+                  "starting grasp: point indices i,j,k,... (0-based), or 'auto' to synthesize one")
+      ->required();
+  sub->add_option("--fingers", opts->fingers, "--contacts auto: number of fingers")->capture_default_str();
+  sub->add_option("--seed", opts->seed, "--contacts auto: random seed")->capture_default_str();
+  sub->add_option("--restarts", opts->restarts, "--contacts auto: restarts of the local search")
+      ->capture_default_str();
   sub->add_option("--alpha", opts->alpha, "Q_r = alpha Q_s, 0 < alpha <= 1");
   sub->add_option("--qr", opts->qr, "absolute required quality Q_r");
   sub->add_option("--kappa", opts->kappa, "friction uncertainty: mu_min = mu / kappa (eq. 3)")->capture_default_str();

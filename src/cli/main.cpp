@@ -17,11 +17,21 @@ int main(int argc, char** argv) {
   int result = cli::kOk;
   cli::register_quality(app, result);
   cli::register_icr(app, result);
+  cli::register_grasp(app, result);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : cli::kUsage;
+    std::string msg = e.what();
+    for (char& c : msg)
+      if (c == '\n') c = ' ';
+    std::cerr << "certgrasp: error: " << msg << " (run with --help for usage)\n";
+    return cli::kUsage;
   } catch (const InputError& e) {
     std::cerr << "certgrasp: error: " << e.what() << "\n";
     return cli::kInput;

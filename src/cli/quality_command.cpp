@@ -170,8 +170,8 @@ void register_quality(CLI::App& app, int& result) {
   sub->footer(
       "Examples:\n"
       "  certgrasp quality --wrenches data/cross_polytope.txt\n"
-      "  certgrasp quality --mesh data/box.off --contacts 10,700,1500,2200 --model hard --mu 1/2 --json\n"
-      "  certgrasp quality --mesh data/box.off --contacts 10,700,1500,2200 --model sfe --mu 0.3 \\\n"
+      "  certgrasp quality --mesh data/box.off --contacts 2140,2212,2408,2646 --model hard --mu 1/2 --json\n"
+      "  certgrasp quality --mesh data/box.off --contacts 2140,2212,2408,2646 --model sfe --mu 0.3 \\\n"
       "      --mu-torsion 0.1 --J 8 --K 3 --rho auto --dump-wrenches w.txt");
   opts->model.add_to(*sub, false);
   sub->add_option("--wrenches", opts->wrenches, "wrench file: six numbers per line, '#' comments");

@@ -96,8 +96,10 @@ IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSet
 
   IcrResult<T> out;
   // Nominal start grasp: must be force closure.
+  const auto t_hull = Clock::now();
   auto nominal_hull = start_hull<T>(object, s.model, s.contacts);
   out.start = evaluate_closure(nominal_hull.first);
+  const double nominal_hull_seconds = since(t_hull);
   if (!out.start.force_closure())
     throw GeometryError("the starting grasp is not force closure: status " + to_string(out.start.status) +
                         ", affine rank " + std::to_string(out.start.rank));
@@ -121,6 +123,7 @@ IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSet
   const auto& u = s.uncertainty;
   out.nominal = region_set<T>(object, s, s.model, "nominal", !u.any(), out.qr_squared, Exact(0),
                               std::move(nominal_hull));
+  out.nominal.seconds_hull += nominal_hull_seconds;
   if (!u.any()) return out;
 
   // Minimal (certified) regions: mu_min together with dp.

@@ -37,6 +37,23 @@ SearchZones<T> search_zones(const ConvexHull<T>& hull, const WrenchSet<T>& w, co
     zf.torque_norm_sq = f.normal[3] * f.normal[3] + f.normal[4] * f.normal[4] + f.normal[5] * f.normal[5];
     if constexpr (is_exact_v<T>) {
       zf.threshold = qr_squared * norm_sq;
+      // Filter data: a 2^-e with |a_i| < 1 (a has integer entries), threshold scaled by 2^-2e.
+      long bits = 0;
+      for (int i = 0; i < 6; ++i)
+        bits = std::max<long>(bits, static_cast<long>(mpz_sizeinbase(f.normal[i].get_num_mpz_t(), 2)));
+      CERTGRASP_ASSERT(f.normal[0].get_den() == 1, "exact facet normals are integers");
+      bool ok = bits < 900;
+      for (int i = 0; i < 6 && ok; ++i) {
+        Exact scaled = f.normal[i];
+        mpq_div_2exp(scaled.get_mpq_t(), scaled.get_mpq_t(), static_cast<unsigned long>(bits));
+        zf.filter_normal[i] = scaled.get_d();
+      }
+      Exact t = zf.threshold;
+      mpq_div_2exp(t.get_mpq_t(), t.get_mpq_t(), static_cast<unsigned long>(2 * bits));
+      const double td = t.get_d();
+      zf.filter_root_threshold = std::sqrt(td);
+      // A threshold near the bottom of the double range has lost its relative precision.
+      zf.filter_usable = ok && std::isfinite(td) && (sgn(t) == 0 || td >= 0x1p-900);
     } else {
       zf.threshold = qr * std::sqrt(norm_sq);
     }
@@ -68,9 +85,59 @@ SearchZones<T> search_zones(const ConvexHull<T>& hull, const WrenchSet<T>& w, co
   return z;
 }
 
+namespace {
+
+// The semi-static filter for the exact, non-robust zone test a.x > Q_r |a|, on x rounded to
+// double (xd). Inputs: filter_normal = fl(a 2^-e) and xd = fl(x), each with relative error at
+// most 2u (u = 2^-53; mpq_get_d truncates); the dot product of 6 terms adds at most 6u of
+// S = sum |a_i x_i| (gamma_6). So |fl(a.x 2^-e) - a.x 2^-e| <= 11u S (1 + O(u)) and the rounded
+// root threshold is within 2u of the true one. The margins below (32u S and 8u t) are generous.
+// Returns +1 (surely inside), -1 (surely outside) or 0 (undecided: go exact).
+int filter_zone_test(const ZoneFacet<Exact>& f, const std::array<double, 6>& xd) {
+  if (!f.filter_usable) return 0;
+  double a = 0, s = 0;
+  for (int i = 0; i < 6; ++i) {
+    const double p = f.filter_normal[i] * xd[i];
+    a += p;
+    s += std::fabs(p);
+  }
+  constexpr double u = 0x1p-53;
+  const double err = 32 * u * s + 0x1p-1000;
+  const double t = f.filter_root_threshold;
+  if (!std::isfinite(a) || !std::isfinite(s)) return 0;
+  if (a - err > t * (1 + 8 * u) + 0x1p-1000) return 1;
+  if (a + err < t * (1 - 8 * u)) return -1;
+  return 0;
+}
+
+std::array<double, 6> to_filter(const Wrench<Exact>& x) {
+  std::array<double, 6> d;
+  for (int i = 0; i < 6; ++i) d[i] = x[i].get_d();
+  return d;
+}
+
+bool finite_filter_input(const std::array<double, 6>& d) {
+  for (double v : d)
+    if (!std::isfinite(v) || (v != 0 && std::fabs(v) < 0x1p-900)) return false;
+  return true;
+}
+
+}  // namespace
+
 template <class T>
-bool in_zone_halfspace(const SearchZones<T>& z, int facet, const Wrench<T>& x) {
+bool in_zone_halfspace(const SearchZones<T>& z, int facet, const Wrench<T>& x, ZoneTestCounters* counters) {
   const ZoneFacet<T>& f = z.facets[facet];
+  if (counters) ++counters->tests;
+  if constexpr (is_exact_v<T>) {
+    if (!z.robust()) {
+      const std::array<double, 6> xd = to_filter(x);
+      if (finite_filter_input(xd)) {
+        const int decided = filter_zone_test(f, xd);
+        if (decided != 0) return decided > 0;
+      }
+      if (counters) ++counters->exact_fallbacks;
+    }
+  }
   const T A = dot6(f.normal, x);
   if constexpr (is_exact_v<T>) {
     if (sgn(A) <= 0) return false;
@@ -89,13 +156,14 @@ bool in_zone_halfspace(const SearchZones<T>& z, int facet, const Wrench<T>& x) {
 }
 
 template <class T>
-bool passes_rule(const SearchZones<T>& z, int contact, const std::vector<Wrench<T>>& point_wrenches) {
+bool passes_rule(const SearchZones<T>& z, int contact, const std::vector<Wrench<T>>& point_wrenches,
+                 ZoneTestCounters* counters) {
   const ContactZones& cz = z.contacts[contact];
   if (z.rule == InclusionRule::paper) {
     for (const auto& x : point_wrenches) {
       bool all = true;
       for (int k : cz.facets)
-        if (!in_zone_halfspace(z, k, x)) {
+        if (!in_zone_halfspace(z, k, x, counters)) {
           all = false;
           break;
         }
@@ -112,7 +180,7 @@ bool passes_rule(const SearchZones<T>& z, int contact, const std::vector<Wrench<
       bool all = true;
       for (int lf : zone) {
         unsigned char& d = decided[w * cz.facets.size() + lf];
-        if (d == 0) d = in_zone_halfspace(z, cz.facets[lf], point_wrenches[w]) ? 1 : 2;
+        if (d == 0) d = in_zone_halfspace(z, cz.facets[lf], point_wrenches[w], counters) ? 1 : 2;
         if (d == 2) {
           all = false;
           break;
@@ -129,9 +197,11 @@ template SearchZones<Exact> search_zones<Exact>(const ConvexHull<Exact>&, const 
                                                 const Exact&, InclusionRule, const Exact&);
 template SearchZones<Float> search_zones<Float>(const ConvexHull<Float>&, const WrenchSet<Float>&,
                                                 const Exact&, InclusionRule, const Exact&);
-template bool in_zone_halfspace<Exact>(const SearchZones<Exact>&, int, const Wrench<Exact>&);
-template bool in_zone_halfspace<Float>(const SearchZones<Float>&, int, const Wrench<Float>&);
-template bool passes_rule<Exact>(const SearchZones<Exact>&, int, const std::vector<Wrench<Exact>>&);
-template bool passes_rule<Float>(const SearchZones<Float>&, int, const std::vector<Wrench<Float>>&);
+template bool in_zone_halfspace<Exact>(const SearchZones<Exact>&, int, const Wrench<Exact>&, ZoneTestCounters*);
+template bool in_zone_halfspace<Float>(const SearchZones<Float>&, int, const Wrench<Float>&, ZoneTestCounters*);
+template bool passes_rule<Exact>(const SearchZones<Exact>&, int, const std::vector<Wrench<Exact>>&,
+                                 ZoneTestCounters*);
+template bool passes_rule<Float>(const SearchZones<Float>&, int, const std::vector<Wrench<Float>>&,
+                                 ZoneTestCounters*);
 
 }  // namespace certgrasp

@@ -1,15 +1,31 @@
 #include "certgrasp/io/atomic_file.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <string>
 #include <vector>
 
 #include "certgrasp/errors.hpp"
 
 namespace certgrasp {
+
+namespace {
+
+// The process umask, read without changing it (umask(2) can only be read by setting it, which
+// would race with other threads creating files).
+mode_t current_umask() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("Umask:", 0) == 0) return static_cast<mode_t>(std::stoul(line.substr(6), nullptr, 8));
+  }
+  return 022;
+}
+
+}  // namespace
 
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
   std::string tmpl = path + ".tmp-XXXXXX";
@@ -17,6 +33,8 @@ void write_file_atomically(const std::string& path, const std::function<void(std
   name.push_back('\0');
   int fd = mkstemp(name.data());
   if (fd < 0) throw FileError(path, 0, "cannot create a temporary file next to the output");
+  // mkstemp creates the file with mode 0600; give it what a plain open would: 0666 & ~umask.
+  fchmod(fd, 0666 & ~current_umask());
   close(fd);
   const std::string tmp(name.data());
   try {

@@ -447,6 +447,110 @@ void check_readable(const std::string& path) {
   if (!in) throw FileError(path, 0, std::string("cannot open file: ") + std::strerror(errno));
 }
 
+// CGAL 5.5's PLY reader adds each header `property` to m_elements.back(): a property line before
+// any element line is undefined behaviour there (a segfault; found by fuzzing, issue 8).
+void check_ply_header(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  bool element = false;
+  int number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    std::istringstream fields(line);
+    std::string keyword;
+    if (!(fields >> keyword)) continue;
+    if (keyword == "end_header") return;
+    if (keyword == "element") element = true;
+    if (keyword == "property" && !element) throw FileError(path, number, "property line before any element line");
+  }
+}
+
+// CGAL 5.5's PLY reader resizes a buffer to each list length it reads, before reading the items:
+// a 150-byte file declaring a list of 4e9 ints allocates 16 GB (found by fuzzing, issue 8).
+// Walks the records as CGAL will and refuses a list longer than the rest of the file can hold.
+// Anything else wrong is left to CGAL and the scanner (the walk just stops).
+void check_ply_lists(const std::string& path) {
+  const std::string text = read_all(path);
+  auto size_of = [](const std::string& t) -> int {
+    if (t == "char" || t == "int8" || t == "uchar" || t == "uint8") return 1;
+    if (t == "short" || t == "int16" || t == "ushort" || t == "uint16") return 2;
+    if (t == "int" || t == "int32" || t == "uint" || t == "uint32" || t == "float" || t == "float32") return 4;
+    if (t == "double" || t == "float64") return 8;
+    return 0;
+  };
+  struct Property { std::string count_type; int size; };  // count_type empty: a scalar
+  std::vector<std::pair<unsigned long long, std::vector<Property>>> elements;
+  std::istringstream in(text);
+  std::string format;
+  bool ended = false;
+  for (std::string line; !ended && std::getline(in, line);) {
+    std::istringstream f(line);
+    std::string kw, a, b, c;
+    f >> kw;
+    if (kw == "format") f >> format;
+    if (kw == "element") {
+      unsigned long long n = 0;
+      f >> a >> n;
+      elements.push_back({n, {}});
+    }
+    if (kw == "property" && !elements.empty() && f >> a >> b) {
+      if (a == "list" && f >> c) elements.back().second.push_back({b, size_of(c)});
+      else if (a != "list") elements.back().second.push_back({"", size_of(a)});
+    }
+    ended = kw == "end_header";
+  }
+  if (!ended) return;
+  const std::size_t data = static_cast<std::size_t>(std::max<std::streamoff>(0, in.tellg()));
+  const bool ascii = format == "ascii", big = format == "binary_big_endian";
+  std::size_t pos = data;
+  std::istringstream tokens(ascii ? text.substr(std::min(data, text.size())) : std::string());
+  // The next number of type t (as a double), or nothing at the end of the data.
+  auto next = [&](const std::string& t) -> std::optional<double> {
+    if (ascii) {
+      std::string tok;
+      if (!(tokens >> tok)) return std::nullopt;
+      return std::strtod(tok.c_str(), nullptr);
+    }
+    const int n = size_of(t);
+    if (n == 0 || pos + static_cast<std::size_t>(n) > text.size()) return std::nullopt;
+    unsigned char b[8];
+    for (int i = 0; i < n; ++i) b[i] = static_cast<unsigned char>(text[pos + static_cast<std::size_t>(big ? n - 1 - i : i)]);
+    pos += static_cast<std::size_t>(n);
+    std::uint64_t u = 0;
+    std::memcpy(&u, b, static_cast<std::size_t>(n));
+    if (t == "float" || t == "float32") { float x; std::memcpy(&x, b, 4); return x; }
+    if (t == "double" || t == "float64") { double x; std::memcpy(&x, b, 8); return x; }
+    const bool is_signed = t[0] != 'u';
+    if (is_signed && n < 8 && (u >> (8 * n - 1))) return -1.0;  // negative
+    return static_cast<double>(u);
+  };
+  // Skips k items of `size` bytes (binary) or k tokens (ASCII); false at the end of the data.
+  auto skip = [&](double k, int size) {
+    if (!ascii) {
+      if (size == 0) return false;
+      pos += static_cast<std::size_t>(k) * static_cast<std::size_t>(size);
+      return pos <= text.size();
+    }
+    for (double i = 0; i < k; ++i)
+      if (!next("")) return false;
+    return true;
+  };
+  for (const auto& [count, props] : elements)
+    for (unsigned long long r = 0; r < count; ++r)
+      for (const Property& p : props) {
+        if (p.count_type.empty()) {
+          if (!skip(1, p.size)) return;
+          continue;
+        }
+        const std::optional<double> n = next(p.count_type);
+        if (!n) return;
+        const double room = static_cast<double>(text.size() - std::min(pos, text.size()));
+        if (!(*n >= 0) || *n > room)
+          throw FileError(path, 0, "a '" + p.count_type + "' list length of " + format_double(*n) +
+                                       " items: negative, not a number, or more than the file can hold");
+        if (!skip(*n, p.size)) return;
+      }
+}
+
 }  // namespace
 
 Mesh read_mesh(const std::string& path) {
@@ -475,6 +579,11 @@ Mesh read_mesh(const std::string& path) {
                                        std::to_string(file_size) + "-byte file can hold");
       }
     }
+  }
+
+  if (format == Format::ply) {
+    check_ply_header(path);
+    check_ply_lists(path);
   }
 
   std::vector<Point> points;

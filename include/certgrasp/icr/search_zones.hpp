@@ -38,6 +38,11 @@ struct ZoneFacet {
   T offset;           ///< b
   T threshold;        ///< exact: Q_r^2 |a|^2; float: Q_r |a|
   T torque_norm_sq;   ///< |a_tau|^2
+  /// Exact mode only, a semi-static filter in front of the exact test: a scaled by a power of
+  /// two 2^-e so that |a_i| <= 1, rounded to double, and sqrt(Q_r^2 |a|^2 2^-2e) rounded.
+  std::array<double, 6> filter_normal{};
+  double filter_root_threshold = 0;
+  bool filter_usable = false;
 };
 
 template <class T>
@@ -57,12 +62,21 @@ template <class T>
 SearchZones<T> search_zones(const ConvexHull<T>& hull, const WrenchSet<T>& w, const Exact& qr_squared,
                             InclusionRule rule, const Exact& dp_over_rho = Exact(0));
 
-/// Whether wrench x lies in the (robust) half-space of facet k.
+/// Counts of zone tests (exact mode: how many the double filter could not decide).
+struct ZoneTestCounters {
+  std::size_t tests = 0;
+  std::size_t exact_fallbacks = 0;
+};
+
+/// Whether wrench x lies in the (robust) half-space of facet k. Exact mode decides exactly
+/// (the filter, when used, only answers when its error bound proves the sign).
 template <class T>
-bool in_zone_halfspace(const SearchZones<T>& z, int facet, const Wrench<T>& x);
+bool in_zone_halfspace(const SearchZones<T>& z, int facet, const Wrench<T>& x,
+                       ZoneTestCounters* counters = nullptr);
 
 /// Whether a point whose primitive wrenches are `point_wrenches` passes the rule for contact i.
 template <class T>
-bool passes_rule(const SearchZones<T>& z, int contact, const std::vector<Wrench<T>>& point_wrenches);
+bool passes_rule(const SearchZones<T>& z, int contact, const std::vector<Wrench<T>>& point_wrenches,
+                 ZoneTestCounters* counters = nullptr);
 
 }  // namespace certgrasp

@@ -1,0 +1,1027 @@
+// The Python module `certgrasp`: thin pybind11 bindings over the C++ library (python/README.md).
+//
+// No logic of its own: arguments are converted to the library's types, the library computes, and
+// results are converted back (numpy arrays for point and index data, fractions.Fraction for every
+// exact rational, float for doubles). Numbers given as str are parsed exactly by the library
+// ("0.3" is 3/10, "1/3" is 1/3); int and fractions.Fraction are exact; a Python float is the
+// double it is, exactly (0.5 is 1/2, 0.3 is 5404319552844595/18014398509481984).
+// Library errors become Python exceptions (certgrasp.InputError is a ValueError, FileError an
+// OSError and a ValueError, GeometryError / HullError / InternalError RuntimeErrors), with the
+// library's message. The GIL is released while the library computes.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <climits>
+#include <cstdint>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "certgrasp/arithmetic.hpp"
+#include "certgrasp/closure.hpp"
+#include "certgrasp/contact/contact_model.hpp"
+#include "certgrasp/contact/primitive_wrenches.hpp"
+#include "certgrasp/cross_check.hpp"
+#include "certgrasp/errors.hpp"
+#include "certgrasp/grasp_object.hpp"
+#include "certgrasp/hull/convex_hull.hpp"
+#include "certgrasp/icr/independent_contact_regions.hpp"
+#include "certgrasp/io/wrench_file.hpp"
+#include "certgrasp/mesh/mesh.hpp"
+#include "certgrasp/mesh/mesh_io.hpp"
+#include "certgrasp/mesh/point_cloud.hpp"
+#include "certgrasp/synthesis/grasp_search.hpp"
+#include "certgrasp/wrench.hpp"
+
+#ifndef CERTGRASP_VERSION_STRING
+#define CERTGRASP_VERSION_STRING "unknown"
+#endif
+
+namespace py = pybind11;
+namespace cg = certgrasp;
+using cg::Exact;
+using cg::Float;
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Conversions
+
+/// Runs f() with the GIL released (the library never touches Python objects).
+template <class F>
+auto without_gil(F&& f) {
+  py::gil_scoped_release release;
+  return f();
+}
+
+py::object fraction(const Exact& q) {
+  return py::module_::import("fractions").attr("Fraction")(cg::to_string(q));
+}
+py::object number(const Exact& q) { return fraction(q); }
+py::object number(double x) { return py::float_(x); }
+py::object optional_fraction(const std::optional<Exact>& q) { return q ? fraction(*q) : py::none(); }
+
+py::tuple fraction_vec3(const cg::Vec3<Exact>& v) {
+  return py::make_tuple(fraction(v[0]), fraction(v[1]), fraction(v[2]));
+}
+
+/// A Python number as an exact rational: str parsed exactly, int and numbers.Rational exactly,
+/// a float (or numpy floating) as the exact value of the double.
+Exact to_exact(py::handle h, const std::string& field) {
+  if (py::isinstance<py::str>(h)) return cg::parse_rational(h.cast<std::string>(), field);
+  if (PyBool_Check(h.ptr())) throw py::type_error(field + ": expected a number, got a bool");
+  if (PyIndex_Check(h.ptr()))
+    return cg::parse_rational(py::str(py::int_(py::reinterpret_borrow<py::object>(h))).cast<std::string>(),
+                              field);
+  const py::module_ numbers = py::module_::import("numbers");
+  if (py::isinstance(h, numbers.attr("Rational"))) {
+    const std::string num = py::str(h.attr("numerator")).cast<std::string>();
+    const std::string den = py::str(h.attr("denominator")).cast<std::string>();
+    return cg::parse_rational(num + "/" + den, field);
+  }
+  if (PyFloat_Check(h.ptr()) || py::isinstance(h, numbers.attr("Real")))
+    return cg::exact_from_double(py::float_(py::reinterpret_borrow<py::object>(h)).cast<double>(), field);
+  throw py::type_error(field + ": expected a number (int, fractions.Fraction, float or a string such as "
+                       "'1/2' or '0.3'), got " + py::str(py::type::of(h)).cast<std::string>());
+}
+
+std::optional<Exact> optional_exact(py::handle h, const std::string& field) {
+  if (h.is_none()) return std::nullopt;
+  return to_exact(h, field);
+}
+
+cg::Vec3<Exact> to_exact_vec3(py::handle h, const std::string& field) {
+  if (py::isinstance<py::str>(h) || !py::isinstance<py::sequence>(h))
+    throw cg::InputError(field, "", "expected three numbers x, y, z");
+  const auto seq = py::reinterpret_borrow<py::sequence>(h);
+  if (seq.size() != 3) throw cg::InputError(field, "", "expected three numbers x, y, z");
+  return {to_exact(seq[0], field), to_exact(seq[1], field), to_exact(seq[2], field)};
+}
+
+/// An n x 3 float64 array (copied).
+py::array_t<double> vec3_array(const std::vector<cg::Vec3<double>>& v) {
+  py::array_t<double> a({static_cast<py::ssize_t>(v.size()), py::ssize_t(3)});
+  auto m = a.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (int k = 0; k < 3; ++k) m(i, k) = v[i][k];
+  return a;
+}
+
+py::array_t<std::int64_t> index_array(const std::vector<int>& v) {
+  py::array_t<std::int64_t> a(static_cast<py::ssize_t>(v.size()));
+  auto m = a.mutable_unchecked<1>();
+  for (std::size_t i = 0; i < v.size(); ++i) m(i) = v[i];
+  return a;
+}
+
+py::list index_arrays(const std::vector<std::vector<int>>& regions) {
+  py::list out;
+  for (const auto& r : regions) out.append(index_array(r));
+  return out;
+}
+
+/// An n x 3 array of doubles from any array-like (numpy array, list of lists).
+std::vector<cg::Vec3<double>> to_vec3_list(py::handle h, const std::string& field) {
+  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(h);
+  if (!a || a.ndim() != 2 || a.shape(1) != 3)
+    throw cg::InputError(field, "", "expected an n x 3 array of numbers (float64)");
+  auto r = a.unchecked<2>();
+  std::vector<cg::Vec3<double>> out(static_cast<std::size_t>(a.shape(0)));
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) out[i] = {r(i, 0), r(i, 1), r(i, 2)};
+  return out;
+}
+
+cg::Mesh mesh_from_arrays(py::handle vertices, py::handle faces) {
+  cg::Mesh mesh;
+  mesh.vertices = to_vec3_list(vertices, "vertices");
+  py::array f = py::array::ensure(faces);
+  if (!f || f.ndim() != 2 || f.shape(1) != 3 || (f.size() > 0 && f.dtype().kind() != 'i' && f.dtype().kind() != 'u'))
+    throw cg::InputError("faces", "", "expected an n x 3 array of integer vertex indices");
+  auto fi = py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(f);
+  auto r = fi.unchecked<2>();
+  const long long n = static_cast<long long>(mesh.vertices.size());
+  mesh.faces.resize(static_cast<std::size_t>(fi.shape(0)));
+  for (py::ssize_t i = 0; i < fi.shape(0); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const long long v = r(i, k);
+      if (v < 0 || v >= n)
+        throw cg::InputError("faces", std::to_string(v),
+                             "face " + std::to_string(i) + " has a vertex index out of range [0, " +
+                                 std::to_string(n) + ")");
+      mesh.faces[i][k] = static_cast<int>(v);
+    }
+  return mesh;
+}
+
+cg::ObjectOptions object_options(const std::string& points, py::handle center, py::handle rho) {
+  cg::ObjectOptions o;
+  o.points = cg::parse_point_kind(points);
+  if (!center.is_none()) o.center = to_exact_vec3(center, "center");
+  if (py::isinstance<py::str>(rho) && rho.cast<std::string>() == "auto") {
+    o.rho_auto = true;
+  } else {
+    o.rho = to_exact(rho, "rho");
+  }
+  return o;
+}
+
+using ObjectPtr = std::shared_ptr<cg::GraspObject>;
+
+ObjectPtr make_object(cg::Mesh mesh, const cg::ObjectOptions& o) {
+  return without_gil([&] { return std::make_shared<cg::GraspObject>(cg::GraspObject::from_mesh(std::move(mesh), o)); });
+}
+
+ObjectPtr make_cloud_object(const cg::PointCloud& cloud, int neighbours, const std::string& normals,
+                            py::handle center, py::handle rho) {
+  cg::CloudOptions co;
+  co.neighbours = neighbours;
+  co.given = cg::parse_cloud_normals(normals);
+  const cg::ObjectOptions o = object_options("faces", center, rho);  // points is ignored for clouds
+  return without_gil([&] { return std::make_shared<cg::GraspObject>(cg::GraspObject::from_cloud(cloud, co, o)); });
+}
+
+cg::Linearisation linearisation(const std::string& s) { return cg::parse_linearisation(s); }
+
+// ---------------------------------------------------------------------------------------------
+// Wrench sets
+
+/// A wrench set in exact or float arithmetic (k x 6), grouped by contact.
+struct Wrenches {
+  cg::Arithmetic arith = cg::Arithmetic::exact;
+  cg::WrenchSet<Exact> exact;     // arith == exact
+  cg::WrenchSet<Float> floating;  // arith == floating
+  std::optional<Exact> mu_effective;
+
+  std::size_t size() const { return arith == cg::Arithmetic::exact ? exact.size() : floating.size(); }
+  const std::vector<int>& contact_of() const {
+    return arith == cg::Arithmetic::exact ? exact.contact_of : floating.contact_of;
+  }
+  int num_contacts() const { return arith == cg::Arithmetic::exact ? exact.num_contacts : floating.num_contacts; }
+  cg::WrenchSet<Exact> as_exact() const {
+    if (arith == cg::Arithmetic::exact) return exact;
+    cg::WrenchSet<Exact> out;
+    for (std::size_t k = 0; k < floating.size(); ++k) {
+      cg::Wrench<Exact> w;
+      for (int i = 0; i < 6; ++i) w[i] = cg::exact_from_double(floating.wrenches[k][i], "wrenches");
+      out.add(w, floating.contact_of[k]);
+    }
+    return out;
+  }
+};
+
+/// Wrenches from a Wrenches object, a k x 6 numeric array (each double exactly), or a list of
+/// rows of numbers (str, int, Fraction, float as in to_exact).
+cg::WrenchSet<Exact> to_exact_wrenches(py::handle h, py::handle contact_of = py::none()) {
+  if (py::isinstance<Wrenches>(h)) return h.cast<const Wrenches&>().as_exact();
+  std::vector<int> contacts;
+  if (!contact_of.is_none()) contacts = contact_of.cast<std::vector<int>>();
+  cg::WrenchSet<Exact> out;
+  auto add = [&](const cg::Wrench<Exact>& w) {
+    const std::size_t k = out.size();
+    if (!contacts.empty() && k >= contacts.size())
+      throw cg::InputError("contact_of", "", "has fewer entries than there are wrenches");
+    const int c = contacts.empty() ? 0 : contacts[k];
+    if (c < 0) throw cg::InputError("contact_of", std::to_string(c), "contact indices must be >= 0");
+    out.add(w, c);
+  };
+  const bool numeric_array =
+      py::isinstance<py::array>(h) && std::string("fiub").find(py::array::ensure(h).dtype().kind()) != std::string::npos;
+  if (numeric_array) {
+    auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(h);
+    if (!a || a.ndim() != 2 || a.shape(1) != 6)
+      throw cg::InputError("wrenches", "", "expected a k x 6 array");
+    auto r = a.unchecked<2>();
+    for (py::ssize_t k = 0; k < a.shape(0); ++k) {
+      cg::Wrench<Exact> w;
+      for (int i = 0; i < 6; ++i) w[i] = cg::exact_from_double(r(k, i), "wrenches");
+      add(w);
+    }
+  } else {
+    if (py::isinstance<py::str>(h) || !py::isinstance<py::sequence>(h))
+      throw cg::InputError("wrenches", "", "expected a k x 6 array or a list of rows of six numbers");
+    for (py::handle row : py::reinterpret_borrow<py::sequence>(h)) {
+      if (py::isinstance<py::str>(row) || !py::isinstance<py::sequence>(row))
+        throw cg::InputError("wrenches", "", "each wrench must be a row of six numbers");
+      const auto seq = py::reinterpret_borrow<py::sequence>(row);
+      if (seq.size() != 6)
+        throw cg::InputError("wrenches", std::to_string(seq.size()) + " numbers", "each wrench must have six numbers");
+      cg::Wrench<Exact> w;
+      for (int i = 0; i < 6; ++i) w[i] = to_exact(seq[i], "wrenches");
+      add(w);
+    }
+  }
+  if (!contacts.empty() && contacts.size() != out.size())
+    throw cg::InputError("contact_of", "", "must have one entry per wrench");
+  return out;
+}
+
+py::array_t<double> wrench_array(const Wrenches& w) {
+  const std::size_t n = w.size();
+  py::array_t<double> a({static_cast<py::ssize_t>(n), py::ssize_t(6)});
+  auto m = a.mutable_unchecked<2>();
+  for (std::size_t k = 0; k < n; ++k)
+    for (int i = 0; i < 6; ++i)
+      m(k, i) = w.arith == cg::Arithmetic::exact ? cg::to_double(w.exact.wrenches[k][i]) : w.floating.wrenches[k][i];
+  return a;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Results
+
+struct Quality {
+  std::string arithmetic;
+  std::string status;
+  bool force_closure = false;
+  int rank = -1;
+  double quality = 0;
+  py::object quality_squared = py::none();  // Fraction (exact) or float
+  int closest_facet = -1;
+  std::size_t facets = 0;
+  std::size_t wrenches = 0;
+  py::object mu_effective = py::none();  // Fraction (grasps) or None
+};
+
+template <class T>
+Quality make_quality(const cg::ClosureResult<T>& r, std::size_t wrenches) {
+  Quality q;
+  q.arithmetic = cg::is_exact_v<T> ? "exact" : "float";
+  q.status = cg::to_string(r.status);
+  q.force_closure = r.force_closure();
+  q.rank = r.rank;
+  q.quality = r.quality;
+  q.quality_squared = number(r.quality_squared);
+  q.closest_facet = r.closest_facet;
+  q.facets = r.num_facets;
+  q.wrenches = wrenches;
+  return q;
+}
+
+Quality wrench_set_quality(const Wrenches& w) {
+  if (w.arith == cg::Arithmetic::exact) {
+    auto r = without_gil([&] { return cg::evaluate_closure(cg::convex_hull(w.exact.wrenches)); });
+    return make_quality(r, w.size());
+  }
+  auto r = without_gil([&] { return cg::evaluate_closure(cg::convex_hull(w.floating.wrenches)); });
+  return make_quality(r, w.size());
+}
+
+Wrenches grasp_wrench_set(const cg::GraspObject& object, const std::vector<int>& contacts,
+                          const cg::ContactModel& model, cg::Arithmetic arith) {
+  Wrenches w;
+  w.arith = arith;
+  without_gil([&] {
+    if (arith == cg::Arithmetic::exact) {
+      cg::GeneratorReport report;
+      w.exact = cg::primitive_wrenches(object.contacts<Exact>(contacts), model, object.torque_frame<Exact>(), &report);
+      w.mu_effective = report.mu_effective;
+    } else {
+      w.floating = cg::primitive_wrenches(object.contacts<Float>(contacts), model, object.torque_frame<Float>());
+      w.mu_effective = model.mu();  // the float generator uses mu as given (as the CLI reports)
+    }
+    return 0;
+  });
+  return w;
+}
+
+struct RegionFamily {
+  std::string kind;
+  bool certified = false;
+  py::object mu = py::none(), dp = py::none();
+  Quality start;
+  py::list regions;
+  std::vector<std::string> empty_reasons;
+  bool empty = false;
+  std::size_t points_tested = 0, points_skipped = 0;
+  double seconds_hull = 0, seconds_growing = 0;
+  py::object zones = py::none();  // list of per-contact dicts, or None
+};
+
+template <class T>
+py::object zones_object(const cg::SearchZones<T>& z) {
+  py::list all;
+  for (const auto& cz : z.contacts) {
+    py::list facets;
+    for (int k : cz.facets) {
+      const auto& f = z.facets[k];
+      py::list normal;
+      for (int i = 0; i < 6; ++i) normal.append(number(f.normal[i]));
+      py::dict d;
+      d["index"] = k;
+      d["normal"] = normal;
+      d["offset"] = number(f.offset);
+      facets.append(d);
+    }
+    py::dict c;
+    c["facets"] = facets;
+    c["primitive_zones"] = cz.primitive_zones;
+    c["zone_primitive"] = cz.zone_primitive;
+    c["threshold_squared"] = fraction(z.qr_squared);
+    c["rule"] = cg::to_string(z.rule);
+    all.append(c);
+  }
+  return all;
+}
+
+template <class T>
+RegionFamily make_family(const cg::RegionSet<T>& rs, std::size_t start_wrenches) {
+  RegionFamily f;
+  f.kind = rs.kind;
+  f.certified = rs.certified;
+  f.mu = fraction(rs.mu);
+  f.dp = fraction(rs.dp);
+  f.start = make_quality(rs.start, start_wrenches);
+  f.regions = index_arrays(rs.regions);
+  f.empty_reasons = rs.empty_reasons;
+  f.empty = rs.empty();
+  for (const auto& s : rs.stats) {
+    f.points_tested += s.points_tested;
+    f.points_skipped += s.points_skipped;
+  }
+  f.seconds_hull = rs.seconds_hull;
+  f.seconds_growing = rs.seconds_growing;
+  if (rs.zones) f.zones = zones_object(*rs.zones);
+  return f;
+}
+
+struct Icr {
+  std::string arithmetic;
+  std::vector<int> contacts;
+  Quality start;
+  double q_s = 0, q_r = 0;
+  py::object q_s_squared = py::none(), q_r_squared = py::none();
+  py::object mu_min = py::none(), mu_max = py::none();
+  RegionFamily nominal;
+  py::object minimal = py::none(), maximal = py::none();  // RegionFamily or None
+  std::string regions_kind;
+  py::list regions;  // the certified regions
+};
+
+template <class T>
+Icr make_icr(const cg::IcrResult<T>& r, const cg::IcrSettings& s) {
+  Icr out;
+  out.arithmetic = cg::is_exact_v<T> ? "exact" : "float";
+  out.contacts = s.contacts;
+  const std::size_t start_wrenches = s.contacts.size() * static_cast<std::size_t>(s.model.primitives_per_contact());
+  out.start = make_quality(r.start, start_wrenches);
+  out.q_s = r.qs;
+  out.q_r = r.qr;
+  out.q_s_squared = fraction(r.qs_squared);
+  out.q_r_squared = fraction(r.qr_squared);
+  out.mu_min = optional_fraction(r.mu_min);
+  out.mu_max = optional_fraction(r.mu_max);
+  out.nominal = make_family(r.nominal, start_wrenches);
+  if (r.minimal) out.minimal = py::cast(make_family(*r.minimal, start_wrenches));
+  if (r.maximal) out.maximal = py::cast(make_family(*r.maximal, start_wrenches));
+  out.regions_kind = r.certified().kind;
+  out.regions = index_arrays(r.certified().regions);
+  return out;
+}
+
+struct CrossCheckResult {
+  Quality exact;
+  py::object floating = py::none();  // Quality or None when the float engine failed
+  bool float_failed = false;
+  std::string float_error;
+  std::vector<std::string> disagreements;
+  bool agree = true;
+};
+
+struct SynthGrasp {
+  py::array_t<std::int64_t> contacts;
+  double float_quality = 0;
+  Quality exact;
+  bool local_optimum_verified = false;
+  py::object mu_effective = py::none();
+  int restart = -1;
+  std::size_t neighbour_moves_checked = 0;
+  int refinements = 0;
+};
+
+struct Synthesis {
+  py::list grasps;
+  std::size_t evaluations = 0, hull_failures = 0, exact_evaluations = 0, local_optima = 0;
+  int restarts_done = 0;
+  bool budget_exhausted = false;
+  double seconds = 0;
+  std::string message;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Exceptions
+
+PyObject* g_error = nullptr;
+PyObject* g_input_error = nullptr;
+PyObject* g_file_error = nullptr;
+PyObject* g_geometry_error = nullptr;
+PyObject* g_hull_error = nullptr;
+PyObject* g_internal_error = nullptr;
+
+PyObject* new_exception(py::module_& m, const char* name, std::initializer_list<PyObject*> bases, const char* doc) {
+  py::tuple b(bases.size());
+  std::size_t i = 0;
+  for (PyObject* base : bases) b[i++] = py::reinterpret_borrow<py::object>(base);
+  PyObject* e = PyErr_NewExceptionWithDoc((std::string("certgrasp.") + name).c_str(), doc, b.ptr(), nullptr);
+  if (!e) throw py::error_already_set();
+  m.add_object(name, py::handle(e));  // the module holds a reference; ours is kept for the process
+  return e;
+}
+
+/// Raises `type(message)` with extra attributes.
+void raise_python(PyObject* type, const std::string& message, std::initializer_list<std::pair<const char*, py::object>> attrs) {
+  PyObject* msg = PyUnicode_DecodeUTF8(message.data(), static_cast<Py_ssize_t>(message.size()), "replace");
+  if (!msg) return;
+  PyObject* inst = PyObject_CallOneArg(type, msg);
+  Py_DECREF(msg);
+  if (!inst) return;
+  for (const auto& [name, value] : attrs)
+    if (PyObject_SetAttrString(inst, name, value.ptr()) != 0) PyErr_Clear();
+  PyErr_SetObject(type, inst);
+  Py_DECREF(inst);
+}
+
+void translate(std::exception_ptr p) {
+  try {
+    if (p) std::rethrow_exception(p);
+  } catch (const cg::InputError& e) {
+    raise_python(g_input_error, e.what(), {{"field", py::str(e.field())}, {"value", py::str(e.value())}});
+  } catch (const cg::FileError& e) {
+    raise_python(g_file_error, e.what(), {{"path", py::str(e.path())}, {"line", py::int_(e.line())}});
+  } catch (const cg::GeometryError& e) {
+    raise_python(g_geometry_error, e.what(), {});
+  } catch (const cg::HullError& e) {
+    raise_python(g_hull_error, e.what(), {});
+  } catch (const cg::InternalError& e) {
+    raise_python(g_internal_error, e.what(), {});
+  } catch (const cg::Error& e) {
+    raise_python(g_error, e.what(), {});
+  }
+}
+
+std::string repr_fields(const char* name, const std::vector<std::pair<std::string, py::object>>& fields) {
+  std::ostringstream s;
+  s << name << "(";
+  bool first = true;
+  for (const auto& [k, v] : fields) {
+    s << (first ? "" : ", ") << k << "=" << py::repr(v).cast<std::string>();
+    first = false;
+  }
+  s << ")";
+  return s.str();
+}
+
+}  // namespace
+
+PYBIND11_MODULE(certgrasp, m) {
+  m.doc() =
+      "certgrasp: certified force closure, Ferrari-Canny quality and independent contact regions in "
+      "exact arithmetic (thin bindings over the C++ library; see python/README.md).\n\n"
+      "Numbers: a str is parsed exactly ('0.3' is 3/10, '1/3' is 1/3); int and fractions.Fraction are "
+      "exact; a float is the double it is, exactly. Exact results are fractions.Fraction.";
+  m.attr("__version__") = CERTGRASP_VERSION_STRING;
+
+  // Exceptions.
+  g_error = new_exception(m, "Error", {PyExc_Exception}, "Base of the errors certgrasp raises on purpose.");
+  g_input_error = new_exception(m, "InputError", {g_error, PyExc_ValueError},
+                                "A value is malformed or out of range (attributes: field, value).");
+  g_file_error = new_exception(m, "FileError", {g_error, PyExc_OSError, PyExc_ValueError},
+                               "A file cannot be read or does not follow its format (attributes: path, line).");
+  g_geometry_error = new_exception(m, "GeometryError", {g_error, PyExc_RuntimeError},
+                                   "The geometry does not allow the computation (open mesh without a centre, "
+                                   "starting grasp not force closure, ...).");
+  g_hull_error = new_exception(m, "HullError", {g_error, PyExc_RuntimeError},
+                               "A hull engine failed (float mode: qhull's message).");
+  g_internal_error = new_exception(m, "InternalError", {g_error, PyExc_RuntimeError},
+                                   "An internal invariant failed: a bug in certgrasp, please report it.");
+  py::register_exception_translator(&translate);
+
+  // Meshes.
+  py::class_<cg::Mesh>(m, "Mesh", "A triangle mesh: vertices (n x 3 float64) and faces (m x 3 vertex indices).")
+      .def(py::init([](py::object vertices, py::object faces) { return mesh_from_arrays(vertices, faces); }),
+           py::arg("vertices"), py::arg("faces"),
+           "Mesh from arrays: vertices n x 3 (float64, taken exactly), faces m x 3 (integers, counter-clockwise "
+           "seen from outside).")
+      .def_property_readonly("vertices", [](const cg::Mesh& mesh) { return vec3_array(mesh.vertices); },
+                             "n x 3 float64 array (a copy)")
+      .def_property_readonly("faces",
+                             [](const cg::Mesh& mesh) {
+                               py::array_t<std::int64_t> a({static_cast<py::ssize_t>(mesh.faces.size()), py::ssize_t(3)});
+                               auto w = a.mutable_unchecked<2>();
+                               for (std::size_t i = 0; i < mesh.faces.size(); ++i)
+                                 for (int k = 0; k < 3; ++k) w(i, k) = mesh.faces[i][k];
+                               return a;
+                             },
+                             "m x 3 int64 array (a copy)")
+      .def_property_readonly("num_vertices", &cg::Mesh::num_vertices)
+      .def_property_readonly("num_faces", &cg::Mesh::num_faces)
+      .def_readonly("notes", &cg::Mesh::notes, "repairs done while reading, human readable")
+      .def("__repr__", [](const cg::Mesh& mesh) {
+        return "Mesh(" + std::to_string(mesh.num_vertices()) + " vertices, " + std::to_string(mesh.num_faces()) +
+               " faces)";
+      });
+  m.def("read_mesh", [](const std::string& path) { return without_gil([&] { return cg::read_mesh(path); }); },
+        py::arg("path"), "Reads a triangle mesh (.off, .obj, .ply, .stl); raises FileError.");
+  m.def(
+      "write_ply",
+      [](const std::string& path, const cg::Mesh& mesh, py::object face_colors, py::object vertex_colors) {
+        auto colors = [](py::object h, const char* field) {
+          std::vector<std::array<unsigned char, 3>> out;
+          auto a = py::array_t<unsigned char, py::array::c_style | py::array::forcecast>::ensure(h);
+          if (!a || a.ndim() != 2 || a.shape(1) != 3)
+            throw cg::InputError(field, "", "expected an n x 3 array of uint8 colours");
+          auto r = a.unchecked<2>();
+          for (py::ssize_t i = 0; i < a.shape(0); ++i) out.push_back({r(i, 0), r(i, 1), r(i, 2)});
+          return out;
+        };
+        std::optional<std::vector<std::array<unsigned char, 3>>> fc, vc;
+        if (!face_colors.is_none()) fc = colors(face_colors, "face_colors");
+        if (!vertex_colors.is_none()) vc = colors(vertex_colors, "vertex_colors");
+        without_gil([&] {
+          cg::write_ply(path, mesh, fc ? &*fc : nullptr, vc ? &*vc : nullptr);
+          return 0;
+        });
+      },
+      py::arg("path"), py::arg("mesh"), py::arg("face_colors") = py::none(), py::arg("vertex_colors") = py::none(),
+      "Writes the mesh as ASCII PLY (atomically), optionally with per-face and/or per-vertex RGB colours "
+      "(n x 3 uint8).");
+
+  // Objects.
+  py::class_<cg::GraspObject, ObjectPtr>(
+      m, "GraspObject",
+      "The immutable object model: mesh (or cloud), contact points (faces, vertices or cloud points) with inward "
+      "normals and neighbours, reference point c and torque scale rho.")
+      .def(py::init([](const cg::Mesh& mesh, const std::string& points, py::object center, py::object rho) {
+             return make_object(mesh, object_options(points, center, rho));
+           }),
+           py::arg("mesh"), py::kw_only(), py::arg("points") = "faces", py::arg("center") = py::none(),
+           py::arg("rho") = 1,
+           "GraspObject(mesh, points='faces'|'vertices', center=None (exact solid centroid) or (x, y, z), "
+           "rho=1 or a number or 'auto').")
+      .def_property_readonly("num_points", &cg::GraspObject::num_points)
+      .def_property_readonly("point_kind", [](const cg::GraspObject& o) { return cg::to_string(o.point_kind()); })
+      .def_property_readonly("points", [](const cg::GraspObject& o) { return vec3_array(o.float_points().points); },
+                             "contact points, n x 3 float64 (nearest doubles of the exact points)")
+      .def_property_readonly("normals", [](const cg::GraspObject& o) { return vec3_array(o.float_points().normals); },
+                             "inward normals (not unit), n x 3 float64")
+      .def_property_readonly("exact_normals", [](const cg::GraspObject& o) { return o.exact_points().exact_normals; },
+                             "True when the normals are the surface normals (faces), False for estimates")
+      .def("exact_point",
+           [](const cg::GraspObject& o, int i) {
+             if (i < 0 || static_cast<std::size_t>(i) >= o.num_points()) throw py::index_error("point index out of range");
+             return py::make_tuple(fraction_vec3(o.exact_points().points[i]), fraction_vec3(o.exact_points().normals[i]));
+           },
+           py::arg("index"), "(point, inward normal) of point `index` as tuples of Fraction")
+      .def("neighbours",
+           [](const cg::GraspObject& o, int i) {
+             if (i < 0 || static_cast<std::size_t>(i) >= o.num_points()) throw py::index_error("point index out of range");
+             const auto& p = o.exact_points();
+             return index_array(std::vector<int>(p.neighbours.begin() + p.neighbour_offsets[i],
+                                                 p.neighbours.begin() + p.neighbour_offsets[i + 1]));
+           },
+           py::arg("index"), "neighbours of point `index` (ascending int64 array)")
+      .def_property_readonly("center", [](const cg::GraspObject& o) { return fraction_vec3(o.center()); },
+                             "reference point c as a tuple of Fraction")
+      .def_property_readonly("center_given", &cg::GraspObject::center_given)
+      .def_property_readonly("rho", [](const cg::GraspObject& o) { return fraction(o.rho()); }, "torque scale (Fraction)")
+      .def_property_readonly("mesh", &cg::GraspObject::mesh, py::return_value_policy::copy)
+      .def_property_readonly("notes", &cg::GraspObject::notes)
+      .def("__repr__", [](const cg::GraspObject& o) {
+        return "GraspObject(" + std::to_string(o.num_points()) + " " + cg::to_string(o.point_kind()) + " points, rho=" +
+               cg::to_string(o.rho()) + ")";
+      });
+  m.def(
+      "load_object",
+      [](const std::string& path, const std::string& points, py::object center, py::object rho) {
+        const cg::ObjectOptions o = object_options(points, center, rho);
+        return make_object(without_gil([&] { return cg::read_mesh(path); }), o);
+      },
+      py::arg("path"), py::kw_only(), py::arg("points") = "faces", py::arg("center") = py::none(), py::arg("rho") = 1,
+      "Reads a mesh file and builds its GraspObject (see GraspObject).");
+  m.def(
+      "object_from_arrays",
+      [](py::object vertices, py::object faces, const std::string& points, py::object center, py::object rho) {
+        const cg::ObjectOptions o = object_options(points, center, rho);
+        return make_object(mesh_from_arrays(vertices, faces), o);
+      },
+      py::arg("vertices"), py::arg("faces"), py::kw_only(), py::arg("points") = "faces", py::arg("center") = py::none(),
+      py::arg("rho") = 1, "GraspObject of the mesh (V n x 3 float64, F m x 3 int).");
+  m.def(
+      "load_cloud",
+      [](const std::string& path, int neighbours, const std::string& normals, py::object center, py::object rho) {
+        const cg::PointCloud cloud = without_gil([&] { return cg::read_point_cloud(path); });
+        return make_cloud_object(cloud, neighbours, normals, center, rho);
+      },
+      py::arg("path"), py::kw_only(), py::arg("neighbours") = 8, py::arg("normals") = "outward",
+      py::arg("center") = py::none(), py::arg("rho") = 1,
+      "Reads a point cloud with normals (.ply with nx ny nz, .xyz/.txt/.pts) and builds its GraspObject: k nearest "
+      "neighbours, normals 'outward' (negated) or 'inward', centre the exact mean of the points unless given.");
+  m.def(
+      "object_from_cloud",
+      [](py::object points, py::object normals, int neighbours, const std::string& orientation, py::object center,
+         py::object rho) {
+        cg::PointCloud cloud;
+        cloud.points = to_vec3_list(points, "points");
+        cloud.normals = to_vec3_list(normals, "normals");
+        return make_cloud_object(cloud, neighbours, orientation, center, rho);
+      },
+      py::arg("points"), py::arg("normals"), py::kw_only(), py::arg("neighbours") = 8,
+      py::arg("orientation") = "outward", py::arg("center") = py::none(), py::arg("rho") = 1,
+      "GraspObject of a point cloud given as arrays (points n x 3, normals n x 3; orientation of the normals "
+      "'outward' or 'inward').");
+
+  // Contact models.
+  py::class_<cg::ContactModel>(m, "ContactModel", "Validated settings of one contact model (immutable).")
+      .def_property_readonly("type", [](const cg::ContactModel& c) { return cg::to_string(c.type()); })
+      .def_property_readonly("linearisation", [](const cg::ContactModel& c) { return cg::to_string(c.linearisation()); })
+      .def_property_readonly("mu", [](const cg::ContactModel& c) { return fraction(c.mu()); })
+      .def_property_readonly("mu_torsion", [](const cg::ContactModel& c) { return fraction(c.mu_torsion()); },
+                             "mu_l (sfl) or mu_e (sfe); 0 for hard")
+      .def_property_readonly("edges", &cg::ContactModel::edges, "m (hard, sfl) or J (sfe)")
+      .def_property_readonly("latitudes", &cg::ContactModel::latitudes, "K (sfe), 0 otherwise")
+      .def_property_readonly("primitives_per_contact", &cg::ContactModel::primitives_per_contact)
+      .def_property_readonly("outer_scale", [](const cg::ContactModel& c) { return fraction(c.outer_scale()); })
+      .def_property_readonly("sphere_points",
+                             [](const cg::ContactModel& c) {
+                               py::list out;
+                               for (const auto& p : c.sphere_points())
+                                 out.append(py::make_tuple(fraction(p[0]), fraction(p[1]), fraction(p[2])));
+                               return out;
+                             },
+                             "the primitives in normalised local coordinates (a, b, c), exact")
+      .def("with_mu", [](const cg::ContactModel& c, py::object mu) { return c.with_mu(to_exact(mu, "mu")); },
+           py::arg("mu"))
+      .def("__repr__", [](const cg::ContactModel& c) {
+        std::string s = "ContactModel(" + cg::to_string(c.type()) + ", mu=" + cg::to_string(c.mu());
+        if (c.type() != cg::ContactType::hard) s += ", mu_torsion=" + cg::to_string(c.mu_torsion());
+        if (c.type() == cg::ContactType::sfe)
+          s += ", J=" + std::to_string(c.edges()) + ", K=" + std::to_string(c.latitudes());
+        else
+          s += ", edges=" + std::to_string(c.edges());
+        return s + ", " + cg::to_string(c.linearisation()) + ")";
+      });
+  m.def(
+      "hard_finger",
+      [](py::object mu, int edges, const std::string& lin) {
+        return cg::ContactModel::hard(to_exact(mu, "mu"), edges, linearisation(lin));
+      },
+      py::arg("mu"), py::arg("edges") = 8, py::arg("linearisation") = "inner",
+      "Hard finger: friction mu > 0, m >= 3 cone edges, 'inner' or 'outer' linearisation.");
+  m.def(
+      "soft_finger_linear",
+      [](py::object mu, py::object mu_torsion, int edges, const std::string& lin) {
+        return cg::ContactModel::sfl(to_exact(mu, "mu"), to_exact(mu_torsion, "mu_torsion"), edges, linearisation(lin));
+      },
+      py::arg("mu"), py::arg("mu_torsion"), py::arg("edges") = 8, py::arg("linearisation") = "inner",
+      "Soft finger, linear model (SFL): mu, torsional coefficient mu_l, m edges (m + 2 primitives).");
+  m.def(
+      "soft_finger_elliptic",
+      [](py::object mu, py::object mu_torsion, int J, int K, const std::string& lin) {
+        return cg::ContactModel::sfe(to_exact(mu, "mu"), to_exact(mu_torsion, "mu_torsion"), J, K, linearisation(lin));
+      },
+      py::arg("mu"), py::arg("mu_torsion"), py::arg("J") = 8, py::arg("K") = 3, py::arg("linearisation") = "inner",
+      "Soft finger, elliptic model (SFE): mu, mu_e, J points per latitude, K latitudes ((2K-1)J + 2 primitives).");
+  m.def(
+      "contact_model",
+      [](const std::string& type, py::object mu, int edges, py::object mu_torsion, int J, int K, const std::string& lin) {
+        const Exact m_ = to_exact(mu, "mu");
+        auto torsion = [&] {
+          if (mu_torsion.is_none()) throw cg::InputError("mu_torsion", "", "soft-finger models need mu_torsion");
+          return to_exact(mu_torsion, "mu_torsion");
+        };
+        switch (cg::parse_contact_type(type)) {
+          case cg::ContactType::hard: return cg::ContactModel::hard(m_, edges, linearisation(lin));
+          case cg::ContactType::sfl: return cg::ContactModel::sfl(m_, torsion(), edges, linearisation(lin));
+          case cg::ContactType::sfe: return cg::ContactModel::sfe(m_, torsion(), J, K, linearisation(lin));
+        }
+        throw cg::InternalError("unknown contact type");
+      },
+      py::arg("type"), py::arg("mu"), py::arg("edges") = 8, py::arg("mu_torsion") = py::none(), py::arg("J") = 8,
+      py::arg("K") = 3, py::arg("linearisation") = "inner",
+      "The model named as on the command line: type 'hard', 'sfl' or 'sfe' with the CLI's options.");
+
+  // Wrenches and quality.
+  py::class_<Wrenches>(m, "Wrenches",
+                       "Primitive wrenches (k x 6) in exact or float arithmetic, grouped by contact.")
+      .def(py::init([](py::object wrenches, py::object contact_of) {
+             Wrenches w;
+             w.exact = to_exact_wrenches(wrenches, contact_of);
+             return w;
+           }),
+           py::arg("wrenches"), py::arg("contact_of") = py::none(),
+           "Exact wrenches from a k x 6 array (each double exactly) or rows of numbers (str/int/Fraction/float).")
+      .def_property_readonly("arithmetic", [](const Wrenches& w) { return cg::to_string(w.arith); })
+      .def_property_readonly("array", &wrench_array, "k x 6 float64 (nearest doubles)")
+      .def("exact",
+           [](const Wrenches& w) {
+             const cg::WrenchSet<Exact> e = w.as_exact();
+             py::list out;
+             for (const auto& x : e.wrenches) {
+               py::list row;
+               for (int i = 0; i < 6; ++i) row.append(fraction(x[i]));
+               out.append(row);
+             }
+             return out;
+           },
+           "the wrenches as rows of six Fraction (float wrenches: the exact values of the doubles)")
+      .def_property_readonly("contact_of", [](const Wrenches& w) { return index_array(w.contact_of()); })
+      .def_property_readonly("num_contacts", &Wrenches::num_contacts)
+      .def_property_readonly("mu_effective", [](const Wrenches& w) { return optional_fraction(w.mu_effective); },
+                             "mu times the certified generator's worst scale (exact grasp wrenches)")
+      .def("__len__", &Wrenches::size)
+      .def("__repr__", [](const Wrenches& w) {
+        return "Wrenches(" + std::to_string(w.size()) + " x 6, " + cg::to_string(w.arith) + ", " +
+               std::to_string(w.num_contacts()) + " contacts)";
+      });
+  m.def(
+      "read_wrenches", [](const std::string& path) {
+        Wrenches w;
+        w.exact = without_gil([&] { return cg::read_wrench_file(path); });
+        return w;
+      },
+      py::arg("path"), "Reads a wrench file exactly (six numbers per line, optional leading contact column).");
+  m.def(
+      "grasp_wrenches",
+      [](const cg::GraspObject& object, const std::vector<int>& contacts, const cg::ContactModel& model,
+         const std::string& arith) { return grasp_wrench_set(object, contacts, model, cg::parse_arithmetic(arith)); },
+      py::arg("object"), py::arg("contacts"), py::arg("model"), py::arg("arith") = "exact",
+      "The primitive wrenches of a grasp (point indices `contacts`) under `model`.");
+
+  py::class_<Quality>(m, "Quality", "Force-closure status and Ferrari-Canny quality.")
+      .def_readonly("arithmetic", &Quality::arithmetic, "'exact' or 'float'")
+      .def_readonly("status", &Quality::status, "'interior', 'boundary', 'outside' or 'degenerate'")
+      .def_readonly("force_closure", &Quality::force_closure)
+      .def_readonly("rank", &Quality::rank, "affine rank of the wrenches (0..6, -1 for none)")
+      .def_readonly("quality", &Quality::quality, "Q as the nearest double")
+      .def_readonly("quality_squared", &Quality::quality_squared, "Q^2: Fraction (exact) or float")
+      .def_readonly("closest_facet", &Quality::closest_facet)
+      .def_readonly("facets", &Quality::facets, "number of hull facets")
+      .def_readonly("wrenches", &Quality::wrenches, "number of wrenches")
+      .def_readonly("mu_effective", &Quality::mu_effective, "grasps: the friction radius actually used (Fraction)")
+      .def("__bool__", [](const Quality& q) { return q.force_closure; })
+      .def("__repr__", [](const Quality& q) {
+        return repr_fields("Quality", std::vector<std::pair<std::string, py::object>>{
+                                          {"status", py::str(q.status)},
+                                          {"force_closure", py::bool_(q.force_closure)},
+                                          {"rank", py::int_(q.rank)},
+                                          {"quality", py::float_(q.quality)},
+                                          {"quality_squared", q.quality_squared},
+                                          {"facets", py::int_(q.facets)},
+                                          {"arithmetic", py::str(q.arithmetic)}});
+      });
+  m.def(
+      "grasp_quality",
+      [](const cg::GraspObject& object, const std::vector<int>& contacts, const cg::ContactModel& model,
+         const std::string& arith) {
+        const Wrenches w = grasp_wrench_set(object, contacts, model, cg::parse_arithmetic(arith));
+        Quality q = wrench_set_quality(w);
+        q.mu_effective = optional_fraction(w.mu_effective);
+        return q;
+      },
+      py::arg("object"), py::arg("contacts"), py::arg("model"), py::arg("arith") = "exact",
+      "Status and quality of the grasp with contacts at point indices `contacts` ('exact' or 'float').");
+  m.def(
+      "wrench_quality",
+      [](py::object wrenches, const std::string& arith) {
+        const cg::Arithmetic a = cg::parse_arithmetic(arith);
+        if (py::isinstance<Wrenches>(wrenches) && wrenches.cast<const Wrenches&>().arith == a)
+          return wrench_set_quality(wrenches.cast<const Wrenches&>());
+        Wrenches w;
+        w.arith = a;
+        w.exact = to_exact_wrenches(wrenches);
+        if (a == cg::Arithmetic::floating) w.floating = cg::convert_wrenches<Float>(w.exact);
+        return wrench_set_quality(w);
+      },
+      py::arg("wrenches"), py::arg("arith") = "exact",
+      "Status and quality of a wrench set: Wrenches, a k x 6 array (each double exactly) or rows of numbers "
+      "(str such as '1/3', int, Fraction, float).");
+
+  py::class_<CrossCheckResult>(m, "CrossCheck", "Exact vs float on the same wrenches.")
+      .def_readonly("exact", &CrossCheckResult::exact)
+      .def_readonly("float", &CrossCheckResult::floating, "Quality, or None when the float engine failed")
+      .def_readonly("float_failed", &CrossCheckResult::float_failed)
+      .def_readonly("float_error", &CrossCheckResult::float_error)
+      .def_readonly("disagreements", &CrossCheckResult::disagreements)
+      .def_readonly("agree", &CrossCheckResult::agree);
+  m.def(
+      "cross_check",
+      [](py::object wrenches, double relative_tolerance) {
+        const cg::WrenchSet<Exact> w = to_exact_wrenches(wrenches);
+        const cg::CrossCheck c = without_gil([&] { return cg::cross_check(w.wrenches, relative_tolerance); });
+        CrossCheckResult r;
+        r.exact = make_quality(c.exact, w.size());
+        if (!c.float_failed) r.floating = py::cast(make_quality(c.floating, w.size()));
+        r.float_failed = c.float_failed;
+        r.float_error = c.float_error;
+        r.disagreements = c.disagreements;
+        r.agree = c.agree();
+        return r;
+      },
+      py::arg("wrenches"), py::arg("relative_tolerance") = 1e-9,
+      "Runs the exact and the float path on the same wrenches and lists their disagreements.");
+
+  // Independent contact regions.
+  py::class_<RegionFamily>(m, "RegionSet", "One family of regions (nominal, minimal or maximal).")
+      .def_readonly("kind", &RegionFamily::kind)
+      .def_readonly("certified", &RegionFamily::certified)
+      .def_readonly("mu", &RegionFamily::mu, "friction coefficient used (Fraction)")
+      .def_readonly("dp", &RegionFamily::dp, "position uncertainty used in the zone tests (Fraction)")
+      .def_readonly("start", &RegionFamily::start, "the starting grasp under this mu")
+      .def_readonly("regions", &RegionFamily::regions, "one int64 array of point indices per contact, start first")
+      .def_readonly("empty_reasons", &RegionFamily::empty_reasons)
+      .def_readonly("empty", &RegionFamily::empty)
+      .def_readonly("points_tested", &RegionFamily::points_tested)
+      .def_readonly("points_skipped", &RegionFamily::points_skipped)
+      .def_readonly("seconds_hull", &RegionFamily::seconds_hull)
+      .def_readonly("seconds_growing", &RegionFamily::seconds_growing)
+      .def_readonly("zones", &RegionFamily::zones,
+                    "per contact: dict(facets=[dict(index, normal, offset)], primitive_zones, zone_primitive, "
+                    "threshold_squared, rule), or None when the start grasp fails under this mu")
+      .def("__repr__", [](const RegionFamily& f) {
+        std::string s = "RegionSet(" + f.kind + (f.certified ? ", certified" : "") + ", sizes [";
+        for (std::size_t i = 0; i < f.regions.size(); ++i)
+          s += (i ? ", " : "") + std::to_string(py::len(f.regions[i]));
+        return s + "])";
+      });
+  py::class_<Icr>(m, "IcrResult", "Independent contact regions (Algorithm 1).")
+      .def_readonly("arithmetic", &Icr::arithmetic)
+      .def_readonly("contacts", &Icr::contacts)
+      .def_readonly("start", &Icr::start, "the starting grasp (nominal)")
+      .def_readonly("q_s", &Icr::q_s)
+      .def_readonly("q_r", &Icr::q_r)
+      .def_readonly("q_s_squared", &Icr::q_s_squared, "Fraction (float mode: the rational of the double)")
+      .def_readonly("q_r_squared", &Icr::q_r_squared)
+      .def_readonly("mu_min", &Icr::mu_min, "Fraction or None")
+      .def_readonly("mu_max", &Icr::mu_max, "Fraction or None")
+      .def_readonly("nominal", &Icr::nominal)
+      .def_readonly("minimal", &Icr::minimal, "RegionSet under uncertainty, else None")
+      .def_readonly("maximal", &Icr::maximal, "RegionSet under normal uncertainty (not certified), else None")
+      .def_readonly("regions_kind", &Icr::regions_kind)
+      .def_readonly("regions", &Icr::regions, "the certified regions: minimal under uncertainty, nominal otherwise")
+      .def_property_readonly("nominal_regions", [](const Icr& r) { return r.nominal.regions; })
+      .def_property_readonly("minimal_regions",
+                             [](const Icr& r) -> py::object {
+                               if (r.minimal.is_none()) return py::none();
+                               return r.minimal.attr("regions");
+                             })
+      .def_property_readonly("maximal_regions",
+                             [](const Icr& r) -> py::object {
+                               if (r.maximal.is_none()) return py::none();
+                               return r.maximal.attr("regions");
+                             })
+      .def_property_readonly("region_sizes",
+                             [](const Icr& r) {
+                               std::vector<std::size_t> s;
+                               for (auto a : r.regions) s.push_back(py::len(a));
+                               return s;
+                             })
+      .def("__repr__", [](const Icr& r) {
+        std::string s = "IcrResult(q_s=" + cg::format_double(r.q_s) + ", q_r=" + cg::format_double(r.q_r) + ", " +
+                        r.regions_kind + " regions [";
+        for (std::size_t i = 0; i < r.regions.size(); ++i) s += (i ? ", " : "") + std::to_string(py::len(r.regions[i]));
+        return s + "])";
+      });
+  m.def(
+      "independent_contact_regions",
+      [](const cg::GraspObject& object, const std::vector<int>& contacts, const cg::ContactModel& model,
+         py::object alpha, py::object qr, const std::string& rule, py::object kappa, py::object theta, py::object dp,
+         const std::string& arith) {
+        cg::IcrSettings s{model, contacts, optional_exact(alpha, "alpha"), optional_exact(qr, "qr"),
+                          cg::parse_inclusion_rule(rule), {}};
+        s.uncertainty.kappa = to_exact(kappa, "kappa");
+        s.uncertainty.theta_degrees = to_exact(theta, "normal-uncertainty");
+        s.uncertainty.dp = to_exact(dp, "position-uncertainty");
+        if (cg::parse_arithmetic(arith) == cg::Arithmetic::exact) {
+          const auto r = without_gil([&] { return cg::independent_contact_regions<Exact>(object, s); });
+          return make_icr(r, s);
+        }
+        const auto r = without_gil([&] { return cg::independent_contact_regions<Float>(object, s); });
+        return make_icr(r, s);
+      },
+      py::arg("object"), py::arg("contacts"), py::arg("model"), py::kw_only(), py::arg("alpha") = py::none(),
+      py::arg("qr") = py::none(), py::arg("rule") = "primitive", py::arg("kappa") = 1, py::arg("theta") = 0,
+      py::arg("dp") = 0, py::arg("arith") = "exact",
+      "ICRs around the starting grasp `contacts` (as `certgrasp icr`): exactly one of alpha (Q_r = alpha Q_s, "
+      "0 < alpha <= 1) or qr (absolute Q_r); rule 'primitive' or 'paper'; friction uncertainty kappa >= 1; "
+      "normal uncertainty theta (degrees); position uncertainty dp (mesh units); arith 'exact' or 'float'.");
+
+  // Grasp synthesis.
+  py::class_<SynthGrasp>(m, "SynthesizedGrasp", "A locally optimal force-closure grasp found by synthesize().")
+      .def_readonly("contacts", &SynthGrasp::contacts, "point indices, ascending")
+      .def_readonly("float_quality", &SynthGrasp::float_quality)
+      .def_readonly("exact", &SynthGrasp::exact, "exact status and Q^2 (certified)")
+      .def_readonly("local_optimum_verified", &SynthGrasp::local_optimum_verified)
+      .def_readonly("mu_effective", &SynthGrasp::mu_effective)
+      .def_readonly("restart", &SynthGrasp::restart)
+      .def_readonly("neighbour_moves_checked", &SynthGrasp::neighbour_moves_checked)
+      .def_readonly("refinements", &SynthGrasp::refinements)
+      .def("__repr__", [](const SynthGrasp& g) {
+        return "SynthesizedGrasp(contacts=" + py::repr(g.contacts.attr("tolist")()).cast<std::string>() +
+               ", quality_squared=" + py::repr(g.exact.quality_squared).cast<std::string>() + ")";
+      });
+  py::class_<Synthesis>(m, "SynthesisResult", "Result of synthesize().")
+      .def_readonly("grasps", &Synthesis::grasps, "best first (by exact Q^2)")
+      .def_readonly("evaluations", &Synthesis::evaluations)
+      .def_readonly("hull_failures", &Synthesis::hull_failures)
+      .def_readonly("exact_evaluations", &Synthesis::exact_evaluations)
+      .def_readonly("restarts_done", &Synthesis::restarts_done)
+      .def_readonly("local_optima", &Synthesis::local_optima)
+      .def_readonly("budget_exhausted", &Synthesis::budget_exhausted)
+      .def_readonly("seconds", &Synthesis::seconds)
+      .def_readonly("message", &Synthesis::message);
+  m.def(
+      "synthesize",
+      [](const cg::GraspObject& object, const cg::ContactModel& model, int fingers, std::uint64_t seed, int restarts,
+         int max_iterations, double time_budget, int best, int min_spacing, std::optional<std::vector<int>> initial,
+         bool verify_local_optimum, py::object progress) {
+        const cg::SynthesisSettings s{.model = model,
+                                      .fingers = fingers,
+                                      .seed = seed,
+                                      .restarts = restarts,
+                                      .max_iterations = max_iterations,
+                                      .time_budget_seconds = time_budget,
+                                      .best = best,
+                                      .min_spacing = min_spacing,
+                                      .initial = initial.value_or(std::vector<int>{}),
+                                      .verify_local_optimum = verify_local_optimum};
+        // Called by the search with the GIL released: takes it, lets Ctrl-C interrupt, forwards.
+        const cg::SynthesisProgress callback = [&progress](int restart, int iteration, double best_q) {
+          py::gil_scoped_acquire gil;
+          if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+          if (!progress.is_none()) progress(restart, iteration, best_q);
+        };
+        const cg::SynthesisResult r = without_gil([&] { return cg::synthesize(object, s, callback); });
+        Synthesis out;
+        for (const auto& g : r.grasps) {
+          SynthGrasp sg;
+          sg.contacts = index_array(g.contacts);
+          sg.float_quality = g.float_quality;
+          sg.exact = make_quality(g.exact, g.contacts.size() * static_cast<std::size_t>(model.primitives_per_contact()));
+          sg.exact.mu_effective = fraction(g.mu_effective);
+          sg.local_optimum_verified = g.local_optimum_verified;
+          sg.mu_effective = fraction(g.mu_effective);
+          sg.restart = g.restart;
+          sg.neighbour_moves_checked = g.neighbour_moves_checked;
+          sg.refinements = g.refinements;
+          out.grasps.append(py::cast(std::move(sg)));
+        }
+        out.evaluations = r.evaluations;
+        out.hull_failures = r.hull_failures;
+        out.exact_evaluations = r.exact_evaluations;
+        out.restarts_done = r.restarts_done;
+        out.local_optima = r.local_optima;
+        out.budget_exhausted = r.budget_exhausted;
+        out.seconds = r.seconds;
+        out.message = r.message;
+        return out;
+      },
+      py::arg("object"), py::arg("model"), py::arg("fingers"), py::kw_only(), py::arg("seed") = 1,
+      py::arg("restarts") = 8, py::arg("max_iterations") = 200, py::arg("time_budget") = 0.0, py::arg("best") = 1,
+      py::arg("min_spacing") = 0, py::arg("initial") = py::none(), py::arg("verify_local_optimum") = true,
+      py::arg("progress") = py::none(),
+      "Locally optimal force-closure grasps by hill climbing with random restarts (float search, exact "
+      "certification of the returned grasps). progress(restart, iteration, best_q) is called during the search; "
+      "Ctrl-C interrupts it.");
+}

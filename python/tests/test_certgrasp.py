@@ -1,0 +1,358 @@
+"""Tests of the Python module certgrasp (plain unittest; run by CTest as `python_bindings`).
+
+Environment (set by python/CMakeLists.txt; defaults for a run by hand from a checkout with ./build):
+  CERTGRASP_PYTHON_DIR  directory holding the built module (build/python)
+  CERTGRASP_CLI         the build's certgrasp executable, used as the reference
+  CERTGRASP_SOURCE_DIR  the source tree (data/, python/README.md)
+"""
+
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import unittest
+from fractions import Fraction
+
+SOURCE_DIR = os.environ.get(
+    "CERTGRASP_SOURCE_DIR", os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
+PYTHON_DIR = os.environ.get("CERTGRASP_PYTHON_DIR", os.path.join(SOURCE_DIR, "build", "python"))
+CLI = os.environ.get("CERTGRASP_CLI", os.path.join(SOURCE_DIR, "build", "certgrasp"))
+sys.path.insert(0, PYTHON_DIR)
+
+import numpy as np  # noqa: E402
+
+import certgrasp  # noqa: E402
+
+BOX = os.path.join(SOURCE_DIR, "data", "box.off")
+CROSS = os.path.join(SOURCE_DIR, "data", "cross_polytope.txt")
+CLOUD = os.path.join(SOURCE_DIR, "data", "sphere_cloud.xyz")
+GRASP = [2140, 2212, 2408, 2646]
+
+
+def cross_polytope():
+    w = np.zeros((12, 6))
+    for i in range(6):
+        w[2 * i, i] = 1
+        w[2 * i + 1, i] = -1
+    return w
+
+
+def run_cli(*args):
+    """Runs the build's CLI; returns stdout (raises with stderr on failure)."""
+    p = subprocess.run([CLI, *args], capture_output=True, text=True, cwd=SOURCE_DIR, timeout=300)
+    if p.returncode != 0:
+        raise AssertionError(f"certgrasp {' '.join(args)} failed ({p.returncode}): {p.stderr}")
+    return p.stdout
+
+
+def cli_icr(*args):
+    with tempfile.TemporaryDirectory() as d:
+        out = os.path.join(d, "result.json")
+        run_cli("icr", "--mesh", BOX, "--contacts", ",".join(map(str, GRASP)), "--quiet", "--out", out, *args)
+        with open(out) as f:
+            return json.load(f)
+
+
+def regions_as_lists(regions):
+    return [list(map(int, r)) for r in regions]
+
+
+class Box:
+    """One box object and model, shared by the tests (building the object is the slow part)."""
+    _obj = None
+
+    @classmethod
+    def obj(cls):
+        if cls._obj is None:
+            cls._obj = certgrasp.load_object(BOX)
+        return cls._obj
+
+
+class WrenchQualityTest(unittest.TestCase):
+    def test_cross_polytope_array_is_one_sixth_exactly(self):
+        q = certgrasp.wrench_quality(cross_polytope())
+        self.assertEqual(q.status, "interior")
+        self.assertTrue(q.force_closure)
+        self.assertEqual(q.rank, 6)
+        self.assertEqual(q.facets, 64)
+        self.assertIsInstance(q.quality_squared, Fraction)
+        self.assertEqual(q.quality_squared, Fraction(1, 6))
+        self.assertAlmostEqual(q.quality, 6 ** -0.5, places=15)
+
+    def test_cross_polytope_file_and_exact_rows(self):
+        w = certgrasp.read_wrenches(CROSS)
+        self.assertEqual(len(w), 12)
+        self.assertEqual(certgrasp.wrench_quality(w).quality_squared, Fraction(1, 6))
+        # Exact input: rows of strings and fractions; scaling by 1/3 scales Q^2 by 1/9.
+        rows = [[str(Fraction(int(x), 3)) for x in r] for r in cross_polytope()]
+        self.assertEqual(certgrasp.wrench_quality(rows).quality_squared, Fraction(1, 54))
+        rows = [[Fraction(int(x), 3) for x in r] for r in cross_polytope()]
+        self.assertEqual(certgrasp.wrench_quality(rows).quality_squared, Fraction(1, 54))
+        self.assertEqual(certgrasp.Wrenches(rows).exact()[0][0], Fraction(1, 3))
+
+    def test_float_mode(self):
+        q = certgrasp.wrench_quality(cross_polytope(), arith="float")
+        self.assertEqual(q.arithmetic, "float")
+        self.assertTrue(q.force_closure)
+        self.assertIsInstance(q.quality_squared, float)
+        self.assertAlmostEqual(q.quality, 6 ** -0.5, places=12)
+
+    def test_boundary_wrenches_match_cli(self):
+        path = os.path.join(SOURCE_DIR, "data", "boundary_wrenches.txt")
+        cli = json.loads(run_cli("quality", "--wrenches", path, "--json"))
+        q = certgrasp.wrench_quality(certgrasp.read_wrenches(path))
+        self.assertEqual(q.status, cli["status"])
+        self.assertEqual(q.force_closure, cli["force_closure"])
+        c = certgrasp.cross_check(certgrasp.read_wrenches(path))
+        self.assertEqual(c.exact.status, cli["status"])
+        self.assertIsInstance(c.disagreements, list)
+
+    def test_degenerate(self):
+        q = certgrasp.wrench_quality(cross_polytope()[:10])
+        self.assertEqual(q.status, "degenerate")
+        self.assertEqual(q.rank, 5)
+        self.assertFalse(q)
+
+
+class GraspTest(unittest.TestCase):
+    def test_box_grasp_matches_cli_exactly(self):
+        model = certgrasp.hard_finger(mu="1/2", edges=8)
+        q = certgrasp.grasp_quality(Box.obj(), GRASP, model)
+        self.assertTrue(q.force_closure)
+        self.assertEqual(q.status, "interior")
+        cli = json.loads(run_cli("quality", "--mesh", BOX, "--contacts", ",".join(map(str, GRASP)),
+                                 "--model", "hard", "--mu", "1/2", "--edges", "8", "--json"))
+        self.assertIsInstance(q.quality_squared, Fraction)
+        self.assertEqual(q.quality_squared, Fraction(cli["quality_squared"]))
+        self.assertEqual(q.quality, cli["quality"])
+        self.assertEqual(q.facets, cli["facets"])
+        self.assertEqual(q.rank, cli["rank"])
+        self.assertEqual(q.mu_effective, Fraction(cli["mu_effective"]))
+        self.assertEqual(Box.obj().center, tuple(Fraction(c) for c in cli["center"]))
+
+    def test_box_grasp_float_matches_cli(self):
+        model = certgrasp.hard_finger(mu="1/2")
+        q = certgrasp.grasp_quality(Box.obj(), GRASP, model, arith="float")
+        cli = json.loads(run_cli("quality", "--mesh", BOX, "--contacts", ",".join(map(str, GRASP)),
+                                 "--mu", "1/2", "--arith", "float", "--json"))
+        self.assertEqual(q.status, cli["status"])
+        self.assertEqual(q.quality, cli["quality"])
+
+    def test_soft_finger_matches_cli(self):
+        model = certgrasp.soft_finger_elliptic(mu="0.5", mu_torsion="0.2", J=6, K=2)
+        self.assertEqual(model, model)  # a plain object
+        self.assertEqual(model.primitives_per_contact, (2 * 2 - 1) * 6 + 2)
+        q = certgrasp.grasp_quality(Box.obj(), GRASP, model)
+        cli = json.loads(run_cli("quality", "--mesh", BOX, "--contacts", ",".join(map(str, GRASP)),
+                                 "--model", "sfe", "--mu", "0.5", "--mu-torsion", "0.2", "--J", "6", "--K", "2",
+                                 "--json"))
+        self.assertEqual(q.quality_squared, Fraction(cli["quality_squared"]))
+        sfl = certgrasp.contact_model("sfl", mu="1/2", mu_torsion="1/5", edges=6)
+        self.assertEqual((sfl.type, sfl.mu, sfl.mu_torsion, sfl.edges), ("sfl", Fraction(1, 2), Fraction(1, 5), 6))
+
+    def test_numbers_in_and_out(self):
+        for mu in ("1/2", "0.5", Fraction(1, 2), 0.5):
+            self.assertEqual(certgrasp.hard_finger(mu).mu, Fraction(1, 2))
+        self.assertEqual(certgrasp.hard_finger("0.3").mu, Fraction(3, 10))
+        self.assertEqual(certgrasp.hard_finger(0.3).mu, Fraction(0.3))  # the double, exactly
+        self.assertEqual(certgrasp.hard_finger(2).mu, 2)
+        self.assertEqual(certgrasp.hard_finger(np.float64(0.25)).mu, Fraction(1, 4))
+
+    def test_object_from_arrays_equals_file(self):
+        mesh = certgrasp.read_mesh(BOX)
+        V, F = mesh.vertices, mesh.faces
+        self.assertEqual(V.shape, (mesh.num_vertices, 3))
+        self.assertEqual(V.dtype, np.float64)
+        self.assertEqual(F.shape, (mesh.num_faces, 3))
+        obj = certgrasp.object_from_arrays(V, F.astype(np.int32))
+        self.assertEqual(obj.num_points, Box.obj().num_points)
+        self.assertEqual(obj.center, Box.obj().center)
+        np.testing.assert_array_equal(obj.points, Box.obj().points)
+        model = certgrasp.hard_finger("1/2")
+        self.assertEqual(certgrasp.grasp_quality(obj, GRASP, model).quality_squared,
+                         certgrasp.grasp_quality(Box.obj(), GRASP, model).quality_squared)
+        # Same mesh, given as Python lists and as a Mesh.
+        obj2 = certgrasp.GraspObject(certgrasp.Mesh(V.tolist(), F.tolist()), rho="auto")
+        self.assertEqual(obj2.num_points, obj.num_points)
+        self.assertGreater(obj2.rho, 0)
+
+    def test_object_accessors(self):
+        obj = Box.obj()
+        self.assertEqual(obj.point_kind, "faces")
+        self.assertEqual(obj.points.shape, (obj.num_points, 3))
+        self.assertEqual(obj.normals.shape, (obj.num_points, 3))
+        self.assertTrue(obj.exact_normals)
+        self.assertEqual(obj.rho, 1)
+        p, n = obj.exact_point(GRASP[0])
+        self.assertTrue(all(isinstance(x, Fraction) for x in p + n))
+        nb = obj.neighbours(GRASP[0])
+        self.assertEqual(nb.dtype, np.int64)
+        self.assertEqual(len(nb), 3)
+        v = certgrasp.load_object(BOX, points="vertices")
+        self.assertEqual(v.point_kind, "vertices")
+        self.assertFalse(v.exact_normals)
+
+    def test_wrenches_of_a_grasp(self):
+        model = certgrasp.hard_finger("1/2", edges=8)
+        w = certgrasp.grasp_wrenches(Box.obj(), GRASP, model)
+        self.assertEqual(w.array.shape, (32, 6))
+        np.testing.assert_array_equal(w.contact_of, np.repeat(np.arange(4), 8))
+        self.assertEqual(w.num_contacts, 4)
+        self.assertEqual(certgrasp.wrench_quality(w).quality_squared,
+                         certgrasp.grasp_quality(Box.obj(), GRASP, model).quality_squared)
+        self.assertTrue(certgrasp.cross_check(w).agree)
+
+    def test_point_cloud(self):
+        cloud = certgrasp.load_cloud(CLOUD, neighbours=8)
+        self.assertEqual(cloud.point_kind, "cloud")
+        self.assertEqual(cloud.num_points, 2000)
+        self.assertFalse(cloud.exact_normals)
+        obj = certgrasp.object_from_cloud(cloud.points, -cloud.normals, orientation="outward")
+        self.assertEqual(obj.num_points, 2000)
+
+
+class IcrTest(unittest.TestCase):
+    def test_nominal_regions_match_cli(self):
+        model = certgrasp.hard_finger(mu="1/2", edges=8)
+        icr = certgrasp.independent_contact_regions(Box.obj(), GRASP, model, alpha="1/2")
+        cli = cli_icr("--mu", "1/2", "--alpha", "1/2")
+        self.assertEqual(icr.regions_kind, cli["regions_kind"])
+        self.assertEqual(regions_as_lists(icr.regions), cli["regions"])
+        self.assertTrue(all(r.dtype == np.int64 for r in icr.regions))
+        self.assertEqual([int(r[0]) for r in icr.regions], GRASP)
+        self.assertEqual(icr.q_s_squared, Fraction(cli["q_s_squared"]))
+        self.assertEqual(icr.q_r_squared, Fraction(cli["q_r_squared"]))
+        self.assertEqual(icr.q_r_squared, icr.q_s_squared / 4)
+        self.assertEqual((icr.q_s, icr.q_r), (cli["q_s"], cli["q_r"]))
+        self.assertIsNone(icr.mu_min)
+        self.assertIsNone(icr.minimal)
+        self.assertTrue(icr.nominal.certified)
+        zones = icr.nominal.zones
+        self.assertEqual(len(zones), 4)
+        self.assertEqual(zones[0]["threshold_squared"], icr.q_r_squared)
+        self.assertEqual([[str(x) for x in f["normal"]] for f in zones[0]["facets"]],
+                         [f["normal"] for f in cli["zones"][0]["facets"]])
+
+    def test_regions_under_uncertainty_match_cli(self):
+        model = certgrasp.hard_finger(mu="1/2", edges=8)
+        icr = certgrasp.independent_contact_regions(Box.obj(), GRASP, model, qr="0.04", kappa="5/4", theta=2,
+                                                    dp="0.005")
+        cli = cli_icr("--mu", "1/2", "--qr", "0.04", "--kappa", "5/4", "--normal-uncertainty", "2",
+                      "--position-uncertainty", "0.005")
+        self.assertEqual(icr.regions_kind, "minimal")
+        self.assertEqual(regions_as_lists(icr.regions), cli["regions"])
+        self.assertEqual(regions_as_lists(icr.minimal_regions), cli["regions"])
+        self.assertEqual(regions_as_lists(icr.nominal_regions), cli["nominal_regions"])
+        self.assertEqual(regions_as_lists(icr.maximal_regions), cli["maximal_regions"])
+        self.assertIsInstance(icr.mu_min, Fraction)
+        self.assertEqual(icr.mu_min, Fraction(cli["mu_min"]))
+        self.assertEqual(icr.mu_max, Fraction(cli["mu_max"]))
+        self.assertEqual(icr.q_r_squared, Fraction(4, 100) ** 2)
+        self.assertEqual(icr.minimal.dp, Fraction(5, 1000))
+        self.assertFalse(icr.maximal.certified)
+
+    def test_paper_rule_and_float_match_cli(self):
+        model = certgrasp.hard_finger(mu="1/2", edges=8)
+        icr = certgrasp.independent_contact_regions(Box.obj(), GRASP, model, alpha="1/2", rule="paper")
+        self.assertEqual(regions_as_lists(icr.regions), cli_icr("--mu", "1/2", "--alpha", "1/2", "--rule", "paper")["regions"])
+        icr = certgrasp.independent_contact_regions(Box.obj(), GRASP, model, alpha="1/2", arith="float")
+        self.assertEqual(icr.arithmetic, "float")
+        self.assertEqual(regions_as_lists(icr.regions), cli_icr("--mu", "1/2", "--alpha", "1/2", "--arith", "float")["regions"])
+
+
+class ErrorTest(unittest.TestCase):
+    def test_input_errors_are_value_errors(self):
+        with self.assertRaises(ValueError) as e:
+            certgrasp.hard_finger(mu="-1")
+        self.assertIsInstance(e.exception, certgrasp.InputError)
+        self.assertEqual(e.exception.field, "mu")
+        self.assertIn("must be > 0", str(e.exception))
+        with self.assertRaises(ValueError):
+            certgrasp.hard_finger(mu="abc")
+        with self.assertRaises(ValueError):
+            certgrasp.hard_finger(mu="1/2", edges=2)
+        with self.assertRaises(ValueError):
+            certgrasp.wrench_quality(np.zeros((3, 5)))
+        with self.assertRaises(ValueError):
+            certgrasp.wrench_quality(cross_polytope(), arith="double")
+        with self.assertRaises(ValueError):
+            certgrasp.grasp_quality(Box.obj(), [2140, 2140, 2408], certgrasp.hard_finger("1/2"))
+        with self.assertRaises(ValueError):
+            certgrasp.grasp_quality(Box.obj(), [10 ** 8, 1, 2], certgrasp.hard_finger("1/2"))
+        with self.assertRaises(ValueError):
+            certgrasp.independent_contact_regions(Box.obj(), GRASP, certgrasp.hard_finger("1/2"))  # no alpha/qr
+        with self.assertRaises(ValueError):
+            certgrasp.independent_contact_regions(Box.obj(), GRASP, certgrasp.hard_finger("1/2"), alpha=2)
+        with self.assertRaises(ValueError):
+            certgrasp.Mesh([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 3]])
+        with self.assertRaises(TypeError):
+            certgrasp.hard_finger(mu=object())
+
+    def test_file_errors(self):
+        with self.assertRaises(OSError) as e:
+            certgrasp.load_object(os.path.join(SOURCE_DIR, "data", "no-such-mesh.off"))
+        self.assertIsInstance(e.exception, certgrasp.FileError)
+        self.assertIn("no-such-mesh.off", str(e.exception))
+        with tempfile.TemporaryDirectory() as d:
+            bad = os.path.join(d, "bad.txt")
+            with open(bad, "w") as f:
+                f.write("1 2 3\n")
+            with self.assertRaises(ValueError) as e:
+                certgrasp.read_wrenches(bad)
+            self.assertEqual(e.exception.line, 1)
+
+    def test_geometry_errors_are_runtime_errors(self):
+        model = certgrasp.hard_finger(mu="1/2")
+        # Two contacts on the same face side: not force closure, so no ICRs.
+        with self.assertRaises(RuntimeError) as e:
+            certgrasp.independent_contact_regions(Box.obj(), [2140, 2139], model, alpha="1/2")
+        self.assertIsInstance(e.exception, certgrasp.GeometryError)
+        self.assertIn("not force closure", str(e.exception))
+        # An open mesh (one triangle) has no solid centroid.
+        with self.assertRaises(RuntimeError):
+            certgrasp.object_from_arrays(np.eye(3), np.array([[0, 1, 2]]))
+
+
+class ReadmeExampleTest(unittest.TestCase):
+    def test_python_readme_example(self):
+        with open(os.path.join(SOURCE_DIR, "python", "README.md")) as f:
+            code = re.search(r"```python\n(.*?)```", f.read(), re.S).group(1)
+        self.assertLessEqual(len(code.strip().splitlines()), 5)
+        cwd = os.getcwd()
+        os.chdir(SOURCE_DIR)
+        try:
+            env = {}
+            exec(code, env)
+        finally:
+            os.chdir(cwd)
+        self.assertTrue(env["q"].force_closure)
+        self.assertEqual(regions_as_lists(env["icr"].regions), cli_icr("--mu", "1/2", "--alpha", "1/2")["regions"])
+
+
+class SynthesisTest(unittest.TestCase):
+    def test_synthesize_small(self):
+        model = certgrasp.hard_finger(mu="1/2")
+        calls = []
+        r = certgrasp.synthesize(Box.obj(), model, 4, seed=3, restarts=1, max_iterations=10,
+                                 verify_local_optimum=False, progress=lambda *a: calls.append(a))
+        self.assertTrue(calls)
+        self.assertGreater(r.evaluations, 0)
+        self.assertEqual(r.restarts_done, 1)
+        for g in r.grasps:
+            self.assertTrue(g.exact.force_closure)
+            self.assertEqual(g.exact.quality_squared,
+                             certgrasp.grasp_quality(Box.obj(), list(g.contacts), model).quality_squared)
+        with self.assertRaises(ValueError):
+            certgrasp.synthesize(Box.obj(), model, 1)
+
+    def test_progress_exception_propagates(self):
+        def stop(*_):
+            raise KeyError("stop")
+        with self.assertRaises(KeyError):
+            certgrasp.synthesize(Box.obj(), certgrasp.hard_finger("1/2"), 4, restarts=1, progress=stop)
+
+
+if __name__ == "__main__":
+    unittest.main()

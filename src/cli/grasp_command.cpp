@@ -1,0 +1,209 @@
+// certgrasp grasp: synthesis of locally optimal force-closure grasps on a mesh (hill climbing
+// over mesh neighbours with restarts, float search, exact certification of the result).
+#include <charconv>
+#include <chrono>
+#include <iostream>
+#include <memory>
+
+#include "certgrasp/errors.hpp"
+#include "certgrasp/synthesis/grasp_search.hpp"
+#include "cli_common.hpp"
+#include "commands.hpp"
+
+namespace certgrasp::cli {
+
+namespace {
+
+struct GraspOptions {
+  ModelOptions model;
+  std::string fingers;
+  std::string seed = "1";
+  std::string restarts = "8";
+  std::string iterations = "200";
+  std::string time_budget = "0";
+  std::string best = "1";
+  std::string min_spacing = "0";
+  std::string initial;
+  bool no_verify = false;
+  bool json = false;
+  bool quiet = false;
+};
+
+std::uint64_t parse_seed(const std::string& text) {
+  std::uint64_t v = 0;
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (text.empty() || ec != std::errc() || ptr != end)
+    throw InputError("seed", text, "must be an integer between 0 and 18446744073709551615");
+  return v;
+}
+
+double parse_seconds(const std::string& text) {
+  const Exact q = parse_rational(text, "time-budget");
+  if (sgn(q) < 0) throw InputError("time-budget", text, "must be >= 0 (0 = no limit)");
+  return to_double(q);
+}
+
+std::string status_word(const SynthesizedGrasp& g) {
+  return g.local_optimum_verified ? "local optimum (verified exactly)"
+                                  : "NOT verified as a local optimum";
+}
+
+Json grasp_json(const SynthesizedGrasp& g, bool verify) {
+  Json j;
+  j["contacts"] = g.contacts;
+  j["status"] = to_string(g.exact.status);
+  j["force_closure"] = g.exact.force_closure();
+  j["quality_squared"] = to_string(g.exact.quality_squared);
+  j["quality"] = g.exact.quality;
+  j["float_quality"] = g.float_quality;
+  j["rank"] = g.exact.rank;
+  j["facets"] = g.exact.num_facets;
+  j["local_optimum_verified"] = g.local_optimum_verified;
+  j["verification"] = verify ? "exact" : "skipped";
+  j["neighbour_moves_checked"] = g.neighbour_moves_checked;
+  j["refinements"] = g.refinements;
+  j["restart"] = g.restart;
+  j["mu_effective"] = to_string(g.mu_effective);
+  j["mu_effective_double"] = to_double(g.mu_effective);
+  return j;
+}
+
+int run(const GraspOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (o.fingers.empty()) throw InputError("fingers", "", "--fingers N is required");
+  const ContactModel model = o.model.contact_model();
+  const GraspObject object = o.model.object();
+  std::vector<int> initial;
+  if (!o.initial.empty()) initial = parse_index_list(o.initial, "initial");
+  const SynthesisSettings s{model,
+                            parse_int(o.fingers, "fingers", 2, 1000000),
+                            parse_seed(o.seed),
+                            parse_int(o.restarts, "restarts", 1, 100000000),
+                            parse_int(o.iterations, "iterations", 0, 100000000),
+                            parse_seconds(o.time_budget),
+                            parse_int(o.best, "best", 1, 1000000),
+                            parse_int(o.min_spacing, "min-spacing", 0, 1000000),
+                            initial,
+                            !o.no_verify};
+
+  // Progress on stderr: one line per restart, and at most one per second within a climb.
+  SynthesisProgress progress;
+  auto last = std::make_shared<std::chrono::steady_clock::time_point>(t0);
+  if (!o.quiet) {
+    progress = [restarts = s.restarts, last](int restart, int iteration, double best) {
+      const auto now = std::chrono::steady_clock::now();
+      if (iteration != 0 && now - *last < std::chrono::seconds(1)) return;
+      *last = now;
+      std::cerr << "certgrasp grasp: restart " << restart + 1 << "/" << restarts
+                << ", iteration " << iteration << ", best Q so far "
+                << (best > 0 ? format_double(best) : std::string("none (no force closure yet)"))
+                << std::endl;
+    };
+  }
+  const SynthesisResult r = synthesize(object, s, progress);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  if (!o.quiet)
+    std::cerr << "certgrasp grasp: done: " << r.restarts_done << " restart(s), " << r.evaluations
+              << " float and " << r.exact_evaluations << " exact evaluations, "
+              << format_double(seconds) << " s" << std::endl;
+
+  Json out;
+  out["command"] = "grasp";
+  out[o.model.mesh.empty() ? "cloud" : "mesh"] = o.model.object_path();
+  out["settings"] = o.model.to_json();
+  out["fingers"] = s.fingers;
+  out["seed"] = s.seed;
+  out["restarts"] = s.restarts;
+  out["iterations"] = s.max_iterations;
+  out["time_budget_seconds"] = s.time_budget_seconds;
+  out["best"] = s.best;
+  out["min_spacing"] = s.min_spacing;
+  if (!s.initial.empty()) out["initial"] = s.initial;
+  out["num_points"] = object.num_points();
+  out["center"] = vec3_json(object.center());
+  out["center_given"] = object.center_given();
+  out["rho"] = to_string(object.rho());
+  out["primitives_per_contact"] = model.primitives_per_contact();
+  Json grasps = Json::array();
+  for (const auto& g : r.grasps) grasps.push_back(grasp_json(g, s.verify_local_optimum));
+  out["grasps"] = grasps;
+  out["found"] = !r.grasps.empty();
+  out["evaluations"] = r.evaluations;
+  out["exact_evaluations"] = r.exact_evaluations;
+  out["hull_failures"] = r.hull_failures;
+  out["restarts_done"] = r.restarts_done;
+  out["local_optima"] = r.local_optima;
+  out["budget_exhausted"] = r.budget_exhausted;
+  out["message"] = r.message;
+  out["seconds"] = seconds;
+  if (!object.notes().empty()) out["notes"] = object.notes();
+
+  if (o.json) {
+    std::cout << out.dump(2) << '\n';
+  } else {
+    std::cout << "certgrasp grasp: " << s.fingers << " contacts on " << o.model.object_path() << " ("
+              << object.num_points() << " " << to_string(object.point_kind()) << "), model " << o.model.model
+              << ", mu " << o.model.mu << ", seed " << s.seed << "\n";
+    std::cout << "  search: " << r.restarts_done << " restart(s), " << r.evaluations
+              << " float evaluations (" << r.hull_failures << " hull failures), "
+              << r.exact_evaluations << " exact, " << format_double(seconds) << " s\n";
+    for (std::size_t k = 0; k < r.grasps.size(); ++k) {
+      const auto& g = r.grasps[k];
+      std::cout << "  grasp " << k + 1 << ": contacts ";
+      for (std::size_t i = 0; i < g.contacts.size(); ++i)
+        std::cout << (i ? "," : "") << g.contacts[i];
+      std::cout << "\n    status: " << to_string(g.exact.status) << " (exact), "
+                << (s.verify_local_optimum ? status_word(g) : "local optimum not checked (--no-verify)")
+                << "\n    quality Q = " << format_double(g.exact.quality)
+                << "   (Q^2 = " << to_string(g.exact.quality_squared) << ", exact; float Q "
+                << format_double(g.float_quality) << ")\n";
+    }
+    if (!r.message.empty()) std::cout << "  note: " << r.message << "\n";
+    for (const auto& n : object.notes()) std::cout << "  note: " << n << "\n";
+  }
+  if (r.grasps.empty()) {
+    std::cerr << "certgrasp: error: " << r.message << "\n";
+    return kGeometry;
+  }
+  return kOk;
+}
+
+}  // namespace
+
+void register_grasp(CLI::App& app, int& result) {
+  auto opts = std::make_shared<GraspOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "grasp", "find locally optimal force-closure grasps on a mesh or point cloud (float search, exact certificate)");
+  sub->footer(
+      "Hill climbing over point neighbours from random (or --initial) starts with restarts; the\n"
+      "search uses the float quality, the returned grasps are certified in exact arithmetic and\n"
+      "checked exactly to be local optima (no single neighbour move improves Q^2).\n"
+      "Progress goes to stderr (silence with --quiet). Exit code 3: no force-closure grasp found.\n"
+      "Examples:\n"
+      "  certgrasp grasp --mesh data/box.off --fingers 4 --model hard --mu 1/2 --json\n"
+      "  certgrasp grasp --mesh data/cylinder.off --fingers 3 --model sfl --mu 0.3 --mu-torsion 0.1 \\\n"
+      "      --seed 7 --restarts 16 --best 3 --min-spacing 4 --time-budget 30");
+  opts->model.add_to(*sub, true);
+  sub->add_option("--fingers,-n", opts->fingers, "number of contacts n >= 2")->required();
+  sub->add_option("--seed", opts->seed, "random seed (the result is deterministic for a seed)")
+      ->capture_default_str();
+  sub->add_option("--restarts", opts->restarts, "number of climbs from different starts")
+      ->capture_default_str();
+  sub->add_option("--iterations", opts->iterations, "accepted moves per climb at most")
+      ->capture_default_str();
+  sub->add_option("--time-budget", opts->time_budget, "wall-time bound of the search in seconds (0 = none)")
+      ->capture_default_str();
+  sub->add_option("--best", opts->best, "number of distinct grasps to return")->capture_default_str();
+  sub->add_option("--min-spacing", opts->min_spacing,
+                  "minimum Hausdorff distance in neighbour hops between returned grasps")
+      ->capture_default_str();
+  sub->add_option("--initial", opts->initial, "start the first climb from these point indices i,j,k,...");
+  sub->add_flag("--no-verify", opts->no_verify, "skip the exact local-optimum check of the result");
+  sub->add_flag("--json", opts->json, "print one JSON object on stdout");
+  sub->add_flag("--quiet,-q", opts->quiet, "no progress on stderr");
+  sub->callback([opts, &result]() { result = run(*opts); });
+}
+
+}  // namespace certgrasp::cli

@@ -1,0 +1,522 @@
+// Grasp synthesis by hill climbing over mesh neighbours (see grasp_search.hpp for the method).
+#include "certgrasp/synthesis/grasp_search.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <optional>
+#include <random>
+#include <set>
+#include <span>
+#include <sstream>
+
+#include "certgrasp/errors.hpp"
+#include "certgrasp/hull/convex_hull.hpp"
+
+namespace certgrasp {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+constexpr double kRelativeImprovement = 1e-10;
+constexpr int kStartCandidates = 8;
+constexpr int kMaxVerificationRounds = 5;  // 1 + at most 4 refinements
+
+/// Unbiased integer in [0, n) from a 64-bit engine, by rejection of the short last block.
+/// Platform independent (mt19937_64's output sequence is fixed by the standard).
+std::uint64_t uniform_below(std::mt19937_64& rng, std::uint64_t n) {
+  const std::uint64_t threshold = (0 - n) % n;  // 2^64 mod n
+  for (;;) {
+    const std::uint64_t r = rng();
+    if (r >= threshold) return r % n;
+  }
+}
+
+/// s improves on ref by more than the relative tolerance.
+bool improves(double s, double ref) {
+  if (!(s > ref)) return false;
+  if (ref == kNegInf) return true;
+  return s - ref > kRelativeImprovement * std::max(std::abs(ref), std::abs(s));
+}
+
+std::vector<int> sorted(std::vector<int> v) {
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+struct Counters {
+  std::size_t evaluations = 0, hull_failures = 0, exact_evaluations = 0;
+  std::size_t degenerate = 0, outside = 0, boundary = 0, interior = 0;
+};
+
+/// Float and exact evaluation of grasps with per-point wrench caches and a float score memo.
+class Evaluator {
+public:
+  Evaluator(const GraspObject& object, const ContactModel& model, Counters& counters)
+      : object_(object), model_(model), counters_(counters),
+        float_frame_(object.torque_frame<Float>()), exact_frame_(object.torque_frame<Exact>()),
+        float_w_(object.num_points()), exact_w_(object.num_points()),
+        mu_scale_(object.num_points()) {}
+
+  /// The float score (grasp-order independent; memoised by the sorted indices).
+  double score(const std::vector<int>& grasp) {
+    std::vector<int> key = sorted(grasp);
+    auto it = memo_.find(key);
+    if (it != memo_.end()) return it->second;
+    std::vector<Wrench<Float>> w;
+    for (int p : key) {
+      const auto& pw = float_wrenches(p);
+      w.insert(w.end(), pw.begin(), pw.end());
+    }
+    double s = kNegInf;
+    ++counters_.evaluations;
+    try {
+      const ConvexHull<Float> hull = convex_hull<Float>(w);
+      const ClosureResult<Float> r = evaluate_closure(hull);
+      switch (r.status) {
+        case ClosureStatus::interior:
+          ++counters_.interior;
+          s = r.quality;
+          break;
+        case ClosureStatus::degenerate: ++counters_.degenerate; break;
+        case ClosureStatus::boundary:
+        case ClosureStatus::outside:
+          ++(r.status == ClosureStatus::boundary ? counters_.boundary : counters_.outside);
+          s = std::numeric_limits<double>::infinity();
+          for (const auto& f : hull.facets) s = std::min(s, f.offset);
+          if (!(s <= 0)) s = 0;  // qhull and evaluate_closure agree on the sign; be safe
+          break;
+      }
+    } catch (const HullError&) {
+      ++counters_.hull_failures;
+      s = kNegInf;
+    }
+    memo_.emplace(std::move(key), s);
+    return s;
+  }
+
+  /// Exact closure of a grasp.
+  ClosureResult<Exact> exact(const std::vector<int>& grasp) {
+    std::vector<int> key = sorted(grasp);
+    auto it = exact_memo_.find(key);
+    if (it != exact_memo_.end()) return it->second;
+    std::vector<Wrench<Exact>> w;
+    for (int p : key) {
+      const auto& pw = exact_wrenches(p);
+      w.insert(w.end(), pw.begin(), pw.end());
+    }
+    ++counters_.exact_evaluations;
+    ClosureResult<Exact> r = evaluate_closure(convex_hull<Exact>(w));
+    exact_memo_.emplace(std::move(key), r);
+    return r;
+  }
+
+  /// mu times the worst certified generator scale over the grasp's contacts.
+  Exact mu_effective(const std::vector<int>& grasp) {
+    const bool inner = model_.linearisation() == Linearisation::inner;
+    Exact worst;
+    bool first = true;
+    for (int p : grasp) {
+      exact_wrenches(p);
+      const Exact& m = *mu_scale_[p];
+      if (first || (inner ? m < worst : m > worst)) worst = m;
+      first = false;
+    }
+    return model_.mu() * worst;
+  }
+
+private:
+  const std::vector<Wrench<Float>>& float_wrenches(int p) {
+    auto& slot = float_w_[p];
+    if (!slot) {
+      const Contact<Float> c = object_.contact<Float>(p);
+      WrenchSet<Float> set;
+      append_contact_wrenches(c, contact_primitives<Float>(c.normal, model_), float_frame_, 0, set);
+      slot = std::move(set.wrenches);
+    }
+    return *slot;
+  }
+  const std::vector<Wrench<Exact>>& exact_wrenches(int p) {
+    auto& slot = exact_w_[p];
+    if (!slot) {
+      const Contact<Exact> c = object_.contact<Exact>(p);
+      const ContactPrimitives<Exact> prims = contact_primitives<Exact>(c.normal, model_);
+      WrenchSet<Exact> set;
+      append_contact_wrenches(c, prims, exact_frame_, 0, set);
+      slot = std::move(set.wrenches);
+      mu_scale_[p] = prims.mu_scale;
+    }
+    return *slot;
+  }
+
+  const GraspObject& object_;
+  const ContactModel& model_;
+  Counters& counters_;
+  TorqueFrame<Float> float_frame_;
+  TorqueFrame<Exact> exact_frame_;
+  std::vector<std::optional<std::vector<Wrench<Float>>>> float_w_;
+  std::vector<std::optional<std::vector<Wrench<Exact>>>> exact_w_;
+  std::vector<std::optional<Exact>> mu_scale_;
+  std::map<std::vector<int>, double> memo_;
+  std::map<std::vector<int>, ClosureResult<Exact>> exact_memo_;
+};
+
+/// Thrown inside a climb when the time budget is exhausted.
+struct OutOfTime {};
+
+class Search {
+public:
+  Search(const GraspObject& object, const SynthesisSettings& s, const SynthesisProgress& progress)
+      : object_(object), settings_(s), progress_(progress), eval_(object, s.model, counters_),
+        rng_(s.seed), start_time_(Clock::now()) {
+    const auto& ep = object.exact_points();
+    const auto& fp = object.float_points();
+    usable_.assign(object.num_points(), false);
+    for (std::size_t i = 0; i < object.num_points(); ++i) {
+      const auto& fn = fp.normals[i];
+      const bool float_ok = std::isfinite(fn[0]) && std::isfinite(fn[1]) && std::isfinite(fn[2]) &&
+                            !is_zero(fn);
+      usable_[i] = !is_zero(ep.normals[i]) && float_ok;
+      if (usable_[i]) usable_list_.push_back(static_cast<int>(i));
+    }
+    if (s.time_budget_seconds > 0)
+      deadline_ = start_time_ + std::chrono::duration_cast<Clock::duration>(
+                                    std::chrono::duration<double>(s.time_budget_seconds));
+  }
+
+  const std::vector<int>& usable_list() const { return usable_list_; }
+  bool usable(int p) const { return usable_[p]; }
+
+  SynthesisResult run();
+
+private:
+  struct ClimbEnd {
+    std::vector<int> grasp;  // grasp order
+    double score;
+    int restart;
+  };
+
+  void check_time() {
+    if (deadline_ && Clock::now() >= *deadline_) throw OutOfTime{};
+  }
+  double score(const std::vector<int>& g) {
+    check_time();
+    return eval_.score(g);
+  }
+  void report(int restart, int iteration) {
+    if (progress_) progress_(restart, iteration, best_quality_);
+  }
+  void note_score(double s) {
+    if (s > 0) best_quality_ = std::max(best_quality_, s);
+  }
+
+  std::span<const int> neighbours(int p) const {
+    const auto& pts = object_.exact_points();
+    return {pts.neighbours.data() + pts.neighbour_offsets[p],
+            pts.neighbours.data() + pts.neighbour_offsets[p + 1]};
+  }
+
+  std::vector<int> random_start();
+  /// Steepest-ascent float climb from `g` (modified in place); returns its score. Throws
+  /// OutOfTime (with `g` and `current_score_` holding the last accepted grasp).
+  double climb(std::vector<int>& g, int restart);
+  bool too_close(const std::vector<int>& a, const std::vector<int>& b) const;
+  std::set<int> ball(int p, int radius) const;
+
+  const GraspObject& object_;
+  const SynthesisSettings& settings_;
+  const SynthesisProgress& progress_;
+  Counters counters_;
+  Evaluator eval_;
+  std::mt19937_64 rng_;
+  Clock::time_point start_time_;
+  std::optional<Clock::time_point> deadline_;
+  std::vector<bool> usable_;
+  std::vector<int> usable_list_;
+  double best_quality_ = 0;
+  double current_score_ = kNegInf;
+};
+
+std::vector<int> Search::random_start() {
+  const int n = settings_.fingers;
+  const std::size_t u = usable_list_.size();
+  const auto& pts = object_.float_points().points;
+  std::vector<int> g;
+  std::set<int> chosen;
+  g.push_back(usable_list_[uniform_below(rng_, u)]);
+  chosen.insert(g.back());
+  while (static_cast<int>(g.size()) < n) {
+    int best = -1;
+    double best_d = -1;
+    for (int c = 0; c < kStartCandidates; ++c) {
+      int p;
+      do {
+        p = usable_list_[uniform_below(rng_, u)];
+      } while (chosen.count(p));
+      double d = std::numeric_limits<double>::infinity();
+      for (int q : g) d = std::min(d, squared_norm(pts[p] - pts[q]));
+      if (d > best_d) best_d = d, best = p;
+    }
+    g.push_back(best);
+    chosen.insert(best);
+  }
+  return g;
+}
+
+double Search::climb(std::vector<int>& g, int restart) {
+  current_score_ = kNegInf;
+  current_score_ = score(g);
+  note_score(current_score_);
+  report(restart, 0);
+  for (int it = 0; it < settings_.max_iterations; ++it) {
+    std::vector<int> best_move;
+    double best_score = current_score_;
+    std::set<int> in_grasp(g.begin(), g.end());
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      for (int nb : neighbours(g[i])) {
+        if (!usable_[nb] || in_grasp.count(nb)) continue;
+        std::vector<int> cand = g;
+        cand[i] = nb;
+        const double s = score(cand);
+        if (improves(s, best_score)) best_score = s, best_move = std::move(cand);
+      }
+    }
+    if (best_move.empty()) break;
+    g = std::move(best_move);
+    current_score_ = best_score;
+    note_score(current_score_);
+    report(restart, it + 1);
+  }
+  return current_score_;
+}
+
+std::set<int> Search::ball(int p, int radius) const {
+  std::set<int> seen{p};
+  std::vector<int> frontier{p};
+  for (int r = 0; r < radius && !frontier.empty(); ++r) {
+    std::vector<int> next;
+    for (int q : frontier)
+      for (int nb : neighbours(q))
+        if (seen.insert(nb).second) next.push_back(nb);
+    frontier = std::move(next);
+  }
+  return seen;
+}
+
+bool Search::too_close(const std::vector<int>& a, const std::vector<int>& b) const {
+  // Hausdorff hop distance < D, i.e. every point of each grasp is within D - 1 hops of a point
+  // of the other.
+  const int D = std::max(1, settings_.min_spacing);
+  auto covered = [&](const std::vector<int>& x, const std::vector<int>& y) {
+    for (int p : x) {
+      const std::set<int> near = ball(p, D - 1);
+      bool hit = false;
+      for (int q : y) hit |= near.count(q) > 0;
+      if (!hit) return false;
+    }
+    return true;
+  };
+  return covered(a, b) && covered(b, a);
+}
+
+SynthesisResult Search::run() {
+  SynthesisResult result;
+  const SynthesisSettings& s = settings_;
+  std::vector<ClimbEnd> ends;
+
+  // ---- search (float)
+  for (int r = 0; r < s.restarts && !result.budget_exhausted; ++r) {
+    std::vector<int> g = (r == 0 && !s.initial.empty()) ? s.initial : random_start();
+    ++result.restarts_done;
+    try {
+      const double sc = climb(g, r);
+      ends.push_back({g, sc, r});
+    } catch (const OutOfTime&) {
+      result.budget_exhausted = true;
+      // Keep the last accepted grasp of the interrupted climb if it was evaluated.
+      if (current_score_ > kNegInf && current_score_ > 0) ends.push_back({g, current_score_, r});
+    }
+  }
+
+  // ---- rank the climb end points
+  std::vector<ClimbEnd> candidates;
+  {
+    std::set<std::vector<int>> seen;
+    for (auto& e : ends) {
+      if (!(e.score > 0)) continue;
+      if (seen.insert(sorted(e.grasp)).second) candidates.push_back(e);
+    }
+  }
+  result.local_optima = candidates.size();
+  std::stable_sort(candidates.begin(), candidates.end(), [](const ClimbEnd& a, const ClimbEnd& b) {
+    if (a.score != b.score) return a.score > b.score;
+    return sorted(a.grasp) < sorted(b.grasp);
+  });
+
+  // ---- select, certify and verify exactly
+  std::size_t dropped_not_fc = 0, dropped_close = 0;
+  for (const ClimbEnd& c : candidates) {
+    if (static_cast<int>(result.grasps.size()) >= s.best) break;
+    bool close = false;
+    for (const auto& kept : result.grasps) close |= too_close(sorted(c.grasp), kept.contacts);
+    if (close) {
+      ++dropped_close;
+      continue;
+    }
+    SynthesizedGrasp sg;
+    sg.restart = c.restart;
+    std::vector<int> g = c.grasp;
+    double fscore = c.score;
+    ClosureResult<Exact> ex = eval_.exact(sorted(g));
+    if (!ex.force_closure()) {
+      ++dropped_not_fc;
+      continue;
+    }
+    bool verified = false;
+    for (int round = 0; round < kMaxVerificationRounds && s.verify_local_optimum; ++round) {
+      // Exact Q^2 of every single neighbour move.
+      std::set<int> in_grasp(g.begin(), g.end());
+      std::optional<std::vector<int>> better;
+      Exact better_q2 = ex.quality_squared;
+      std::size_t checked = 0;
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        for (int nb : neighbours(g[i])) {
+          if (!usable_[nb] || in_grasp.count(nb)) continue;
+          std::vector<int> cand = g;
+          cand[i] = nb;
+          const ClosureResult<Exact> r = eval_.exact(sorted(cand));
+          ++checked;
+          if (r.force_closure() && r.quality_squared > better_q2) {
+            better_q2 = r.quality_squared;
+            better = cand;
+          }
+        }
+      }
+      sg.neighbour_moves_checked = checked;
+      if (!better) {
+        verified = true;
+        break;
+      }
+      if (round + 1 == kMaxVerificationRounds) break;
+      // An exactly better neighbour: move there and resume the float climb if time allows.
+      g = *better;
+      ++sg.refinements;
+      try {
+        check_time();
+        fscore = climb(g, c.restart);
+      } catch (const OutOfTime&) {
+        result.budget_exhausted = true;
+        fscore = eval_.score(g);
+      }
+      ex = eval_.exact(sorted(g));
+      if (!ex.force_closure()) break;  // cannot happen: exact Q^2 only increased
+    }
+    if (!ex.force_closure()) {
+      ++dropped_not_fc;
+      continue;
+    }
+    sg.contacts = sorted(g);
+    if (sg.refinements > 0) {
+      bool now_close = false;
+      bool duplicate = false;
+      for (const auto& kept : result.grasps) {
+        now_close |= too_close(sg.contacts, kept.contacts);
+        duplicate |= kept.contacts == sg.contacts;
+      }
+      if (now_close || duplicate) {
+        ++dropped_close;
+        continue;
+      }
+    }
+    sg.float_quality = fscore > 0 ? fscore : 0;
+    sg.exact = ex;
+    sg.local_optimum_verified = verified;
+    sg.mu_effective = eval_.mu_effective(g);
+    result.grasps.push_back(std::move(sg));
+  }
+  std::stable_sort(result.grasps.begin(), result.grasps.end(),
+                   [](const SynthesizedGrasp& a, const SynthesizedGrasp& b) {
+                     return a.exact.quality_squared > b.exact.quality_squared;
+                   });
+
+  // ---- counters and message
+  result.evaluations = counters_.evaluations;
+  result.hull_failures = counters_.hull_failures;
+  result.exact_evaluations = counters_.exact_evaluations;
+  std::ostringstream msg;
+  auto budget_text = [&]() {
+    std::ostringstream t;
+    t << result.restarts_done << " of " << s.restarts << " restart(s), " << counters_.evaluations
+      << " float evaluations";
+    if (result.budget_exhausted) t << ", time budget of " << s.time_budget_seconds << " s exhausted";
+    return t.str();
+  };
+  if (result.grasps.empty()) {
+    msg << "no force-closure grasp with " << s.fingers << " contacts found (" << budget_text()
+        << "; grasps evaluated: " << counters_.interior << " force closure, " << counters_.outside
+        << " origin outside, " << counters_.boundary << " origin on the boundary, "
+        << counters_.degenerate << " with wrench rank < 6, " << counters_.hull_failures
+        << " hull failures)";
+    if (counters_.interior == 0 && counters_.outside == 0 && counters_.boundary == 0 &&
+        counters_.degenerate > 0)
+      msg << ": every grasp tried has primitive wrenches of affine rank < 6 (e.g. two hard "
+             "fingers can never be force closure); use more contacts or a soft-finger model";
+    else if (counters_.interior == 0)
+      msg << ": more contacts, more friction, more restarts or a larger budget may help";
+    if (dropped_not_fc > 0)
+      msg << "; " << dropped_not_fc << " float force-closure grasp(s) were not force closure "
+          << "in exact arithmetic";
+  } else {
+    if (static_cast<int>(result.grasps.size()) < s.best)
+      msg << "found " << result.grasps.size() << " of " << s.best << " requested grasps ("
+          << candidates.size() << " distinct float local optima, " << dropped_close
+          << " too close to a better one, " << dropped_not_fc
+          << " not force closure exactly; " << budget_text() << ")";
+    else if (result.budget_exhausted)
+      msg << "time budget of " << s.time_budget_seconds << " s exhausted after "
+          << result.restarts_done << " restart(s)";
+  }
+  result.message = msg.str();
+  result.seconds = std::chrono::duration<double>(Clock::now() - start_time_).count();
+  return result;
+}
+
+}  // namespace
+
+SynthesisResult synthesize(const GraspObject& object, const SynthesisSettings& settings,
+                           const SynthesisProgress& progress) {
+  const SynthesisSettings& s = settings;
+  if (s.fingers < 2)
+    throw InputError("fingers", std::to_string(s.fingers), "at least 2 contacts are needed");
+  if (s.restarts < 1) throw InputError("restarts", std::to_string(s.restarts), "must be >= 1");
+  if (s.max_iterations < 0)
+    throw InputError("iterations", std::to_string(s.max_iterations), "must be >= 0");
+  if (!std::isfinite(s.time_budget_seconds) || s.time_budget_seconds < 0)
+    throw InputError("time-budget", std::to_string(s.time_budget_seconds),
+                     "must be a finite number of seconds >= 0 (0 = no limit)");
+  if (s.best < 1) throw InputError("best", std::to_string(s.best), "must be >= 1");
+  if (s.min_spacing < 0)
+    throw InputError("min-spacing", std::to_string(s.min_spacing), "must be >= 0");
+  Search search(object, settings, progress);
+  const std::size_t usable = search.usable_list().size();
+  if (static_cast<std::size_t>(s.fingers) > usable)
+    throw InputError("fingers", std::to_string(s.fingers),
+                     "more contacts than usable contact points (" + std::to_string(usable) +
+                         " " + to_string(object.point_kind()) + " with a non-zero normal)");
+  if (!s.initial.empty()) {
+    if (s.initial.size() != static_cast<std::size_t>(s.fingers))
+      throw InputError("initial", std::to_string(s.initial.size()) + " contacts",
+                       "the initial grasp must have exactly " + std::to_string(s.fingers) +
+                           " contacts");
+    object.contacts<Exact>(s.initial);  // range, duplicates, zero exact normal
+    for (int p : s.initial)
+      if (!search.usable(p))
+        throw InputError("initial", std::to_string(p), "point has a zero normal in double");
+  }
+  return search.run();
+}
+
+}  // namespace certgrasp

@@ -1,0 +1,505 @@
+// Tests of include/certgrasp/icr/independent_contact_regions.hpp: the certification claim of
+// design.md section 4 checked directly. For each object and setting, random grasps with one point
+// in each certified region (region boundary points included) are evaluated with the library's
+// EXACT hull on the primitive wrenches of those points (same model, same centre and rho), and
+// Q^2 >= Q_r^2 is asserted exactly. Under position uncertainty every contact is also displaced by
+// a rational delta with |delta| <= dp (the ball surface included, |delta| = dp exactly) keeping
+// its normal; under kappa / theta the check uses mu_min. Empty minimal regions report a reason.
+// Trends (mean region sizes) are printed and recorded as test properties, never asserted.
+
+#include "certgrasp/icr/independent_contact_regions.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <iostream>
+#include <map>
+#include <random>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "certgrasp/errors.hpp"
+#include "icr/icr_test_support.hpp"
+
+namespace certgrasp {
+namespace {
+
+using namespace icr_test;
+
+const GraspObject& box() {
+  static const GraspObject o = load_object(data_file("box.off"));
+  return o;
+}
+const GraspObject& cylinder() {
+  static const GraspObject o = load_object(data_file("cylinder.off"));
+  return o;
+}
+const GraspObject& ellipsoid() {
+  static const GraspObject o = load_object(data_file("ellipsoid.off"));
+  return o;
+}
+const GraspObject& fandisk() {
+  static const GraspObject o = load_object(real_mesh("fandisk.off"));
+  return o;
+}
+const GraspObject& elephant() {
+  ObjectOptions opt;
+  opt.rho_auto = true;
+  static const GraspObject o = load_object(real_mesh("elephant.off"), opt);
+  return o;
+}
+
+const std::vector<int> kBoxStart{2140, 2212, 2408, 2646};  // force closure, hard, mu = 1/2
+
+ContactModel hard4() { return ContactModel::hard(rat(1, 2), 4); }
+ContactModel sfl4() { return ContactModel::sfl(rat(1, 2), rat(1, 5), 4); }
+ContactModel sfe42() { return ContactModel::sfe(rat(1, 2), rat(1, 5), 4, 2); }
+
+/// A deterministic force-closure start (hard m = 4, mu = 1/2), cached per object. Soft-finger
+/// models with the same mu and m only add wrenches to the hard ones' hull directions, and the ICR
+/// call itself rejects a start that is not force closure, so the same start is used for them.
+const std::vector<int>& start_of(const GraspObject& object) {
+  static std::map<const GraspObject*, std::vector<int>> cache;
+  auto it = cache.find(&object);
+  if (it == cache.end()) it = cache.emplace(&object, find_start_grasp(object, hard4())).first;
+  return it->second;
+}
+
+struct CertStats {
+  int grasps = 0;
+  int boundary_contacts = 0;  // contacts placed at a region boundary point
+  int perturbed = 0;
+  int on_sphere = 0;          // perturbed grasps with every |delta| = dp exactly
+  int strict = 0;             // grasps with Q^2 > Q_r^2 strictly
+};
+
+/// The certification check: `count` random grasps from `regions` under `model` (the model the
+/// regions certify: mu_min under kappa / theta), each with exact Q^2 >= qr2; with dp > 0 each
+/// grasp is also displaced twice (all |delta| = dp exactly, then random |delta| <= dp).
+void certify(const GraspObject& object, const ContactModel& model, const std::vector<std::vector<int>>& regions,
+             const Exact& qr2, const Exact& dp, int count, unsigned seed, CertStats& st) {
+  ASSERT_FALSE(regions.empty());
+  for (const auto& r : regions) ASSERT_FALSE(r.empty()) << "a certified region is empty";
+  std::mt19937 rng(seed);
+  const auto grasps = draw_grasps(object, regions, count, rng);
+  ASSERT_FALSE(grasps.empty());
+  std::vector<std::set<int>> bnd;
+  for (const auto& r : regions) {
+    const auto b = boundary_points(object, r);
+    bnd.emplace_back(b.begin(), b.end());
+  }
+  const TorqueFrame<Exact> frame = object.torque_frame<Exact>();
+  auto describe = [](const std::vector<int>& g) {
+    std::ostringstream s;
+    for (std::size_t i = 0; i < g.size(); ++i) s << (i ? "," : "") << g[i];
+    return s.str();
+  };
+  for (const auto& g : grasps) {
+    for (std::size_t i = 0; i < g.size(); ++i) st.boundary_contacts += bnd[i].count(g[i]) ? 1 : 0;
+    const std::vector<Contact<Exact>> contacts = object.contacts<Exact>(g);
+    const ClosureResult<Exact> r = exact_closure(contacts, model, frame);
+    ++st.grasps;
+    ASSERT_TRUE(r.force_closure()) << "grasp " << describe(g) << " from the regions is not force closure ("
+                                   << to_string(r.status) << ", rank " << r.rank << ")";
+    EXPECT_GE(r.quality_squared, qr2) << "grasp " << describe(g) << ": Q = " << r.quality
+                                      << " < Q_r = " << std::sqrt(to_double(qr2));
+    if (r.quality_squared > qr2) ++st.strict;
+    if (sgn(dp) == 0) continue;
+    for (int variant = 0; variant < 2; ++variant) {
+      std::vector<Contact<Exact>> moved = contacts;
+      for (auto& c : moved) {
+        const Vec3<Exact> d = ball_displacement(dp, variant == 0, rng);
+        ASSERT_LE(squared_norm(d), dp * dp);
+        if (variant == 0) {
+          ASSERT_EQ(squared_norm(d), dp * dp);
+        }
+        c.point = c.point + d;  // the normal is kept
+      }
+      const ClosureResult<Exact> rp = exact_closure(moved, model, frame);
+      ++st.perturbed;
+      if (variant == 0) ++st.on_sphere;
+      ASSERT_TRUE(rp.force_closure()) << "grasp " << describe(g) << " displaced within dp = " << to_double(dp)
+                                      << " (variant " << variant << ") is not force closure";
+      EXPECT_GE(rp.quality_squared, qr2) << "grasp " << describe(g) << " displaced within dp (variant "
+                                         << variant << "): Q = " << rp.quality
+                                         << " < Q_r = " << std::sqrt(to_double(qr2));
+    }
+  }
+}
+
+void report(const std::string& what, const std::string& line) {
+  std::cout << "[ TREND    ] " << what << ": " << line << std::endl;
+  ::testing::Test::RecordProperty(what, line);
+}
+
+std::string sizes_string(const std::vector<std::vector<int>>& regions) {
+  std::ostringstream s;
+  for (std::size_t i = 0; i < regions.size(); ++i) s << (i ? " " : "") << regions[i].size();
+  s << " (mean " << mean_size(regions) << ")";
+  return s.str();
+}
+
+IcrSettings settings_for(const ContactModel& m, const std::vector<int>& start, InclusionRule rule,
+                         const Exact& alpha = rat(1, 2)) {
+  IcrSettings s{m, start, alpha, {}, rule, {}};
+  return s;
+}
+
+/// One object and model, both rules (run_paper = false: primitive only, to save time), alpha =
+/// 1/2, nominal (no uncertainty).
+void both_rules_case(const std::string& name, const GraspObject& object, const ContactModel& model,
+                     const std::vector<int>& start, int primitive_grasps, int paper_grasps, unsigned seed,
+                     std::size_t n = 4, bool run_paper = true) {
+  ASSERT_EQ(start.size(), n) << name << ": no deterministic force-closure start was found";
+  std::vector<std::vector<int>> prim_regions;
+  for (InclusionRule rule : {InclusionRule::primitive, InclusionRule::paper}) {
+    if (rule == InclusionRule::paper && !run_paper) continue;
+    SCOPED_TRACE(name + ", rule " + to_string(rule));
+    const IcrResult<Exact> r = independent_contact_regions<Exact>(object, settings_for(model, start, rule));
+    EXPECT_FALSE(r.minimal.has_value());
+    EXPECT_FALSE(r.maximal.has_value());
+    EXPECT_TRUE(r.nominal.certified);
+    ASSERT_EQ(r.nominal.regions.size(), start.size());
+    for (std::size_t i = 0; i < start.size(); ++i) {
+      ASSERT_FALSE(r.nominal.regions[i].empty());
+      EXPECT_EQ(r.nominal.regions[i].front(), start[i]) << "regions start with the starting contact";
+    }
+    EXPECT_EQ(r.qr_squared, rat(1, 4) * r.qs_squared) << "Q_r = alpha Q_s exactly";
+    EXPECT_EQ(r.qs_squared, exact_closure(object, model, start).quality_squared);
+    if (rule == InclusionRule::paper && !prim_regions.empty()) {
+      for (std::size_t i = 0; i < start.size(); ++i)
+        EXPECT_TRUE(subset(r.nominal.regions[i], prim_regions[i])) << "paper region " << i << " not in primitive";
+    }
+    const int count = rule == InclusionRule::primitive ? primitive_grasps : paper_grasps;
+    CertStats st;
+    if (count > 0) certify(object, model, r.nominal.regions, r.qr_squared, Exact(0), count, seed, st);
+    bool any_boundary = false;
+    for (const auto& reg : r.nominal.regions) any_boundary |= !boundary_points(object, reg).empty();
+    if (any_boundary && count > 0) {
+      EXPECT_GT(st.boundary_contacts, 0) << "boundary points must be among the checked contacts";
+    }
+    report(name + " " + to_string(rule), sizes_string(r.nominal.regions) + ", " + std::to_string(st.grasps) +
+                                             " grasps certified (" + std::to_string(st.strict) + " strictly)");
+    if (rule == InclusionRule::primitive) prim_regions = r.nominal.regions;
+  }
+}
+
+// ---- nominal regions: three models x objects x both rules ----------------------------------
+
+TEST(IcrCertification, BoxHardBothRules) { both_rules_case("box hard", box(), hard4(), kBoxStart, 5, 2, 101); }
+TEST(IcrCertification, BoxSflBothRules) { both_rules_case("box sfl", box(), sfl4(), kBoxStart, 4, 2, 102); }
+TEST(IcrCertification, BoxSfeBothRules) { both_rules_case("box sfe", box(), sfe42(), kBoxStart, 3, 1, 103); }
+
+TEST(IcrCertification, CylinderHardBothRules) {
+  both_rules_case("cylinder hard", cylinder(), hard4(), start_of(cylinder()), 5, 2, 201);
+}
+TEST(IcrCertification, CylinderSflBothRules) {
+  both_rules_case("cylinder sfl", cylinder(), sfl4(), start_of(cylinder()), 4, 2, 202);
+}
+TEST(IcrCertification, CylinderSfeBothRules) {
+  both_rules_case("cylinder sfe", cylinder(), sfe42(), start_of(cylinder()), 2, 1, 203);
+}
+TEST(IcrCertification, EllipsoidHardBothRules) {
+  both_rules_case("ellipsoid hard", ellipsoid(), hard4(), start_of(ellipsoid()), 4, 1, 301);
+}
+
+TEST(IcrCertification, FandiskHardBothRules) {
+  both_rules_case("fandisk hard", fandisk(), hard4(), start_of(fandisk()), 4, 1, 401);
+}
+TEST(IcrCertification, FandiskSflBothRules) {
+  both_rules_case("fandisk sfl", fandisk(), sfl4(), start_of(fandisk()), 3, 1, 402);
+}
+TEST(IcrCertification, ElephantSfePrimitiveRule) {
+  // rho = auto on this object: the check uses the object's own frame, as the regions do. Only the
+  // primitive rule (SFE hulls on this mesh's long rationals cost ~2 s each); the paper rule with
+  // SFE is covered on the box and the cylinder.
+  both_rules_case("elephant sfe", elephant(), sfe42(), start_of(elephant()), 2, 0, 403, 4, false);
+}
+
+TEST(IcrCertification, EllipsoidVerticesHardPrimitiveRule) {
+  // Vertices as contact points: area-weighted normals (estimates, but exact rationals), the same
+  // claim relative to them.
+  ObjectOptions opt;
+  opt.points = PointKind::vertices;
+  const GraspObject object = load_object(data_file("ellipsoid.off"), opt);
+  EXPECT_FALSE(object.exact_points().exact_normals);
+  both_rules_case("ellipsoid vertices hard", object, hard4(), find_start_grasp(object, hard4()), 4, 0, 404, 4, false);
+}
+
+// ---- paper regions larger than the start: six hard contacts with little friction ---------------
+
+TEST(IcrCertification, SixContactsNonTrivialPaperRegions) {
+  const ContactModel m = ContactModel::hard(rat(1, 5), 3);
+  const std::vector<int> box_start = find_nontrivial_paper_grasp(box(), m, 6, rat(1, 2), 3);
+  both_rules_case("box hard n=6 mu=1/5 m=3", box(), m, box_start, 4, 4, 451, 6);
+  const std::vector<int> ell_start = find_nontrivial_paper_grasp(ellipsoid(), m, 6, rat(1, 2), 2);
+  both_rules_case("ellipsoid hard n=6 mu=1/5 m=3", ellipsoid(), m, ell_start, 3, 3, 452, 6);
+}
+
+// ---- the checker itself can fail: regions grown for a small Q_r do not certify a large one -------
+
+TEST(IcrCertification, CheckerRejectsRegionsOfALowerQuality) {
+  const ContactModel m = hard4();
+  const IcrResult<Exact> loose =
+      independent_contact_regions<Exact>(box(), settings_for(m, kBoxStart, InclusionRule::primitive, rat(1, 10)));
+  const IcrResult<Exact> tight =
+      independent_contact_regions<Exact>(box(), settings_for(m, kBoxStart, InclusionRule::primitive, rat(9, 10)));
+  std::mt19937 rng(77);
+  int below = 0, total = 0;
+  for (const auto& g : draw_grasps(box(), loose.nominal.regions, 4, rng)) {
+    const ClosureResult<Exact> r = exact_closure(box(), m, g);
+    ++total;
+    if (!r.force_closure() || r.quality_squared < tight.qr_squared) ++below;
+  }
+  EXPECT_GT(total, 0);
+  EXPECT_GT(below, 0) << "grasps from the alpha = 1/10 regions should not all reach 9/10 Q_s";
+}
+
+// ---- an absolute Q_r, a given centre and rho ------------------------------------------------
+
+TEST(IcrCertification, AbsoluteQrWithGivenCenterAndRho) {
+  ObjectOptions opt;
+  opt.center = Vec3<Exact>{rat(1, 20), rat(-1, 40), rat(0)};
+  opt.rho = rat(3, 4);
+  const GraspObject object = load_object(data_file("box.off"), opt);
+  const ContactModel m = hard4();
+  const ClosureResult<Exact> s0 = exact_closure(object, m, kBoxStart);
+  ASSERT_TRUE(s0.force_closure());
+  const Exact qr = rat(1, 20);
+  ASSERT_LT(qr * qr, s0.quality_squared);
+  IcrSettings s{m, kBoxStart, {}, qr, InclusionRule::primitive, {}};
+  const IcrResult<Exact> r = independent_contact_regions<Exact>(object, s);
+  EXPECT_EQ(r.qr_squared, rat(1, 400));
+  EXPECT_EQ(r.qs_squared, s0.quality_squared);
+  CertStats st;
+  certify(object, m, r.nominal.regions, r.qr_squared, Exact(0), 5, 501, st);
+  report("box hard qr=1/20 centre (1/20,-1/40,0) rho 3/4", sizes_string(r.nominal.regions));
+
+  // Q_r = Q_s exactly is allowed (alpha = 1): every certified grasp must then reach Q_s.
+  const IcrResult<Exact> r1 =
+      independent_contact_regions<Exact>(object, settings_for(m, kBoxStart, InclusionRule::primitive, Exact(1)));
+  EXPECT_EQ(r1.qr_squared, r1.qs_squared);
+  CertStats st1;
+  certify(object, m, r1.nominal.regions, r1.qr_squared, Exact(0), 2, 502, st1);
+}
+
+// ---- uncertainty ---------------------------------------------------------------------------
+
+TEST(IcrCertification, PositionUncertaintyBoxHard) {
+  const ContactModel m = hard4();
+  for (InclusionRule rule : {InclusionRule::primitive, InclusionRule::paper}) {
+    IcrSettings s = settings_for(m, kBoxStart, rule, rat(1, 3));
+    s.uncertainty.dp = rat(1, 100);
+    const IcrResult<Exact> r = independent_contact_regions<Exact>(box(), s);
+    ASSERT_TRUE(r.minimal.has_value());
+    EXPECT_FALSE(r.mu_min.has_value()) << "dp alone does not change friction";
+    EXPECT_EQ(r.minimal->dp, rat(1, 100));
+    EXPECT_EQ(r.minimal->mu, m.mu());
+    EXPECT_TRUE(r.minimal->certified);
+    EXPECT_FALSE(r.nominal.certified);
+    EXPECT_EQ(&r.certified(), &*r.minimal);
+    if (rule == InclusionRule::paper && r.minimal->empty()) {
+      // The paper rule keeps no start that fails its zone (design.md: the region is empty and
+      // the output says why).
+      for (std::size_t i = 0; i < r.minimal->regions.size(); ++i)
+        if (r.minimal->regions[i].empty()) {
+          EXPECT_NE(r.minimal->empty_reasons[i].find("position"), std::string::npos);
+        }
+      report("box hard dp=1/100 paper", "minimal regions " + sizes_string(r.minimal->regions));
+      continue;
+    }
+    CertStats st;
+    certify(box(), m, r.minimal->regions, r.qr_squared, s.uncertainty.dp, rule == InclusionRule::primitive ? 4 : 1,
+            601, st);
+    EXPECT_GT(st.on_sphere, 0);
+    report("box hard dp=1/100 " + to_string(rule),
+           "nominal " + sizes_string(r.nominal.regions) + ", minimal " + sizes_string(r.minimal->regions) + ", " +
+               std::to_string(st.perturbed) + " displaced grasps certified");
+  }
+}
+
+TEST(IcrCertification, PositionUncertaintyFandiskHard) {
+  const ContactModel m = hard4();
+  IcrSettings s = settings_for(m, start_of(fandisk()), InclusionRule::primitive, rat(1, 3));
+  s.uncertainty.dp = rat(1, 200);
+  const IcrResult<Exact> r = independent_contact_regions<Exact>(fandisk(), s);
+  ASSERT_TRUE(r.minimal.has_value());
+  ASSERT_FALSE(r.minimal->empty()) << r.minimal->empty_reasons.front();
+  CertStats st;
+  certify(fandisk(), m, r.minimal->regions, r.qr_squared, s.uncertainty.dp, 2, 602, st);
+  report("fandisk hard dp=1/200", "nominal " + sizes_string(r.nominal.regions) + ", minimal " +
+                                     sizes_string(r.minimal->regions));
+}
+
+TEST(IcrCertification, FrictionUncertaintyKappaBoxSfl) {
+  const ContactModel m = sfl4();
+  IcrSettings s = settings_for(m, kBoxStart, InclusionRule::primitive);
+  s.uncertainty.kappa = rat(5, 4);
+  const IcrResult<Exact> r = independent_contact_regions<Exact>(box(), s);
+  ASSERT_TRUE(r.mu_min.has_value());
+  EXPECT_EQ(*r.mu_min, rat(2, 5)) << "kappa alone: mu_min = mu / kappa exactly";
+  EXPECT_FALSE(r.mu_max.has_value());
+  EXPECT_FALSE(r.maximal.has_value());
+  ASSERT_TRUE(r.minimal.has_value());
+  EXPECT_EQ(r.minimal->mu, rat(2, 5));
+  ASSERT_FALSE(r.minimal->empty());
+  // The claim under kappa: every grasp from the minimal regions is good with mu_min.
+  CertStats st;
+  certify(box(), m.with_mu(*r.mu_min), r.minimal->regions, r.qr_squared, Exact(0), 4, 701, st);
+  report("box sfl kappa=5/4", "nominal " + sizes_string(r.nominal.regions) + ", minimal " +
+                                  sizes_string(r.minimal->regions));
+}
+
+TEST(IcrCertification, NormalUncertaintyThetaEllipsoidHard) {
+  const ContactModel m = hard4();
+  IcrSettings s = settings_for(m, start_of(ellipsoid()), InclusionRule::primitive, rat(1, 3));
+  s.uncertainty.theta_degrees = 3;
+  const IcrResult<Exact> r = independent_contact_regions<Exact>(ellipsoid(), s);
+  ASSERT_TRUE(r.mu_min.has_value());
+  ASSERT_TRUE(r.mu_max.has_value());
+  // tan(atan(1/2) - 3 deg) = 0.436163..., tan(atan(1/2) + 3 deg) = 0.567273...
+  EXPECT_LT(*r.mu_min, m.mu());
+  EXPECT_NEAR(to_double(*r.mu_min), 0.436163, 1e-6);
+  EXPECT_NEAR(to_double(*r.mu_max), 0.567273, 1e-6);
+  ASSERT_TRUE(r.minimal.has_value());
+  ASSERT_TRUE(r.maximal.has_value());
+  EXPECT_FALSE(r.maximal->certified);
+  EXPECT_EQ(r.minimal->mu, *r.mu_min);
+  EXPECT_EQ(r.maximal->mu, *r.mu_max);
+  ASSERT_FALSE(r.minimal->empty());
+  CertStats st;
+  certify(ellipsoid(), m.with_mu(*r.mu_min), r.minimal->regions, r.qr_squared, Exact(0), 3, 801, st);
+  report("ellipsoid hard theta=3", "nominal " + sizes_string(r.nominal.regions) + ", minimal " +
+                                       sizes_string(r.minimal->regions) + ", maximal " +
+                                       sizes_string(r.maximal->regions));
+}
+
+TEST(IcrCertification, CombinedUncertaintyBoxHard) {
+  const ContactModel m = hard4();
+  IcrSettings s = settings_for(m, kBoxStart, InclusionRule::primitive, rat(1, 4));
+  s.uncertainty.kappa = rat(11, 10);
+  s.uncertainty.theta_degrees = 2;
+  s.uncertainty.dp = rat(1, 100);
+  const IcrResult<Exact> r = independent_contact_regions<Exact>(box(), s);
+  ASSERT_TRUE(r.mu_min.has_value());
+  // mu_min <= tan(atan(mu / kappa) - theta) = tan(atan(5/11) - 2 deg) = 0.413068...
+  EXPECT_LT(*r.mu_min, rat(5, 11));
+  EXPECT_NEAR(to_double(*r.mu_min), 0.413068, 1e-6);
+  ASSERT_TRUE(r.minimal.has_value());
+  EXPECT_EQ(r.minimal->dp, rat(1, 100));
+  ASSERT_FALSE(r.minimal->empty()) << r.minimal->empty_reasons.front();
+  CertStats st;
+  certify(box(), m.with_mu(*r.mu_min), r.minimal->regions, r.qr_squared, s.uncertainty.dp, 3, 901, st);
+  EXPECT_GT(st.on_sphere, 0);
+  report("box hard kappa=11/10 theta=2 dp=1/100", "nominal " + sizes_string(r.nominal.regions) + ", minimal " +
+                                                      sizes_string(r.minimal->regions));
+}
+
+// ---- empty minimal regions, with the reason ---------------------------------------------------
+
+TEST(IcrCertification, EmptyMinimalWhenKappaBreaksTheStart) {
+  IcrSettings s = settings_for(hard4(), kBoxStart, InclusionRule::primitive);
+  s.uncertainty.kappa = 1000;  // mu_min = 1/2000
+  const IcrResult<Exact> r = independent_contact_regions<Exact>(box(), s);
+  ASSERT_TRUE(r.mu_min.has_value());
+  EXPECT_EQ(*r.mu_min, rat(1, 2000));
+  ASSERT_TRUE(r.minimal.has_value());
+  EXPECT_TRUE(r.minimal->empty());
+  EXPECT_FALSE(r.minimal->zones.has_value());
+  ASSERT_EQ(r.minimal->regions.size(), 4u);
+  ASSERT_EQ(r.minimal->empty_reasons.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_TRUE(r.minimal->regions[i].empty());
+    const std::string& why = r.minimal->empty_reasons[i];
+    EXPECT_TRUE(why.find("not force closure") != std::string::npos || why.find("< Q_r") != std::string::npos)
+        << why;
+    EXPECT_NE(why.find("mu"), std::string::npos) << why;
+  }
+  // The certified regions are the (empty) minimal ones; the nominal ones are still reported.
+  EXPECT_TRUE(r.certified().empty());
+  EXPECT_FALSE(r.nominal.empty());
+  // Independent confirmation: the start with mu_min really is below Q_r (or not force closure).
+  const ClosureResult<Exact> c = exact_closure(box(), hard4().with_mu(*r.mu_min), kBoxStart);
+  EXPECT_TRUE(!c.force_closure() || c.quality_squared < r.qr_squared);
+}
+
+TEST(IcrCertification, EmptyMinimalWhenThetaLeavesNoFriction) {
+  IcrSettings s = settings_for(hard4(), kBoxStart, InclusionRule::primitive);
+  s.uncertainty.theta_degrees = 27;  // atan(1/2) = 26.565 deg
+  const IcrResult<Exact> r = independent_contact_regions<Exact>(box(), s);
+  EXPECT_FALSE(r.mu_min.has_value());
+  ASSERT_TRUE(r.minimal.has_value());
+  EXPECT_TRUE(r.minimal->empty());
+  for (const auto& why : r.minimal->empty_reasons) EXPECT_NE(why.find("no friction"), std::string::npos) << why;
+  for (const auto& reg : r.minimal->regions) EXPECT_TRUE(reg.empty());
+  EXPECT_FALSE(r.nominal.empty());
+}
+
+TEST(IcrCertification, EmptyMinimalWhenDpExceedsTheMargin) {
+  // A displacement as large as the box makes every start fail the robust test.
+  IcrSettings s = settings_for(hard4(), kBoxStart, InclusionRule::primitive);
+  s.uncertainty.dp = 1;
+  const IcrResult<Exact> r = independent_contact_regions<Exact>(box(), s);
+  ASSERT_TRUE(r.minimal.has_value());
+  EXPECT_TRUE(r.minimal->empty());
+  bool some = false;
+  for (std::size_t i = 0; i < r.minimal->regions.size(); ++i)
+    if (r.minimal->regions[i].empty()) {
+      some = true;
+      EXPECT_NE(r.minimal->empty_reasons[i].find("position uncertainty"), std::string::npos)
+          << r.minimal->empty_reasons[i];
+    }
+  EXPECT_TRUE(some);
+}
+
+// ---- settings errors ------------------------------------------------------------------------
+
+TEST(IcrSettingsErrors, RejectsBadQualityAndUncertainty) {
+  const ContactModel m = hard4();
+  auto run = [&](IcrSettings s) { return independent_contact_regions<Exact>(box(), s); };
+  EXPECT_THROW(run(settings_for(m, kBoxStart, InclusionRule::primitive, Exact(0))), InputError);
+  EXPECT_THROW(run(settings_for(m, kBoxStart, InclusionRule::primitive, rat(3, 2))), InputError);
+  EXPECT_THROW(run(settings_for(m, kBoxStart, InclusionRule::primitive, rat(-1, 2))), InputError);
+  {
+    IcrSettings s{m, kBoxStart, {}, Exact(10), InclusionRule::primitive, {}};  // Q_r > Q_s
+    EXPECT_THROW(run(s), InputError);
+    s.qr = Exact(0);
+    EXPECT_THROW(run(s), InputError);
+    s.alpha = rat(1, 2);  // both given
+    s.qr = rat(1, 100);
+    EXPECT_THROW(run(s), InputError);
+    s.alpha.reset();
+    s.qr.reset();  // neither given
+    EXPECT_THROW(run(s), InputError);
+  }
+  {
+    IcrSettings s = settings_for(m, kBoxStart, InclusionRule::primitive);
+    s.uncertainty.kappa = rat(1, 2);
+    EXPECT_THROW(run(s), InputError);
+    s.uncertainty.kappa = 1;
+    s.uncertainty.theta_degrees = -1;
+    EXPECT_THROW(run(s), InputError);
+    s.uncertainty.theta_degrees = 0;
+    s.uncertainty.dp = -1;
+    EXPECT_THROW(run(s), InputError);
+  }
+  // Not force closure: contacts on the top and +x faces, every force has f . (1, 0, 1) < 0.
+  std::vector<int> top;
+  for (const auto& d : std::vector<std::array<double, 3>>{{0.3, 0.2, 1}, {-0.3, 0.2, 1}, {1, 0.2, 0.1}, {1, -0.3, -0.1}})
+    top.push_back(extreme_point(box(), d));
+  try {
+    run(settings_for(m, top, InclusionRule::primitive));
+    ADD_FAILURE() << "expected GeometryError";
+  } catch (const GeometryError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("not force closure"), std::string::npos) << msg;
+    const ClosureResult<Exact> c = exact_closure(box(), m, top);
+    EXPECT_NE(msg.find(to_string(c.status)), std::string::npos) << msg;
+    EXPECT_NE(msg.find("rank " + std::to_string(c.rank)), std::string::npos) << msg;
+  }
+}
+
+}  // namespace
+}  // namespace certgrasp

@@ -1,0 +1,473 @@
+// Tests of include/certgrasp/icr/search_zones.hpp: F(i) is exactly the set of hull facets having a
+// primitive wrench of contact i (checked against an incidence computed here from the hull's
+// hyperplanes), the primitive zones are the facets through each boundary primitive, and the zone
+// half-space tests agree with independent decisions: an exact squared comparison written here,
+// a robust test by a different squaring route (A - sqrt(Y) > sqrt(X)), and a 1024-bit
+// floating evaluation of a.x - Q_r |a| (resp. a.x - c|f||a_tau| - Q_r|a|) where its margin is
+// large. The half-spaces are open: a.x == Q_r |a| exactly is outside.
+
+#include "certgrasp/icr/search_zones.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "certgrasp/errors.hpp"
+#include "certgrasp/icr/region_growing.hpp"
+#include "icr/icr_test_support.hpp"
+
+namespace certgrasp {
+namespace {
+
+using namespace icr_test;
+
+const std::vector<int> kBoxStart{2140, 2212, 2408, 2646};
+
+const GraspObject& box() {
+  static const GraspObject o = load_object(data_file("box.off"));
+  return o;
+}
+const GraspObject& fandisk() {
+  static const GraspObject o = load_object(real_mesh("fandisk.off"));
+  return o;
+}
+
+struct StartHull {
+  WrenchSet<Exact> w;
+  ConvexHull<Exact> hull;
+  ClosureResult<Exact> closure;
+};
+
+StartHull start_hull(const GraspObject& object, const ContactModel& model, const std::vector<int>& start) {
+  StartHull s;
+  s.w = primitive_wrenches(object.contacts<Exact>(start), model, object.torque_frame<Exact>());
+  s.hull = convex_hull(s.w.wrenches);
+  s.closure = evaluate_closure(s.hull);
+  return s;
+}
+
+const StartHull& box_hard() {
+  static const StartHull s = start_hull(box(), ContactModel::hard(rat(1, 2), 4), kBoxStart);
+  return s;
+}
+const StartHull& box_sfl() {
+  static const StartHull s = start_hull(box(), ContactModel::sfl(rat(1, 2), rat(1, 5), 4), kBoxStart);
+  return s;
+}
+const std::vector<int>& fandisk_start() {
+  static const std::vector<int> g = find_start_grasp(fandisk(), ContactModel::hard(rat(1, 2), 4));
+  return g;
+}
+const StartHull& fandisk_hard() {
+  static const StartHull s = start_hull(fandisk(), ContactModel::hard(rat(1, 2), 4), fandisk_start());
+  return s;
+}
+
+// ---- 1024-bit floating evaluation (gmp mpf), an independent third opinion ---------------------
+
+mpf_class to_mpf(const Exact& q) {
+  mpf_class r(0, 1024);
+  r = q;
+  return r;
+}
+mpf_class mpf_sqrt_q(const Exact& q) {
+  mpf_class r(0, 1024);
+  mpf_sqrt(r.get_mpf_t(), to_mpf(q).get_mpf_t());
+  return r;
+}
+/// Sign of a.x - c |f| |a_tau| - sqrt(qr2) |a| when it is clearly away from 0 (|margin| > 1e-200
+/// times the scale), 0 when too close to call.
+int mpf_margin_sign(const Wrench<Exact>& a, const Exact& qr2, const Exact& c, const Wrench<Exact>& x) {
+  const Exact A = dot_exact(a, x);
+  const Exact f2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+  const Exact t2 = a[3] * a[3] + a[4] * a[4] + a[5] * a[5];
+  mpf_class m(0, 1024), scale(0, 1024), tol(0, 1024);
+  m = to_mpf(A) - to_mpf(c) * mpf_sqrt_q(f2 * t2) - mpf_sqrt_q(qr2 * dot_exact(a, a));
+  scale = abs(to_mpf(A)) + mpf_sqrt_q(dot_exact(a, a) * dot_exact(x, x));
+  tol = scale * mpf_class("1e-200", 1024);
+  if (m > tol) return 1;
+  if (m < -tol) return -1;
+  return 0;
+}
+
+// ---- F(i) and the primitive zones against the hull incidence ---------------------------------
+
+void check_zones_against_incidence(const StartHull& s, const Exact& qr2, InclusionRule rule,
+                                   const Exact& dp_over_rho) {
+  ASSERT_TRUE(s.closure.force_closure());
+  const SearchZones<Exact> z = search_zones(s.hull, s.w, qr2, rule, dp_over_rho);
+  EXPECT_EQ(z.qr_squared, qr2);
+  EXPECT_EQ(z.rule, rule);
+  EXPECT_EQ(z.position_term, dp_over_rho * dp_over_rho);
+  EXPECT_EQ(z.robust(), sgn(dp_over_rho) != 0);
+  // The hull's own incidence must be the exact one (independently recomputed here), and valid.
+  const auto on = incidence(s.hull, s.w);
+  ASSERT_EQ(z.facets.size(), s.hull.facets.size());
+  for (std::size_t k = 0; k < s.hull.facets.size(); ++k) {
+    const auto& f = s.hull.facets[k];
+    std::vector<int> lib = f.on_facet;
+    std::sort(lib.begin(), lib.end());
+    EXPECT_EQ(lib, on[k]) << "facet " << k;
+    EXPECT_GE(on[k].size(), 6u) << "a facet of a 6D hull holds at least 6 inputs";
+    for (const auto& x : s.w.wrenches) ASSERT_LE(dot_exact(f.normal, x), f.offset) << "facet " << k << " is not a supporting hyperplane";
+    EXPECT_GT(sgn(f.offset), 0) << "origin strictly inside";
+    // The zone facet data.
+    const ZoneFacet<Exact>& zf = z.facets[k];
+    EXPECT_EQ(zf.normal, f.normal);
+    EXPECT_EQ(zf.offset, f.offset);
+    EXPECT_EQ(zf.threshold, qr2 * dot_exact(f.normal, f.normal));
+    EXPECT_EQ(zf.torque_norm_sq, f.normal[3] * f.normal[3] + f.normal[4] * f.normal[4] + f.normal[5] * f.normal[5]);
+  }
+  ASSERT_EQ(z.contacts.size(), static_cast<std::size_t>(s.w.num_contacts));
+  for (int c = 0; c < s.w.num_contacts; ++c) {
+    SCOPED_TRACE("contact " + std::to_string(c));
+    const ContactZones& cz = z.contacts[c];
+    const ZoneData mine = independent_zones(s.hull, s.w, c);
+    // F(c): same set, no duplicates.
+    std::vector<int> lib = cz.facets;
+    std::sort(lib.begin(), lib.end());
+    EXPECT_TRUE(std::adjacent_find(lib.begin(), lib.end()) == lib.end()) << "F(i) lists a facet twice";
+    EXPECT_EQ(lib, mine.global);
+    // Facets outside F(c) hold no wrench of c (the complement, checked directly).
+    const std::set<int> fset(lib.begin(), lib.end());
+    for (std::size_t k = 0; k < on.size(); ++k)
+      if (!fset.count(static_cast<int>(k))) {
+        for (int p : on[k]) EXPECT_NE(s.w.contact_of[p], c) << "facet " << k << " holds a wrench of contact " << c;
+      }
+    // Primitive zones: one per boundary primitive, in primitive order, = facets through it.
+    ASSERT_EQ(cz.primitive_zones.size(), mine.primitive_zones.size());
+    ASSERT_EQ(cz.zone_primitive.size(), cz.primitive_zones.size());
+    EXPECT_EQ(cz.zone_primitive, mine.zone_primitive);
+    for (std::size_t j = 0; j < cz.primitive_zones.size(); ++j) {
+      std::set<int> lib_zone, my_zone;
+      for (int lf : cz.primitive_zones[j]) {
+        ASSERT_GE(lf, 0);
+        ASSERT_LT(lf, static_cast<int>(cz.facets.size()));
+        lib_zone.insert(cz.facets[lf]);
+      }
+      for (int lf : mine.primitive_zones[j]) my_zone.insert(mine.global[lf]);
+      EXPECT_EQ(lib_zone, my_zone) << "zone " << j;
+      EXPECT_EQ(lib_zone.size(), cz.primitive_zones[j].size()) << "zone " << j << " lists a facet twice";
+      EXPECT_FALSE(lib_zone.empty()) << "zone " << j;
+    }
+    // The union of the primitive zones is F(c).
+    std::set<int> uni;
+    for (const auto& zone : cz.primitive_zones)
+      for (int lf : zone) uni.insert(cz.facets[lf]);
+    EXPECT_EQ(uni, fset);
+  }
+}
+
+TEST(IcrSearchZones, FacetsOfEachContactMatchHullIncidenceBoxHard) {
+  const Exact qr2 = box_hard().closure.quality_squared / 4;
+  check_zones_against_incidence(box_hard(), qr2, InclusionRule::primitive, Exact(0));
+  check_zones_against_incidence(box_hard(), qr2, InclusionRule::paper, rat(1, 50));
+}
+
+TEST(IcrSearchZones, FacetsOfEachContactMatchHullIncidenceBoxSfl) {
+  check_zones_against_incidence(box_sfl(), box_sfl().closure.quality_squared / 9, InclusionRule::primitive,
+                                Exact(0));
+}
+
+TEST(IcrSearchZones, FacetsOfEachContactMatchHullIncidenceFandisk) {
+  ASSERT_EQ(fandisk_start().size(), 4u);
+  check_zones_against_incidence(fandisk_hard(), fandisk_hard().closure.quality_squared / 4,
+                                InclusionRule::primitive, Exact(0));
+}
+
+TEST(IcrSearchZones, FloatZonesFollowTheFloatHull) {
+  const ContactModel m = ContactModel::hard(rat(1, 2), 4);
+  const WrenchSet<Float> w = primitive_wrenches(box().contacts<Float>(kBoxStart), m, box().torque_frame<Float>());
+  const ConvexHull<Float> hull = convex_hull(w.wrenches);
+  ASSERT_EQ(hull.affine_rank, 6);
+  const Exact qr2 = rat(1, 400);
+  const SearchZones<Float> z = search_zones(hull, w, qr2, InclusionRule::primitive, rat(1, 50));
+  ASSERT_EQ(z.facets.size(), hull.facets.size());
+  EXPECT_DOUBLE_EQ(z.position_term, 1.0 / 50);
+  for (std::size_t k = 0; k < hull.facets.size(); ++k) {
+    const double n2 = dot6(hull.facets[k].normal, hull.facets[k].normal);
+    EXPECT_NEAR(z.facets[k].threshold, 0.05 * std::sqrt(n2), 1e-15);
+  }
+  for (int c = 0; c < 4; ++c) {
+    std::set<int> expect;
+    for (std::size_t k = 0; k < hull.facets.size(); ++k)
+      for (int p : hull.facets[k].on_facet)
+        if (w.contact_of[p] == c) expect.insert(static_cast<int>(k));
+    const auto& f = z.contacts[c].facets;
+    EXPECT_EQ(std::set<int>(f.begin(), f.end()), expect);
+  }
+}
+
+// ---- in_zone_halfspace against independent decisions -----------------------------------------
+
+/// Random rational wrenches near the start's wrenches (so that both outcomes occur).
+std::vector<Wrench<Exact>> sample_wrenches(const WrenchSet<Exact>& w, int count, std::mt19937& rng) {
+  std::uniform_int_distribution<std::size_t> pick(0, w.size() - 1);
+  std::uniform_int_distribution<long> small(-200, 200), scale(50, 150);
+  std::vector<Wrench<Exact>> out;
+  for (int i = 0; i < count; ++i) {
+    Wrench<Exact> x = w.wrenches[pick(rng)];
+    const Exact s = rat(scale(rng), 100);
+    for (auto& v : x) v = s * v + rat(small(rng), 1000);
+    out.push_back(x);
+  }
+  return out;
+}
+
+void compare_halfspaces(const StartHull& s, const Exact& qr2, const Exact& c, unsigned seed) {
+  const SearchZones<Exact> z = search_zones(s.hull, s.w, qr2, InclusionRule::primitive, c);
+  std::mt19937 rng(seed);
+  const auto xs = sample_wrenches(s.w, 60, rng);
+  int in = 0, out = 0, called = 0;
+  for (const auto& x : xs) {
+    for (std::size_t k = 0; k < z.facets.size(); ++k) {
+      const auto& a = s.hull.facets[k].normal;
+      const bool lib = in_zone_halfspace(z, static_cast<int>(k), x);
+      const bool mine = sgn(c) == 0 ? halfspace_exact(a, qr2, x) : robust_halfspace_exact(a, qr2, c, x);
+      ASSERT_EQ(lib, mine) << "facet " << k << ", c = " << to_string(c);
+      const int m = mpf_margin_sign(a, qr2, c, x);
+      if (m != 0) {
+        ++called;
+        ASSERT_EQ(mine, m > 0) << "the 1024-bit evaluation disagrees, facet " << k;
+      }
+      (lib ? in : out)++;
+    }
+  }
+  EXPECT_GT(in, 50) << "the samples must exercise both outcomes";
+  EXPECT_GT(out, 50);
+  EXPECT_GT(called, (in + out) / 2);
+}
+
+TEST(IcrSearchZones, HalfspaceMatchesIndependentExactAndHighPrecision) {
+  compare_halfspaces(box_hard(), box_hard().closure.quality_squared / 4, Exact(0), 11);
+  compare_halfspaces(box_sfl(), box_sfl().closure.quality_squared / 4, Exact(0), 12);
+}
+
+TEST(IcrSearchZones, RobustHalfspaceMatchesIndependentExactAndHighPrecision) {
+  compare_halfspaces(box_hard(), box_hard().closure.quality_squared / 4, rat(1, 50), 13);
+  compare_halfspaces(box_sfl(), box_sfl().closure.quality_squared / 9, rat(3, 100), 14);
+  compare_halfspaces(box_hard(), box_hard().closure.quality_squared / 100, rat(1, 5), 15);
+}
+
+/// floor and ceil of sqrt(q) * 10^30, as rationals / 10^30.
+std::pair<Exact, Exact> sqrt_bracket(const Exact& q) {
+  const mpz_class ten30("1000000000000000000000000000000");
+  const mpz_class n = q.get_num() * q.get_den() * ten30 * ten30;  // sqrt(q) = sqrt(n) / (den 10^30)
+  mpz_class lo;
+  mpz_sqrt(lo.get_mpz_t(), n.get_mpz_t());
+  const mpz_class hi = lo * lo == n ? lo : lo + 1;
+  Exact l(lo, q.get_den() * ten30), h(hi, q.get_den() * ten30);
+  l.canonicalize();
+  h.canonicalize();
+  return {l, h};
+}
+
+TEST(IcrSearchZones, HalfspaceDecidesWithinTenToTheMinus30) {
+  // x = (r / |a|^2) a has a.x = r: with r just below / above Q_r |a| (irrational here) the
+  // decision flips, far below what a double can resolve.
+  const StartHull& s = box_hard();
+  const Exact qr2 = s.closure.quality_squared / 4;
+  const SearchZones<Exact> z = search_zones(s.hull, s.w, qr2, InclusionRule::primitive);
+  int checked = 0;
+  for (std::size_t k = 0; k < s.hull.facets.size(); k += 7) {
+    const auto& a = s.hull.facets[k].normal;
+    const Exact a2 = dot_exact(a, a);
+    const Exact t2 = qr2 * a2;  // (Q_r |a|)^2
+    const auto [lo, hi] = sqrt_bracket(t2);
+    if (lo * lo == t2) continue;  // a rational threshold: covered by the exact-boundary test
+    ASSERT_LT(lo * lo, t2);
+    ASSERT_GT(hi * hi, t2);
+    Wrench<Exact> x_lo, x_hi;
+    for (int i = 0; i < 6; ++i) {
+      x_lo[i] = lo / a2 * a[i];
+      x_hi[i] = hi / a2 * a[i];
+    }
+    EXPECT_FALSE(in_zone_halfspace(z, static_cast<int>(k), x_lo)) << "facet " << k;
+    EXPECT_TRUE(in_zone_halfspace(z, static_cast<int>(k), x_hi)) << "facet " << k;
+    // The same far points, negated: a.x < 0 with (a.x)^2 above the threshold must be outside.
+    Wrench<Exact> neg = x_hi;
+    for (auto& v : neg) v = -10 * v;
+    EXPECT_FALSE(in_zone_halfspace(z, static_cast<int>(k), neg)) << "facet " << k;
+    ++checked;
+  }
+  EXPECT_GT(checked, 5);
+}
+
+TEST(IcrSearchZones, ExactBoundaryOfARealFacetIsOutside) {
+  // Q_r chosen so that Q_r |a_k| = b_k / 2 is rational for one real facet k: a wrench with
+  // a.x = b_k / 2 exactly lies on the boundary of the open half-space H_k.
+  const StartHull& s = box_hard();
+  for (int k : {s.closure.closest_facet, 0, static_cast<int>(s.hull.facets.size()) / 2}) {
+    const auto& a = s.hull.facets[k].normal;
+    const Exact a2 = dot_exact(a, a);
+    const Exact target = s.hull.facets[k].offset / 2;
+    const Exact qr2 = target * target / a2;
+    if (k == s.closure.closest_facet) {
+      ASSERT_EQ(qr2, s.closure.quality_squared / 4);
+    }
+    const SearchZones<Exact> z = search_zones(s.hull, s.w, qr2, InclusionRule::primitive);
+    Wrench<Exact> x;
+    for (int i = 0; i < 6; ++i) x[i] = target / a2 * a[i];
+    ASSERT_EQ(dot_exact(a, x), target);
+    EXPECT_FALSE(in_zone_halfspace(z, k, x)) << "a.x == Q_r |a| must be outside (open half-space)";
+    EXPECT_FALSE(halfspace_exact(a, qr2, x));
+    Wrench<Exact> up = x, down = x;
+    const Exact eps = Exact(mpz_class(1), mpz_class("1000000000000000000000000000000000000000"));  // 1e-39
+    for (int i = 0; i < 6; ++i) {
+      up[i] = x[i] * (1 + eps);
+      down[i] = x[i] * (1 - eps);
+    }
+    EXPECT_TRUE(in_zone_halfspace(z, k, up));
+    EXPECT_FALSE(in_zone_halfspace(z, k, down));
+    // A shift orthogonal to a keeps a.x and the decision.
+    Wrench<Exact> ortho = x;
+    int i0 = 0, i1 = 1;
+    ortho[i0] += a[i1];
+    ortho[i1] -= a[i0];
+    ASSERT_EQ(dot_exact(a, ortho), target);
+    EXPECT_FALSE(in_zone_halfspace(z, k, ortho));
+  }
+}
+
+/// Hand-made zones with one facet, to put a wrench exactly on the robust boundary
+/// a.x - c |f| |a_tau| = Q_r |a| with all three terms rational.
+SearchZones<Exact> one_facet_zones(const Wrench<Exact>& a, const Exact& qr2, const Exact& c) {
+  SearchZones<Exact> z;
+  ZoneFacet<Exact> f;
+  f.normal = a;
+  f.offset = 1;
+  f.threshold = qr2 * dot_exact(a, a);
+  f.torque_norm_sq = a[3] * a[3] + a[4] * a[4] + a[5] * a[5];
+  z.facets.push_back(f);
+  ContactZones cz;
+  cz.facets = {0};
+  cz.primitive_zones = {{0}};
+  cz.zone_primitive = {0};
+  z.contacts.push_back(cz);
+  z.qr_squared = qr2;
+  z.position_term = c * c;
+  return z;
+}
+
+TEST(IcrSearchZones, ExactRobustBoundaryIsOutside) {
+  // a = (0,0,4, 0,0,3): |a| = 5, |a_tau| = 3. f = (3,4,0): |f| = 5. c = dp/rho = 1/10 gives
+  // c|f||a_tau| = 3/2; Q_r = 1/2 gives Q_r|a| = 5/2. a.x = 3 tau_z: the boundary is tau_z = 4/3.
+  const Wrench<Exact> a{0, 0, 4, 0, 0, 3};
+  const Exact qr2 = rat(1, 4), c = rat(1, 10);
+  const SearchZones<Exact> z = one_facet_zones(a, qr2, c);
+  ASSERT_TRUE(z.robust());
+  auto x_with = [](const Exact& tz) { return Wrench<Exact>{3, 4, 0, 0, 0, tz}; };
+  const Exact eps = rat(1, 1000000000) * rat(1, 1000000000) * rat(1, 1000000000);
+  EXPECT_FALSE(in_zone_halfspace(z, 0, x_with(rat(4, 3)))) << "exactly on the robust boundary";
+  EXPECT_FALSE(robust_halfspace_exact(a, qr2, c, x_with(rat(4, 3))));
+  EXPECT_TRUE(in_zone_halfspace(z, 0, x_with(rat(4, 3) + eps)));
+  EXPECT_TRUE(robust_halfspace_exact(a, qr2, c, x_with(rat(4, 3) + eps)));
+  EXPECT_FALSE(in_zone_halfspace(z, 0, x_with(rat(4, 3) - eps)));
+  // Between the plain and the robust boundary (5/6 < tau_z < 4/3): in H_k, not in the robust one.
+  EXPECT_FALSE(in_zone_halfspace(z, 0, x_with(rat(1))));
+  const SearchZones<Exact> plain = one_facet_zones(a, qr2, Exact(0));
+  EXPECT_TRUE(in_zone_halfspace(plain, 0, x_with(rat(1))));
+  EXPECT_FALSE(in_zone_halfspace(plain, 0, x_with(rat(5, 6)))) << "plain boundary a.x = 5/2 exactly";
+  EXPECT_TRUE(in_zone_halfspace(plain, 0, x_with(rat(5, 6) + eps)));
+  // The force also enters a.x: f = (0,0,1), |f| = 1, a.x = 4 + 3 tau_z, c|f||a_tau| = 3/10:
+  // boundary 4 + 3 tau_z = 3/10 + 5/2 -> tau_z = -2/5.
+  const Wrench<Exact> y{0, 0, 1, 0, 0, rat(-2, 5)};
+  EXPECT_FALSE(in_zone_halfspace(z, 0, y));
+  Wrench<Exact> y2 = y;
+  y2[5] += eps;
+  EXPECT_TRUE(in_zone_halfspace(z, 0, y2));
+  // D = A^2 - X - Y > 0 but D^2 <= 4XY: A^2 > X + Y, yet A < sqrt X + sqrt Y.
+  // f = (3,4,0), tau_z = 1.2: A = 3.6, sqrt X = 1.5, sqrt Y = 2.5: A^2 = 12.96 > 2.25 + 6.25.
+  EXPECT_FALSE(in_zone_halfspace(z, 0, x_with(rat(6, 5))));
+  // A <= 0 with A^2 huge: outside.
+  EXPECT_FALSE(in_zone_halfspace(z, 0, x_with(rat(-100))));
+  // Zero torque part of a: the robust term vanishes, the plain test decides.
+  const Wrench<Exact> b{3, 4, 0, 0, 0, 0};
+  const SearchZones<Exact> zb = one_facet_zones(b, qr2, c);
+  EXPECT_FALSE(in_zone_halfspace(zb, 0, Wrench<Exact>{rat(1, 2), 0, 0, 9, 9, 9})) << "a.x = 3/2 < 5/2";
+  EXPECT_FALSE(in_zone_halfspace(zb, 0, Wrench<Exact>{rat(5, 6), 0, 0, 9, 9, 9})) << "a.x = 5/2 exactly";
+  EXPECT_TRUE(in_zone_halfspace(zb, 0, Wrench<Exact>{rat(5, 6) + eps, 0, 0, 9, 9, 9}));
+}
+
+// ---- passes_rule against the rule written here -------------------------------------------------
+
+TEST(IcrSearchZones, PassesRuleMatchesIndependentRule) {
+  const GraspObject& obj = box();
+  const ContactModel m = ContactModel::hard(rat(1, 2), 4);
+  const StartHull& s = box_hard();
+  const auto& pts = obj.exact_points();
+  int checked = 0, passed = 0;
+  for (const Exact& alpha2 : {rat(1, 4), rat(1, 100)}) {
+    const Exact qr2 = alpha2 * s.closure.quality_squared;
+    for (InclusionRule rule : {InclusionRule::primitive, InclusionRule::paper}) {
+      for (const Exact& c : {Exact(0), rat(1, 100)}) {
+        const SearchZones<Exact> z = search_zones(s.hull, s.w, qr2, rule, c);
+        for (int i = 0; i < 4; ++i) {
+          const ZoneData mine = independent_zones(s.hull, s.w, i);
+          // The start point and its neighbours up to two rings.
+          std::set<int> ring{kBoxStart[i]};
+          for (int r = 0; r < 2; ++r) {
+            std::set<int> next = ring;
+            for (int p : ring)
+              for (int k = pts.neighbour_offsets[p]; k < pts.neighbour_offsets[p + 1]; ++k) next.insert(pts.neighbours[k]);
+            ring = next;
+          }
+          for (int p : ring) {
+            const auto pw = point_wrenches<Exact>(obj, m, p);
+            const bool lib = passes_rule(z, i, pw);
+            EXPECT_EQ(lib, independent_rule(mine, rule == InclusionRule::paper, qr2, c, pw))
+                << "point " << p << " contact " << i << " rule " << to_string(rule) << " c " << to_string(c);
+            EXPECT_EQ(lib, point_in_zone(obj, m, z, i, p));
+            ++checked;
+            passed += lib;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 300);
+  EXPECT_GT(passed, 20);
+  EXPECT_LT(passed, checked);
+}
+
+TEST(IcrSearchZones, StartWrenchesPassPrimitiveRuleBelowQsAndFailAtQs) {
+  const StartHull& s = box_hard();
+  const Exact qs2 = s.closure.quality_squared;
+  const ContactModel m = ContactModel::hard(rat(1, 2), 4);
+  const SearchZones<Exact> below = search_zones(s.hull, s.w, qs2 * rat(99, 100), InclusionRule::primitive);
+  for (int i = 0; i < 4; ++i)
+    EXPECT_TRUE(passes_rule(below, i, point_wrenches<Exact>(box(), m, kBoxStart[i]))) << "contact " << i;
+  // At Q_r = Q_s the closest facet k* has b^2 = Q_s^2 |a|^2: its own wrenches have a.x = Q_r |a|
+  // exactly and are outside the open half-space, so a contact whose every zone-serving wrench
+  // needs H_k* fails.
+  const SearchZones<Exact> at = search_zones(s.hull, s.w, qs2, InclusionRule::primitive);
+  const int kstar = s.closure.closest_facet;
+  ASSERT_GE(kstar, 0);
+  const auto& f = s.hull.facets[kstar];
+  ASSERT_EQ(f.offset * f.offset, qs2 * dot_exact(f.normal, f.normal));
+  for (int p : f.on_facet) EXPECT_FALSE(in_zone_halfspace(at, kstar, s.w.wrenches[p]));
+  bool some_fails = false;
+  for (int i = 0; i < 4; ++i) {
+    const auto pw = point_wrenches<Exact>(box(), m, kBoxStart[i]);
+    const bool lib = passes_rule(at, i, pw);
+    EXPECT_EQ(lib, independent_rule(independent_zones(s.hull, s.w, i), false, qs2, Exact(0), pw));
+    some_fails |= !lib;
+  }
+  EXPECT_TRUE(some_fails) << "a contact with a wrench on the closest facet cannot serve that zone at Q_r = Q_s";
+}
+
+TEST(IcrSearchZones, InclusionRuleNames) {
+  EXPECT_EQ(to_string(InclusionRule::primitive), "primitive");
+  EXPECT_EQ(to_string(InclusionRule::paper), "paper");
+  EXPECT_EQ(parse_inclusion_rule("primitive"), InclusionRule::primitive);
+  EXPECT_EQ(parse_inclusion_rule("paper"), InclusionRule::paper);
+  EXPECT_THROW(parse_inclusion_rule("Paper"), InputError);
+  EXPECT_THROW(parse_inclusion_rule(""), InputError);
+}
+
+}  // namespace
+}  // namespace certgrasp
