@@ -156,6 +156,30 @@ double round_down(const Exact& q) {
   return d;
 }
 
+Exact sqrt_down(const Exact& x) {
+  double d = std::sqrt(to_double(x));
+  while (Exact(d) * Exact(d) > x) d = std::nextafter(d, 0.0);
+  return Exact(d);
+}
+
+Exact sqrt_up(const Exact& x) {
+  double d = std::sqrt(to_double(x));
+  while (Exact(d) * Exact(d) < x) d = std::nextafter(d, std::numeric_limits<double>::infinity());
+  return Exact(d);
+}
+
+Exact inv_sqrt_down(const Exact& x) {
+  double d = 1.0 / std::sqrt(to_double(x));
+  while (Exact(d) * Exact(d) * x > 1) d = std::nextafter(d, 0.0);
+  return Exact(d);
+}
+
+Exact inv_sqrt_up(const Exact& x) {
+  double d = 1.0 / std::sqrt(to_double(x));
+  while (Exact(d) * Exact(d) * x < 1) d = std::nextafter(d, std::numeric_limits<double>::infinity());
+  return Exact(d);
+}
+
 std::string to_string(const Exact& q) {
   Exact c = q;
   c.canonicalize();

@@ -38,12 +38,7 @@ GraspObject GraspObject::from_mesh(Mesh mesh, const ObjectOptions& options) {
   g.float_points_ = contact_points<Float>(g.mesh_, g.topology_, g.kind_);
   if (g.kind_ == PointKind::vertices)
     g.notes_.push_back("vertex normals are area-weighted estimates, not exact surface normals");
-  if (options.rho_auto) {
-    g.rho_ = auto_rho(g.mesh_, g.center_);
-  } else if (options.rho) {
-    g.rho_ = *options.rho;
-  }
-  if (sgn(g.rho_) <= 0) throw InputError("rho", to_string(g.rho_), "must be > 0");
+  g.set_rho(options);
   return g;
 }
 
@@ -63,13 +58,17 @@ GraspObject GraspObject::from_cloud(const PointCloud& cloud, const CloudOptions&
     g.notes_.push_back("reference point: the exact mean of the cloud's points (a cloud has no centre "
                        "of mass; give --center to choose another)");
   }
-  if (options.rho_auto) {
-    g.rho_ = auto_rho(g.mesh_, g.center_);
-  } else if (options.rho) {
-    g.rho_ = *options.rho;
-  }
-  if (sgn(g.rho_) <= 0) throw InputError("rho", to_string(g.rho_), "must be > 0");
+  g.set_rho(options);
   return g;
+}
+
+void GraspObject::set_rho(const ObjectOptions& options) {
+  if (options.rho_auto) {
+    rho_ = auto_rho(mesh_, center_);
+  } else if (options.rho) {
+    rho_ = *options.rho;
+  }
+  if (sgn(rho_) <= 0) throw InputError("rho", to_string(rho_), "must be > 0");
 }
 
 template <class T>

@@ -64,4 +64,12 @@ double round_up(const Exact& q);
 /// The largest double <= q (a certified lower rounding).
 double round_down(const Exact& q);
 
+/// Certified roundings of square roots, x > 0 (x >= 0 for the first two), as doubles (exact):
+/// the largest double d with d^2 <= x, the smallest with d^2 >= x, the largest q with
+/// q^2 x <= 1 and the smallest q with q^2 x >= 1. For values well inside the double range.
+Exact sqrt_down(const Exact& x);
+Exact sqrt_up(const Exact& x);
+Exact inv_sqrt_down(const Exact& x);
+Exact inv_sqrt_up(const Exact& x);
+
 }  // namespace certgrasp

@@ -60,6 +60,7 @@ public:
 
 private:
   GraspObject() = default;
+  void set_rho(const ObjectOptions& options);
   Mesh mesh_;
   MeshTopology topology_;
   PointKind kind_ = PointKind::faces;

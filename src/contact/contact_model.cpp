@@ -58,20 +58,6 @@ std::array<Exact, 2> circle_point(long num, long den) {
   return {Exact((1 - s2) / (1 + s2)), Exact(2 * s / (1 + s2))};
 }
 
-// The largest double d with d^2 <= x (x >= 0), as an exact rational.
-Exact sqrt_lower(const Exact& x) {
-  double d = std::sqrt(to_double(x));
-  while (Exact(d) * Exact(d) > x) d = std::nextafter(d, 0.0);
-  return Exact(d);
-}
-
-// The smallest double L >= 1 / sqrt(x) with L^2 x >= 1 (x > 0), as an exact rational.
-Exact inverse_sqrt_upper(const Exact& x) {
-  double d = 1.0 / std::sqrt(to_double(x));
-  while (Exact(d) * Exact(d) * x < 1) d = std::nextafter(d, HUGE_VAL);
-  return Exact(d);
-}
-
 // Squared distance from the origin to the line through 2D points p, q.
 Exact line_distance_squared(const std::array<Exact, 2>& p, const std::array<Exact, 2>& q) {
   Exact c = p[0] * q[1] - p[1] * q[0];
@@ -171,7 +157,7 @@ void ContactModel::build() {
     Exact d = line_distance_squared(p, q);
     if (d0sq < 0 || d < d0sq) d0sq = d;
   }
-  const Exact d0 = sqrt_lower(d0sq);
+  const Exact d0 = sqrt_down(d0sq);
   Exact rho_sq;
   if (type_ != ContactType::sfe) {
     rho_sq = d0 * d0;  // HF, SFL: the disc |X| <= 1 must fit in the ring, and Lambda >= 1 holds
@@ -193,7 +179,7 @@ void ContactModel::build() {
       if (rho_sq < 0 || d < rho_sq) rho_sq = d;
     }
   }
-  outer_scale_ = inverse_sqrt_upper(rho_sq);
+  outer_scale_ = inv_sqrt_up(rho_sq);
   CERTGRASP_ASSERT(outer_scale_ * outer_scale_ * rho_sq >= 1 && outer_scale_ >= 1,
                    "outer scale does not cover the ideal set");
 }

@@ -9,33 +9,6 @@ namespace certgrasp {
 
 namespace {
 
-// ---- exact helpers: certified rational roundings (each returns a double as an exact rational)
-
-// Largest double q with q^2 x <= 1.
-Exact inv_sqrt_down(const Exact& x) {
-  double d = 1.0 / std::sqrt(to_double(x));
-  while (Exact(d) * Exact(d) * x > 1) d = std::nextafter(d, 0.0);
-  return Exact(d);
-}
-// Smallest double q with q^2 x >= 1.
-Exact inv_sqrt_up(const Exact& x) {
-  double d = 1.0 / std::sqrt(to_double(x));
-  while (Exact(d) * Exact(d) * x < 1) d = std::nextafter(d, HUGE_VAL);
-  return Exact(d);
-}
-// Largest double d with d^2 <= x.
-Exact sqrt_down(const Exact& x) {
-  double d = std::sqrt(to_double(x));
-  while (Exact(d) * Exact(d) > x) d = std::nextafter(d, 0.0);
-  return Exact(d);
-}
-// Smallest double d with d^2 >= x.
-Exact sqrt_up(const Exact& x) {
-  double d = std::sqrt(to_double(x));
-  while (Exact(d) * Exact(d) < x) d = std::nextafter(d, HUGE_VAL);
-  return Exact(d);
-}
-
 // A power of two k such that |k N|^2 lies in [1/16, 16]: keeps the double roundings below in
 // range for any mesh scale. The direction, hence the physics, is unchanged.
 Exact unit_range_factor(const Vec3<Exact>& n) {
