@@ -74,18 +74,15 @@ int run(const GraspOptions& o) {
   if (o.fingers.empty()) throw InputError("fingers", "", "--fingers N is required");
   const ContactModel model = o.model.contact_model();
   const GraspObject object = o.model.object();
-  std::vector<int> initial;
-  if (!o.initial.empty()) initial = parse_index_list(o.initial, "initial");
-  const SynthesisSettings s{model,
-                            parse_int(o.fingers, "fingers", 2, 1000000),
-                            parse_seed(o.seed),
-                            parse_int(o.restarts, "restarts", 1, 100000000),
-                            parse_int(o.iterations, "iterations", 0, 100000000),
-                            parse_seconds(o.time_budget),
-                            parse_int(o.best, "best", 1, 1000000),
-                            parse_int(o.min_spacing, "min-spacing", 0, 1000000),
-                            initial,
-                            !o.no_verify};
+  SynthesisSettings s{model, parse_int(o.fingers, "fingers", 2, 1000000)};
+  s.seed = parse_seed(o.seed);
+  s.restarts = parse_int(o.restarts, "restarts", 1, 100000000);
+  s.max_iterations = parse_int(o.iterations, "iterations", 0, 100000000);
+  s.time_budget_seconds = parse_seconds(o.time_budget);
+  s.best = parse_int(o.best, "best", 1, 1000000);
+  s.min_spacing = parse_int(o.min_spacing, "min-spacing", 0, 1000000);
+  if (!o.initial.empty()) s.initial = parse_index_list(o.initial, "initial");
+  s.verify_local_optimum = !o.no_verify;
 
   // Progress on stderr: one line per restart, and at most one per second within a climb.
   SynthesisProgress progress;
@@ -144,7 +141,8 @@ int run(const GraspOptions& o) {
     std::cout << out.dump(2) << '\n';
   } else {
     std::cout << "certgrasp grasp: " << s.fingers << " contacts on " << o.model.object_path() << " ("
-              << object.num_points() << " " << to_string(object.point_kind()) << "), model " << o.model.model
+              << object.num_points() << " " << to_string(object.point_kind())
+              << (object.point_kind() == PointKind::cloud ? " points" : "") << "), model " << o.model.model
               << ", mu " << o.model.mu << ", seed " << s.seed << "\n";
     std::cout << "  search: " << r.restarts_done << " restart(s), " << r.evaluations
               << " float evaluations (" << r.hull_failures << " hull failures), "

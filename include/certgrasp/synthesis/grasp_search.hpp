@@ -75,7 +75,7 @@ struct SynthesisSettings {
   double time_budget_seconds = 0;     ///< wall-time bound of the search; 0 = none
   int best = 1;                       ///< how many distinct grasps to return, >= 1
   int min_spacing = 0;                ///< Hausdorff hop distance between kept grasps (see above)
-  std::vector<int> initial;           ///< optional start: `fingers` distinct point indices
+  std::vector<int> initial = {};      ///< optional start: `fingers` distinct point indices
   bool verify_local_optimum = true;   ///< exact check of all single neighbour moves
 };
 
