@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -156,6 +157,34 @@ std::string index_error(std::size_t face, long long index, std::size_t nv, bool 
          (one_based ? ", indices start at 1" : ", indices start at 0") + ")";
 }
 
+// Colours of a C-prefixed OFF record (tokens[first..]), as CGAL 5.5 will read them: it indexes a
+// 149-entry colour map with a single value (a negative one read out of bounds: a segfault found
+// by fuzzing, issue 8), casts three or four values to unsigned char (out of range: undefined),
+// and once a record had colours reads three values for every later record. Returns the problem.
+std::string colour_problem(const std::vector<std::string_view>& tokens, std::size_t first, bool& seen) {
+  const std::size_t n = tokens.size() > first ? tokens.size() - first : 0;
+  if (tokens.size() < first) return "too few values";
+  std::vector<double> v;
+  for (std::size_t i = first; i < tokens.size(); ++i) {
+    if (!is_number(tokens[i])) return "colour value " + quote(tokens[i]) + " is not a finite number";
+    v.push_back(std::strtod(std::string(tokens[i]).c_str(), nullptr));
+  }
+  if (n == 0 && !seen) return "";
+  seen = true;
+  if (n == 1 && v[0] >= 0 && v[0] < 2147483648.0) return "";
+  if (n == 3 || n == 4) {
+    bool integral = true, bytes = true, unit = true;
+    for (int k = 0; k < 3; ++k) {
+      integral = integral && std::floor(v[k]) == v[k];
+      bytes = bytes && v[k] >= 0 && v[k] <= 255;
+      unit = unit && v[k] >= 0 && v[k] <= 1;
+    }
+    if (integral ? bytes : unit) return "";
+  }
+  return std::to_string(n) + " colour values; expected none, 1 colour-map index >= 0, or 3-4 components "
+         "(integers 0..255 or fractions 0..1), the same way in every record";
+}
+
 Scan scan_off(std::string_view text) {
   Scan s;
   std::vector<Line> lines = split_lines(text, true);
@@ -171,6 +200,14 @@ Scan scan_off(std::string_view text) {
     return s;
   }
   const bool homogeneous = kw.find('4') != std::string_view::npos;
+  const std::string_view prefix = kw.substr(0, kw.size() - 3);
+  const bool colours = prefix.find('C') != std::string_view::npos;
+  const std::size_t h = homogeneous ? 1 : 0;
+  // Where CGAL expects the colours of a vertex: after the coordinates and the normals; the two
+  // texture coordinates of ST files are not separated from them here (as in CGAL).
+  const std::size_t colour_at = 3 + h + (prefix.find('N') != std::string_view::npos ? 3 + h : 0);
+  const std::size_t texture = prefix.find("ST") != std::string_view::npos ? 2 + h : 0;
+  bool vertex_colours = false, face_colours = false;
   std::size_t ti = 1;
   if (head.tokens.size() > 1 && head.tokens[1] == "BINARY") {
     s.binary = true;
@@ -232,6 +269,11 @@ Scan scan_off(std::string_view text) {
         break;
       }
     }
+    if (colours) {
+      std::vector<std::string_view> t(tokens.begin(), tokens.end() - static_cast<long>(std::min(texture, tokens.size())));
+      if (auto why = colour_problem(t, colour_at, vertex_colours); !why.empty())
+        s.fail(number, "vertex " + std::to_string(i) + ": " + why);
+    }
   }
   for (std::size_t j = 0; j < nf; ++j) {
     if (nv + j >= records.size()) {
@@ -261,6 +303,9 @@ Scan scan_off(std::string_view text) {
         s.fail(number, index_error(j, *idx, nv, false));
       }
     }
+    if (colours)
+      if (auto why = colour_problem(tokens, static_cast<std::size_t>(*k) + 1, face_colours); !why.empty())
+        s.fail(number, "face " + std::to_string(j) + ": " + why);
   }
   return s;
 }
@@ -551,6 +596,69 @@ void check_ply_lists(const std::string& path) {
       }
 }
 
+// Binary OFF (big-endian int32 counts, float32 coordinates): CGAL 5.5 resizes its arrays to the
+// header counts and each polygon to its vertex count as read; 150 bytes asked for 8 GB (found
+// by fuzzing, issue 8). Refuses counts the file cannot hold and, for plain "OFF BINARY" (whose
+// records can be walked), faces that are not triangles, before CGAL allocates.
+void check_binary_off(const std::string& path, const std::string& text) {
+  const std::size_t b = text.find("BINARY");
+  const std::size_t eol = b == std::string::npos ? b : text.find('\n', b);
+  if (eol == std::string::npos) return;
+  std::string keyword;  // the last token before BINARY, outside comments
+  for (const Line& l : split_lines(std::string_view(text).substr(0, b), true))
+    if (!l.tokens.empty()) keyword = std::string(l.tokens.back());
+  if (keyword.find('n') != std::string::npos) return;  // nOFF: a dimension comes first
+  std::size_t pos = eol + 1;
+  auto i32 = [&](long long& v) {
+    if (pos + 4 > text.size()) return false;
+    std::uint32_t u = 0;
+    for (int i = 0; i < 4; ++i) u = (u << 8) | static_cast<unsigned char>(text[pos++]);
+    v = static_cast<std::int32_t>(u);
+    return true;
+  };
+  // CGAL reads past the end without noticing: an int32 it does not get is uninitialised, and
+  // it then resizes to it. A truncated header or face list is therefore refused here.
+  long long nv = 0, nf = 0, ne = 0;
+  if (!i32(nv) || !i32(nf) || !i32(ne)) throw FileError(path, 0, "the binary OFF header is truncated");
+  const auto room = static_cast<long long>(text.size() - pos);
+  if (nv < 0 || nf < 0 || nv * 12 + nf * 8 > room)
+    throw FileError(path, 0, "the binary header announces " + std::to_string(nv) + " vertices and " +
+                                 std::to_string(nf) + " faces, more than the " + std::to_string(room) +
+                                 " bytes that follow can hold");
+  if (keyword != "OFF") return;  // per-vertex attributes: the record size is not walked here
+  pos += static_cast<std::size_t>(nv) * 12;
+  // Faces as CGAL 5.5's polygon-soup reader reads them: a count and the indices (it does not
+  // consume the per-face colour count of the OFF specification, so it misreads every face after
+  // the first of such files; they are refused below or after CGAL, never accepted wrongly).
+  if (pos > text.size()) throw FileError(path, 0, "the file ends inside the " + std::to_string(nv) + " vertices");
+  for (long long j = 0; j < nf; ++j) {
+    long long k = 0;
+    if (!i32(k) || pos + 12 > text.size())
+      throw FileError(path, 0, "the file ends after " + std::to_string(j) + " of " + std::to_string(nf) + " faces");
+    if (k != 3)
+      throw FileError(path, 0, "face " + std::to_string(j) + " has " + std::to_string(k) +
+                                   " vertices; only triangle meshes are supported");
+    pos += 12;
+  }
+}
+
+// Binary STL: CGAL 5.5 merges corners in a std::map<Point>; a NaN corner breaks its ordering and
+// was silently merged into another vertex (found by the hostile-mesh tests, issue 8). Checks the
+// corners of a file whose size fits its facet count (an ASCII file would need 26 GB to fit).
+void check_binary_stl(const std::string& path, const std::string& text) {
+  if (text.size() < 84) return;
+  std::uint32_t n = 0;
+  std::memcpy(&n, text.data() + 80, 4);  // native order, as CGAL reads it
+  if (84 + 50ull * n > text.size()) return;
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (int k = 0; k < 9; ++k) {
+      float x;
+      std::memcpy(&x, text.data() + 84 + 50ull * i + 12 + 4 * k, 4);
+      if (!std::isfinite(x))
+        throw FileError(path, 0, "facet " + std::to_string(i) + " has a non-finite vertex coordinate");
+    }
+}
+
 }  // namespace
 
 Mesh read_mesh(const std::string& path) {
@@ -585,6 +693,15 @@ Mesh read_mesh(const std::string& path) {
     check_ply_header(path);
     check_ply_lists(path);
   }
+  // CGAL resizes each ASCII polygon to its vertex count too (a face "2000000000 0 1 2" took
+  // 16 GB): the scanner checks every OFF record before CGAL reads it (issue 8).
+  if (format == Format::off) {
+    const std::string text = read_all(path);
+    const Scan s = scan_off(text);
+    if (!s.error.empty()) throw FileError(path, s.error_line, s.error);
+    if (s.binary) check_binary_off(path, text);
+  }
+  if (format == Format::stl) check_binary_stl(path, read_all(path));
 
   std::vector<Point> points;
   std::vector<Polygon> polygons;

@@ -16,6 +16,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdlib>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -214,6 +215,7 @@ struct PlyProperty {
   std::string name, type;  // type: scalar type, or the item type of a list
   bool list = false;
   int line = 0;
+  std::string count_type;  // lists: the type of the length
 };
 
 struct PlyElement {
@@ -298,6 +300,7 @@ PlyHeader parse_ply_header(const std::string& path, std::string_view text) {
         if (!known_ply_type(std::string(tokens[2])) || !known_ply_type(std::string(tokens[3])))
           throw FileError(path, number, "unknown PLY type in " + quote(line));
         p.list = true;
+        p.count_type = std::string(tokens[2]);
         p.type = std::string(tokens[3]);
         p.name = std::string(tokens[4]);
       } else {
@@ -395,6 +398,52 @@ std::vector<int> scan_ascii_ply(const std::string& path, std::string_view text, 
   return vertex_lines;
 }
 
+// Binary PLY: CGAL 5.5 resizes a buffer to each list length it reads (also in the elements it
+// ignores) before reading the items; a 150-byte file declaring a face list of 2e9 ints took 8 GB
+// (found by fuzzing, issue 8). Walks the records and refuses a list the file cannot hold.
+void check_binary_ply_lists(const std::string& path, std::string_view text, const PlyHeader& h) {
+  auto size_of = [](const std::string& t) -> std::size_t {
+    if (t == "char" || t == "int8" || t == "uchar" || t == "uint8") return 1;
+    if (t == "short" || t == "int16" || t == "ushort" || t == "uint16") return 2;
+    if (t == "double" || t == "float64") return 8;
+    return 4;  // known_ply_type() allows only these
+  };
+  const bool big = h.format == "binary_big_endian";
+  std::size_t pos = h.data_offset;
+  for (const PlyElement& e : h.elements)
+    for (long long r = 0; r < e.count; ++r)
+      for (const PlyProperty& p : e.properties) {
+        if (!p.list) {
+          pos += size_of(p.type);
+          if (pos > text.size()) return;  // ends early: CGAL's read reports it
+          continue;
+        }
+        const std::size_t n = size_of(p.count_type);
+        if (pos + n > text.size()) return;
+        unsigned char b[8] = {};
+        for (std::size_t i = 0; i < n; ++i) b[i] = static_cast<unsigned char>(text[pos + (big ? n - 1 - i : i)]);
+        pos += n;
+        double length;
+        std::uint64_t u = 0;
+        std::memcpy(&u, b, n);
+        if (p.count_type == "float" || p.count_type == "float32") {
+          float f;
+          std::memcpy(&f, b, 4);
+          length = f;
+        } else if (p.count_type == "double" || p.count_type == "float64") {
+          std::memcpy(&length, b, 8);
+        } else {
+          length = (p.count_type[0] != 'u' && (u >> (8 * n - 1))) ? -1.0 : static_cast<double>(u);
+        }
+        const double room = static_cast<double>(text.size() - pos);
+        if (!(length >= 0) || length * static_cast<double>(size_of(p.type)) > room)
+          throw FileError(path, p.line, "'" + e.name + "' record " + std::to_string(r) + ": list '" + p.name +
+                                            "' of length " + format_double(length) +
+                                            ": negative, not a number, or more than the file holds");
+        pos += static_cast<std::size_t>(length) * size_of(p.type);
+      }
+}
+
 PointCloud read_ply_cloud(const std::string& path) {
   PointCloud cloud;
   const std::string text = read_all(path);
@@ -437,6 +486,7 @@ PointCloud read_ply_cloud(const std::string& path) {
   const bool ascii = h.format == "ascii";
   std::vector<int> vertex_lines;
   if (ascii) vertex_lines = scan_ascii_ply(path, text, h);
+  else check_binary_ply_lists(path, text, h);
 
   using PV = std::pair<Point, Vector>;
   std::vector<PV> read;

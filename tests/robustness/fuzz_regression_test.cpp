@@ -1,0 +1,187 @@
+// One named test per finding of the fuzz targets (issue 8: "every crash found becomes a
+// regression test"). The inputs are also kept in fuzz/corpus/regressions/<target>/, which
+// FuzzSmoke.RegressionCorpus replays through the fuzz target bodies. Findings that are not fixed
+// have DISABLED_ tests here stating the input, the expected and the observed behaviour.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <chrono>
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#include "certgrasp/errors.hpp"
+#include "certgrasp/mesh/mesh_io.hpp"
+#include "certgrasp/mesh/point_cloud.hpp"
+
+namespace certgrasp {
+namespace {
+
+namespace fs = std::filesystem;
+
+class FuzzRegression : public ::testing::Test {
+protected:
+  void SetUp() override {
+    char tmpl[] = "/tmp/certgrasp-fuzz-regression-XXXXXX";
+    ASSERT_NE(::mkdtemp(tmpl), nullptr);
+    dir_ = tmpl;
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  std::string write(const std::string& name, const std::string& content) const {
+    const std::string p = (dir_ / name).string();
+    std::ofstream(p, std::ios::binary) << content;
+    return p;
+  }
+  /// Exit code of `certgrasp quality --mesh FILE --contacts 0 --mu 1/2` (128 + signal on a crash)
+  /// and its stderr.
+  std::pair<int, std::string> cli(const std::string& mesh) const {
+    const std::string err = (dir_ / "stderr.txt").string();
+    const std::string cmd = std::string("'") + CERTGRASP_CLI + "' quality --mesh '" + mesh +
+                            "' --contacts 0 --mu 1/2 >/dev/null 2>'" + err + "'";
+    const int status = std::system(cmd.c_str());
+    std::ifstream in(err);
+    std::stringstream s;
+    s << in.rdbuf();
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), s.str()};
+  }
+  /// read_mesh refuses the file with a FileError quickly (well under the seconds and gigabytes
+  /// the unfixed reader took) and the CLI exits 2.
+  void expect_refused_fast(const std::string& file, const std::string& part) const {
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      read_mesh(file);
+      ADD_FAILURE() << file << " accepted";
+    } catch (const FileError& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
+    const auto [code, err] = cli(file);
+    EXPECT_EQ(code, 2) << err;
+  }
+  static std::string be32(std::int32_t v) {
+    const auto u = static_cast<std::uint32_t>(v);
+    return {static_cast<char>(u >> 24), static_cast<char>(u >> 16), static_cast<char>(u >> 8), static_cast<char>(u)};
+  }
+  template <class T>
+  static std::string raw(const std::vector<T>& v) {
+    return std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  fs::path dir_;
+};
+
+// Finding 1 (fixed in src/mesh/mesh_io.cpp, check_ply_header): a PLY header with a `property`
+// line before any `element` line crashed CGAL 5.5's PLY reader (PLY_reader::init calls
+// m_elements.back() on an empty vector): SIGSEGV in read_mesh and in the CLI. Found by
+// FuzzSmoke.MeshPly (an `element` keyword mangled by a mutation). Expected and now: FileError
+// at line 3, CLI exit 2.
+TEST_F(FuzzRegression, PlyPropertyBeforeElementIsAnErrorNotACrash) {
+  const std::string file = write("p.ply", "ply\nformat ascii 1.0\nproperty float x\nelement vertex 1\nend_header\n");
+  try {
+    read_mesh(file);
+    ADD_FAILURE() << "accepted";
+  } catch (const FileError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_NE(std::string(e.what()).find("property line before any element"), std::string::npos) << e.what();
+  }
+  const auto [code, err] = cli(file);
+  EXPECT_EQ(code, 2) << err;
+  EXPECT_EQ(err.rfind("certgrasp: error: ", 0), 0u) << err;
+  // Binary PLY: the header is text, the same check applies.
+  const std::string bin = write("b.ply", "ply\nformat binary_little_endian 1.0\nproperty float x\nend_header\n");
+  EXPECT_THROW(read_mesh(bin), FileError);
+}
+
+// Finding 2 (fixed in src/mesh/mesh_io.cpp, check_ply_lists): CGAL 5.5's PLY reader resizes a
+// buffer to every list length before reading the items. A 150-byte ASCII PLY whose face says
+// "4000000000 0 1 2" under `property list uint int vertex_indices` took 15.6 GB and 167 s before
+// "cannot parse"; the binary form the same; a `float` list length of -1 is cast to size_t.
+// Expected and now: FileError at once, CLI exit 2.
+TEST_F(FuzzRegression, PlyHugeListLengthIsRefusedBeforeAllocating) {
+  const std::string head =
+      "element vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n";
+  expect_refused_fast(write("a.ply", "ply\nformat ascii 1.0\n" + head + "property list uint int vertex_indices\n"
+                                     "end_header\n0 0 0\n1 0 0\n0 1 0\n4000000000 0 1 2\n"),
+                      "list length of 4000000000");
+  const std::vector<float> v = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  const std::vector<std::uint32_t> face = {4000000000u, 0, 1, 2};
+  expect_refused_fast(write("b.ply", "ply\nformat binary_little_endian 1.0\n" + head +
+                                         "property list uint int vertex_indices\nend_header\n" + raw(v) + raw(face)),
+                      "list length of 4000000000");
+  const std::vector<float> minus_one = {-1.0f};
+  const std::vector<std::int32_t> idx = {0, 1, 2};
+  expect_refused_fast(write("c.ply", "ply\nformat binary_little_endian 1.0\n" + head +
+                                         "property list float int vertex_indices\nend_header\n" + raw(v) +
+                                         raw(minus_one) + raw(idx)),
+                      "list length of -1");
+}
+
+// Finding 3 (fixed in src/mesh/point_cloud.cpp, check_binary_ply_lists): the same CGAL resize in
+// the elements the point-cloud reader ignores. A binary cloud PLY with a face element whose
+// list says 2000000000 took 7.8 GB and 66 s before "cannot parse". Expected and now: FileError
+// naming the record, at once.
+TEST_F(FuzzRegression, CloudPlyHugeListInAnIgnoredElement) {
+  const std::vector<float> pts = {1, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1};
+  const std::vector<std::uint32_t> face = {2000000000u, 0, 1, 2};
+  const std::string file = write(
+      "cloud.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                   "property float z\nproperty float nx\nproperty float ny\nproperty float nz\nelement face 1\n"
+                   "property list uint int vertex_indices\nend_header\n" + raw(pts) + raw(face));
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    read_point_cloud(file);
+    ADD_FAILURE() << "accepted";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("of length 2000000000"), std::string::npos) << e.what();
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
+}
+
+// Finding 4 (fixed in src/mesh/mesh_io.cpp: the OFF scanner now runs before CGAL, and
+// check_binary_off): CGAL 5.5 resizes each polygon to the vertex count it reads. An ASCII face
+// "2000000000 0 1 2" took 15.6 GB and 64 s; a binary OFF whose face count field was mutated
+// (FuzzSmoke.MeshOff) 8.3 GB and 51 s; a count 1e300 is a double-to-size_t cast (undefined).
+// Expected and now: FileError at once (the line for ASCII), CLI exit 2.
+TEST_F(FuzzRegression, OffHugeFaceVertexCountIsRefusedBeforeAllocating) {
+  expect_refused_fast(write("a.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2000000000 0 1 2\n"), "2000000000 vertices");
+  expect_refused_fast(write("e.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n1e300 0 1 2\n"), "expected a vertex count");
+  const std::vector<float> v = {0, 0, 0, 0, 0, 0, 0, 0, 0};  // zeros: the same in both byte orders
+  expect_refused_fast(write("b.off", "OFF BINARY\n" + be32(3) + be32(1) + be32(0) + raw(v) + be32(875444581) +
+                                         be32(0) + be32(1) + be32(2)),
+                      "875444581 vertices");
+  expect_refused_fast(write("c.off", "OFF BINARY\n" + be32(2147483647) + be32(2147483647) + be32(0) + raw(v)),
+                      "more than the");
+  expect_refused_fast(write("d.off", "OFF BINARY\n" + be32(-5) + be32(1) + be32(0) + raw(v)), "more than the");
+}
+
+// Finding 5 (fixed in src/mesh/mesh_io.cpp, colour_problem in the OFF scanner): CGAL 5.5 reads a
+// single colour value of a COFF record as an index into a 149-entry colour map without a lower
+// bound: "0 0 0 -1" read out of bounds (UBSan: index -1 out of bounds for type 'Color [149]'),
+// and the mutated file from FuzzSmoke.MeshOff ("1 0 0 -214700483649") crashed with SIGSEGV.
+// Three or four values out of 0..255 (or 0..1) are an undefined cast, and a record without
+// colours after one with colours is read past the end of its values. Expected and now:
+// FileError at the line, CLI exit 2.
+TEST_F(FuzzRegression, CoffColourValuesCgalCannotRead) {
+  const std::string tail = "1 0 0 0\n0 1 0 0\n3 0 1 2\n";
+  expect_refused_fast(write("a.off", "COFF\n3 1 0\n0 0 0 -1\n" + tail), "colour");
+  expect_refused_fast(write("b.off", "COFF\n3 1 0\n0 0 0 -214700483649\n" + tail), "colour");
+  expect_refused_fast(write("c.off", "COFF\n3 1 0\n0 0 0 300 0 0\n" + tail), "colour");
+  expect_refused_fast(write("d.off", "COFF\n3 1 0\n0 0 0 255 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), "colour");
+  expect_refused_fast(write("e.off", "COFF\n3 1 0\n0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 1 2 -3\n"), "colour");
+  // Valid colours still read: an index, bytes, fractions, RGBA.
+  const std::string ok = write("ok.off", "COFF\n3 1 0\n0 0 0 5\n1 0 0 255 0 0\n0 1 0 0.5 0.25 1 1\n3 0 1 2 0 0 255\n");
+  EXPECT_EQ(read_mesh(ok).faces.size(), 1u);
+}
+
+}  // namespace
+}  // namespace certgrasp
