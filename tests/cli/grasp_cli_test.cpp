@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include "certgrasp/mesh/mesh_io.hpp"
 #include "certgrasp/synthesis/grasp_search.hpp"
@@ -35,7 +36,7 @@ std::string slurp(const std::string& path) {
 GraspRun run_cli(const std::string& args) {
   static int counter = 0;
   const std::string base =
-      (std::filesystem::path(testing::TempDir()) / ("grasp_cli_" + std::to_string(counter++))).string();
+      (std::filesystem::path(testing::TempDir()) / ("grasp_cli_" + std::to_string(getpid()) + "_" + std::to_string(counter++))).string();
   const std::string cmd = std::string("'") + CERTGRASP_CLI + "' " + args + " >'" + base +
                           ".out' 2>'" + base + ".err'";
   const int status = std::system(cmd.c_str());

@@ -6,6 +6,7 @@
 #include "certgrasp/synthesis/grasp_search.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -116,7 +117,9 @@ Tri cylinder(int segments) {
 }
 
 std::string write_off(const Tri& m, const std::string& name) {
-  const std::string path = (std::filesystem::path(testing::TempDir()) / name).string();
+  // Per-process names: ctest runs the tests of this binary as parallel processes.
+  const std::string path =
+      (std::filesystem::path(testing::TempDir()) / (std::to_string(getpid()) + "_" + name)).string();
   std::FILE* f = std::fopen(path.c_str(), "w");
   std::fprintf(f, "OFF\n%zu %zu 0\n", m.v.size(), m.f.size());
   for (const auto& x : m.v) std::fprintf(f, "%.17g %.17g %.17g\n", x[0], x[1], x[2]);
