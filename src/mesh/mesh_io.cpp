@@ -543,6 +543,13 @@ void check_ply_lists(const std::string& path) {
     }
     ended = kw == "end_header";
   }
+  // An element without properties costs CGAL nothing per record, so it loops over the count
+  // pushing default points, with or without end_header: "element vertex -1" (read as 2^64 - 1)
+  // grew to 12 GB in two minutes.
+  for (const auto& [count, props] : elements)
+    if ((count > 0 && props.empty()) || count > text.size())
+      throw FileError(path, 0, "a PLY element declares " + std::to_string(count) + " records" +
+                                   (props.empty() ? " and no properties" : ", more than the file can hold"));
   if (!ended) return;
   const std::size_t data = static_cast<std::size_t>(std::max<std::streamoff>(0, in.tellg()));
   const bool ascii = format == "ascii", big = format == "binary_big_endian";
@@ -601,13 +608,16 @@ void check_ply_lists(const std::string& path) {
 // by fuzzing, issue 8). Refuses counts the file cannot hold and, for plain "OFF BINARY" (whose
 // records can be walked), faces that are not triangles, before CGAL allocates.
 void check_binary_off(const std::string& path, const std::string& text) {
-  const std::size_t b = text.find("BINARY");
-  const std::size_t eol = b == std::string::npos ? b : text.find('\n', b);
-  if (eol == std::string::npos) return;
-  std::string keyword;  // the last token before BINARY, outside comments
-  for (const Line& l : split_lines(std::string_view(text).substr(0, b), true))
-    if (!l.tokens.empty()) keyword = std::string(l.tokens.back());
-  if (keyword.find('n') != std::string::npos) return;  // nOFF: a dimension comes first
+  // The header line: the first line with a token outside comments, "KEYWORD BINARY".
+  std::string keyword;
+  std::size_t eol = 0;
+  for (std::size_t start = 0; keyword.empty(); start = eol + 1) {
+    eol = text.find('\n', start);
+    if (eol == std::string::npos) return;
+    const auto lines = split_lines(std::string_view(text).substr(start, eol - start), true);
+    if (!lines.empty()) keyword = std::string(lines[0].tokens[0]);
+  }
+
   std::size_t pos = eol + 1;
   auto i32 = [&](long long& v) {
     if (pos + 4 > text.size()) return false;
@@ -625,7 +635,11 @@ void check_binary_off(const std::string& path, const std::string& text) {
     throw FileError(path, 0, "the binary header announces " + std::to_string(nv) + " vertices and " +
                                  std::to_string(nf) + " faces, more than the " + std::to_string(room) +
                                  " bytes that follow can hold");
-  if (keyword != "OFF") return;  // per-vertex attributes: the record size is not walked here
+  // With per-vertex attributes CGAL's record layout cannot be walked safely here (and a
+  // truncated file would reach the uninitialised reads above): refused, as a clear limitation.
+  if (keyword != "OFF")
+    throw FileError(path, 0, "binary " + keyword + " (per-vertex attributes) is not supported; use plain "
+                             "OFF BINARY or an ASCII file");
   pos += static_cast<std::size_t>(nv) * 12;
   // Faces as CGAL 5.5's polygon-soup reader reads them: a count and the indices (it does not
   // consume the per-face colour count of the OFF specification, so it misreads every face after

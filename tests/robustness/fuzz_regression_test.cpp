@@ -183,5 +183,34 @@ TEST_F(FuzzRegression, CoffColourValuesCgalCannotRead) {
   EXPECT_EQ(read_mesh(ok).faces.size(), 1u);
 }
 
+// Finding 6 (fixed in src/mesh/mesh_io.cpp, check_ply_lists): a PLY element with a count but
+// no property lines makes CGAL 5.5 loop over the count pushing default points, with or without
+// end_header. The mutated seed "element vertex -1" (-1 read as 2^64 - 1, no properties follow)
+// grew to 12.6 GB in 113 s (FuzzSmoke.MeshPly at CERTGRASP_FUZZ_SMOKE_SCALE=50).
+// Expected and now: FileError at once.
+TEST_F(FuzzRegression, PlyElementWithoutPropertiesIsRefused) {
+  expect_refused_fast(write("a.ply", "ply\nformat ascii 1.0\nelement vertex -1\n-1 -1 1\n3 0 1 2\n"), "no properties");
+  expect_refused_fast(write("b.ply", "ply\nformat ascii 1.0\nelement vertex 5\nend_header\n"), "no properties");
+  expect_refused_fast(write("c.ply", "ply\nformat ascii 1.0\nelement vertex 99999999\nproperty float x\nend_header\n"),
+                      "more than the file can hold");
+}
+
+// Finding 7 (fixed in src/mesh/mesh_io.cpp, check_binary_off): CGAL 5.5 reads the int32 counts
+// of a binary OFF without checking the stream, so at the end of a truncated file the count is
+// an uninitialised variable that it then resizes to (code inspection of File_scanner_OFF and
+// read_OFF; the truncated seed took 1.4 s in FuzzSmoke.MeshOff). Binary OFF with per-vertex
+// attributes (COFF BINARY, ...) cannot be walked safely and is now refused as unsupported.
+TEST_F(FuzzRegression, BinaryOffTruncatedOrWithAttributes) {
+  const std::vector<float> v = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+  const std::string head = "OFF BINARY\n" + be32(3) + be32(2) + be32(0) + raw(v);
+  expect_refused_fast(write("a.off", head + be32(3) + be32(0) + be32(1) + be32(2) + be32(3)), "ends after 1 of 2 faces");
+  expect_refused_fast(write("b.off", "OFF BINARY\n" + be32(3)), "header is truncated");
+  expect_refused_fast(write("c.off", "COFF BINARY\n" + be32(3) + be32(1) + be32(0) + raw(v) + raw(v)), "not supported");
+  // A complete plain binary OFF triangle still reads.
+  const std::string ok = write("ok.off", "OFF BINARY\n" + be32(3) + be32(1) + be32(0) + raw(v) + be32(3) + be32(0) +
+                                             be32(1) + be32(2));
+  EXPECT_EQ(read_mesh(ok).faces.size(), 1u);
+}
+
 }  // namespace
 }  // namespace certgrasp

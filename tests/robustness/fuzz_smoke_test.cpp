@@ -13,6 +13,8 @@
 //
 // CERTGRASP_FUZZ_SMOKE_SCALE=k multiplies the number of mutations (default 1), for longer
 // deterministic runs without clang; scripts/fuzz.sh documents the libFuzzer runs.
+// CERTGRASP_FUZZ_SMOKE_TRACE=1 keeps the current input in /tmp/certgrasp-fuzz-current-<target>
+// (for crashes); CERTGRASP_FUZZ_REPLAY=TARGET:FILE replays one file (FuzzSmoke.Replay).
 
 #include <gtest/gtest.h>
 
@@ -203,6 +205,10 @@ constexpr double kSlowInputSeconds = 30;
 
 /// Runs one input; a finding is a test failure (the first few with their input).
 void run_one(const fuzz::Target& t, const std::string& input, const std::string& origin, Stats& st) {
+  // CERTGRASP_FUZZ_SMOKE_TRACE=1: every input is written first to
+  // /tmp/certgrasp-fuzz-current-<target>, so a crash (which no test can catch) leaves it there.
+  static const bool trace = std::getenv("CERTGRASP_FUZZ_SMOKE_TRACE") != nullptr;
+  if (trace) std::ofstream("/tmp/certgrasp-fuzz-current-" + std::string(t.name), std::ios::binary) << input;
   std::string message;
   const auto start = std::chrono::steady_clock::now();
   Outcome o = fuzz::run_guarded(t, reinterpret_cast<const std::uint8_t*>(input.data()), input.size(), &message);
@@ -277,6 +283,26 @@ TEST(FuzzSmoke, CloudXyz) { EXPECT_EQ(smoke("cloud_xyz", 800).findings, 0); }
 TEST(FuzzSmoke, CloudPly) { EXPECT_EQ(smoke("cloud_ply", 800).findings, 0); }
 #endif
 TEST(FuzzSmoke, Rational) { EXPECT_EQ(smoke("rational", 3000).findings, 0); }
+
+// Replays one file through one target: CERTGRASP_FUZZ_REPLAY=TARGET:FILE (skipped otherwise).
+// For reproducing a finding without clang, e.g.
+//   CERTGRASP_FUZZ_REPLAY=mesh_ply:/tmp/certgrasp-fuzz-finding-mesh_ply-1 \
+//     build/tests/certgrasp_tests --gtest_filter=FuzzSmoke.Replay
+TEST(FuzzSmoke, Replay) {
+  const char* e = std::getenv("CERTGRASP_FUZZ_REPLAY");
+  if (!e) GTEST_SKIP() << "set CERTGRASP_FUZZ_REPLAY=TARGET:FILE";
+  const std::string spec = e;
+  const auto colon = spec.find(':');
+  ASSERT_NE(colon, std::string::npos) << spec;
+  const fuzz::Target* t = fuzz::find_target(spec.substr(0, colon));
+  ASSERT_NE(t, nullptr) << spec;
+  const std::string input = slurp(spec.substr(colon + 1));
+  Stats st;
+  run_one(*t, input, "replay of " + spec.substr(colon + 1), st);
+  std::printf("[ replay   ] %s: %s in %.3f s\n", t->name,
+              st.accepted ? "accepted" : st.rejected ? "refused (clear error)" : "FINDING", st.slowest);
+  fuzz::remove_temp_files();
+}
 
 // Every input that fuzzing ever found (fuzz/corpus/regressions/<target>/NAME) is no longer a
 // finding.
