@@ -284,11 +284,18 @@ inline void rational_target(const std::uint8_t* data, std::size_t size) {
            "to_double(parse_rational(\"" + copy + "\")) differs from strtod");
   }
   if (std::isfinite(d)) {
+    // Above DBL_MAX (below the rounding boundary) round_up is +inf, below -DBL_MAX round_down
+    // is -inf: no double is on that side. Exact(inf) would raise SIGFPE inside GMP.
     const double lo = round_down(q), hi = round_up(q);
-    expect(Exact(lo) <= q && q <= Exact(hi), "round_down / round_up do not bracket the value");
+    expect(!std::isnan(lo) && !std::isnan(hi), "round_down / round_up gave NaN");
+    expect((!std::isfinite(lo) || Exact(lo) <= q) && (!std::isfinite(hi) || q <= Exact(hi)),
+           "round_down / round_up do not bracket the value");
+    expect(std::isfinite(lo) || std::isfinite(hi), "both roundings infinite for a finite nearest double");
     expect(d == lo || d == hi, "to_double is neither the lower nor the upper rounding");
     expect(std::nextafter(lo, std::numeric_limits<double>::infinity()) >= hi, "the bracket is wider than one ulp");
   }
+  // sqrt_nearest is only checked where it is known to work: see
+  // FuzzRegression.DISABLED_SqrtNearestOutsideTheDoubleRange (SIGFPE above, hang below).
   if (sgn(q) > 0 && std::isfinite(d) && d > 1e-290 && d < 1e290) {
     // sqrt_nearest(q) = r is correctly rounded: q lies between the squares of the midpoints
     // to its neighbours.

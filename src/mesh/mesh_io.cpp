@@ -537,9 +537,12 @@ void check_ply_lists(const std::string& path) {
       f >> a >> n;
       elements.push_back({n, {}});
     }
+    // As CGAL: a property of an unknown type is dropped, a list needs an integer length type.
     if (kw == "property" && !elements.empty() && f >> a >> b) {
-      if (a == "list" && f >> c) elements.back().second.push_back({b, size_of(c)});
-      else if (a != "list") elements.back().second.push_back({"", size_of(a)});
+      if (a == "list" && f >> c && size_of(c) && size_of(b) && b.find("float") == std::string::npos && b != "double")
+        elements.back().second.push_back({b, size_of(c)});
+      else if (a != "list" && size_of(a))
+        elements.back().second.push_back({"", size_of(a)});
     }
     ended = kw == "end_header";
   }

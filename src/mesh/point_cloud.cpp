@@ -410,6 +410,16 @@ void check_binary_ply_lists(const std::string& path, std::string_view text, cons
   };
   const bool big = h.format == "binary_big_endian";
   std::size_t pos = h.data_offset;
+  // CGAL drops a list whose length type is not an integer type, and loops over the count of an
+  // element without properties doing nothing ("element face 1000000000000000000": a hang).
+  for (const PlyElement& e : h.elements) {
+    for (const PlyProperty& p : e.properties)
+      if (p.list && is_float_type(p.count_type))
+        throw FileError(path, p.line, "list '" + p.name + "': the length type must be an integer type");
+    if ((e.count > 0 && e.properties.empty()) || static_cast<unsigned long long>(e.count) > text.size())
+      throw FileError(path, e.line, "element '" + e.name + "' declares " + std::to_string(e.count) + " records" +
+                                        (e.properties.empty() ? " and no properties" : ", more than the file holds"));
+  }
   for (const PlyElement& e : h.elements)
     for (long long r = 0; r < e.count; ++r)
       for (const PlyProperty& p : e.properties) {

@@ -22,8 +22,11 @@
 // a positive combination of its cone edges. The same weights serve every contact.
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <chrono>
+#include <cstdlib>
+#include <fstream>
 #include <functional>
 #include <future>
 #include <memory>
@@ -337,6 +340,42 @@ TEST(DegenerateGeometry, TinyFrictionHugeTorqueScaleThreeEdges) {
   EXPECT_GT(sgn(a.r.quality_squared), 0);
   EXPECT_GT(a.r.quality, 0.0);
   expect_matches_oracle(a);
+}
+
+// FINDING (not fixed: src/closure.cpp, sqrt_nearest, used for the double `quality` of every
+// exact answer): Q as the nearest double fails outside the double range.
+//  - Q^2 above ~1.8e308 (Q above ~1.3e154): to_double(Q^2) is +inf and Exact(inf) raises SIGFPE
+//    inside GMP (mpq_set_d). Input: data/cross_polytope.txt with every 1 replaced by 1e200
+//    (Q^2 = 10^400/6); also `quality --mesh data/cube.off --contacts 8,10,0,2,4,6 --mu 1e300` and
+//    `icr ... --mu 1e300 --alpha 1/2`. Expected: status interior, exact Q^2, quality = inf (or
+//    DBL_MAX, flagged). Got: SIGFPE, exit 136, no output.
+//  - Q^2 below the smallest subnormal (Q below ~1e-162): to_double(Q^2) is 0, the search starts
+//    at d = 0 and steps one ulp at a time towards 4e-201: a hang (killed after 10 min). Input:
+//    the cross-polytope with 1e-200. Expected: quality ~ 4.08e-201. Got: no answer.
+// A fix of a few lines: scale q by an even power of two into [1, 4) (mpq_mul_2exp), take the
+// correctly rounded root there, scale back with ldexp, return +inf above DBL_MAX.
+// Run here through the CLI in a subprocess with a time limit, so that enabling this test
+// reports the failure instead of killing the test binary.
+TEST(DegenerateGeometry, DISABLED_QualityBeyondTheDoubleRange) {
+  for (const char* scale : {"1e200", "1e-200"}) {
+    SCOPED_TRACE(scale);
+    const std::string file = std::string("/tmp/certgrasp-cross-polytope-") + scale + ".txt";
+    {
+      std::ofstream out(file);
+      for (int i = 0; i < 6; ++i)
+        for (const char* sign : {"", "-"}) {
+          for (int k = 0; k < 6; ++k) out << (k ? " " : "") << (k == i ? std::string(sign) + scale : "0");
+          out << "\n";
+        }
+    }
+    const std::string cmd = std::string("timeout 60 '") + CERTGRASP_CLI + "' quality --wrenches " + file +
+                            " --json >/dev/null 2>&1";
+    const int status = std::system(cmd.c_str());
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+        << "exit " << (WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status))
+        << " (136: SIGFPE, 124: the 60 s limit)";
+    std::remove(file.c_str());
+  }
 }
 
 }  // namespace

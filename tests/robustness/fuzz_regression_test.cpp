@@ -105,8 +105,7 @@ TEST_F(FuzzRegression, PlyPropertyBeforeElementIsAnErrorNotACrash) {
 // Finding 2 (fixed in src/mesh/mesh_io.cpp, check_ply_lists): CGAL 5.5's PLY reader resizes a
 // buffer to every list length before reading the items. A 150-byte ASCII PLY whose face says
 // "4000000000 0 1 2" under `property list uint int vertex_indices` took 15.6 GB and 167 s before
-// "cannot parse"; the binary form the same; a `float` list length of -1 is cast to size_t.
-// Expected and now: FileError at once, CLI exit 2.
+// "cannot parse"; the binary form the same. Expected and now: FileError at once, CLI exit 2.
 TEST_F(FuzzRegression, PlyHugeListLengthIsRefusedBeforeAllocating) {
   const std::string head =
       "element vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n";
@@ -118,12 +117,14 @@ TEST_F(FuzzRegression, PlyHugeListLengthIsRefusedBeforeAllocating) {
   expect_refused_fast(write("b.ply", "ply\nformat binary_little_endian 1.0\n" + head +
                                          "property list uint int vertex_indices\nend_header\n" + raw(v) + raw(face)),
                       "list length of 4000000000");
+  // CGAL drops a list whose length type is not an integer type (here float), and a property
+  // of an unknown type: the element is then without properties (finding 6).
   const std::vector<float> minus_one = {-1.0f};
   const std::vector<std::int32_t> idx = {0, 1, 2};
   expect_refused_fast(write("c.ply", "ply\nformat binary_little_endian 1.0\n" + head +
                                          "property list float int vertex_indices\nend_header\n" + raw(v) +
                                          raw(minus_one) + raw(idx)),
-                      "list length of -1");
+                      "no properties");
 }
 
 // Finding 3 (fixed in src/mesh/point_cloud.cpp, check_binary_ply_lists): the same CGAL resize in
@@ -193,6 +194,18 @@ TEST_F(FuzzRegression, PlyElementWithoutPropertiesIsRefused) {
   expect_refused_fast(write("b.ply", "ply\nformat ascii 1.0\nelement vertex 5\nend_header\n"), "no properties");
   expect_refused_fast(write("c.ply", "ply\nformat ascii 1.0\nelement vertex 99999999\nproperty float x\nend_header\n"),
                       "more than the file can hold");
+}
+
+// The libFuzzer run (scripts/fuzz.sh 60, fuzz_mesh_ply: oom-6ef0f5e6..., over 2 GB) found a
+// header whose lines were mangled into "property floatproperty list uint8 int32
+// vertex_indexlement face 1": CGAL drops the property of unknown type "floatproperty", so the
+// vertex element keeps only "property list uint int vertex_indices", whose length it reads from
+// the float bytes (4194304000). It went through the first version of finding 2's fix, which did
+// not drop unknown types as CGAL does (now it does).
+TEST_F(FuzzRegression, PlyLibFuzzerOomUnknownPropertyType) {
+  const std::string oom =
+      std::string(CERTGRASP_SOURCE_DIR) + "/fuzz/corpus/regressions/mesh_ply/libfuzzer-oom-unknown-property-type.ply";
+  expect_refused_fast(oom, "list length of 4194304000");
 }
 
 // Finding 7 (fixed in src/mesh/mesh_io.cpp, check_binary_off): CGAL 5.5 reads the int32 counts
