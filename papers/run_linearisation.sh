@@ -1,0 +1,16 @@
+#!/bin/sh
+# Regenerates papers/linearisation.md, its CSV files and plots (issue 6, deliverable 1).
+#   papers/run_linearisation.sh            (from the repository root; about 20-30 min on one core)
+# Needs: the build in build-l (or BUILD=dir), the real meshes in build/test-data
+# (scripts/fetch_test_data.sh), Debian's /usr/bin/python3 with python3-matplotlib.
+# Extra arguments go to the C++ program (e.g. --quick for a smoke run).
+set -eu
+cd "$(dirname "$0")/.."
+BUILD=${BUILD:-build-l}
+TEST_DATA=${TEST_DATA:-build/test-data}
+OUT=papers/linearisation
+[ -f "$TEST_DATA/elephant.off" ] || scripts/fetch_test_data.sh
+cmake --build "$BUILD" --target linearisation
+mkdir -p "$OUT"
+"$BUILD/benchmarks/linearisation" --data data --test-data "$TEST_DATA" --out "$OUT" "$@" 2> "$OUT/run.log"
+/usr/bin/python3 papers/plot_linearisation.py "$OUT" papers/linearisation.md
