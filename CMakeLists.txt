@@ -59,9 +59,8 @@ if(CERTGRASP_BUILD_TESTS)
   add_subdirectory(tests)
   add_subdirectory(tests/install)  # the installed package from a consumer project
 endif()
-if(CERTGRASP_BUILD_PYTHON)
-  add_subdirectory(python)
-endif()
+# The render script always (certgrasp render); the module when CERTGRASP_BUILD_PYTHON.
+add_subdirectory(python)
 # install(): headers, library, CLI (as certgrasp), package certgrasp-config.cmake (certgrasp::).
 include(cmake/certgrasp-install.cmake)
 if(CERTGRASP_BUILD_BENCHMARKS)

@@ -1,6 +1,41 @@
-# The Python module `certgrasp` (pybind11): thin bindings over the library, built into
+# The render script certgrasp_render.py (run by `certgrasp render`, importable from Python) and
+# the Python module `certgrasp` (pybind11): thin bindings over the library, built into
 # <build>/python/ (import it with that directory on sys.path). Interpreter and pybind11 are found
 # by cmake/certgrasp-python.cmake (Debian's /usr/bin/python3 by default).
+include(GNUInstallDirs)
+
+# The render script: copied next to the module in the build tree, installed into
+# <prefix>/share/certgrasp/ (and next to the module). `certgrasp render` looks for it relative to
+# its own executable: <bin>/python/ (build tree), then <bin>/../share/certgrasp/ (installed).
+configure_file(certgrasp_render.py "${CMAKE_CURRENT_BINARY_DIR}/certgrasp_render.py" COPYONLY)
+install(FILES certgrasp_render.py DESTINATION "${CMAKE_INSTALL_DATADIR}/certgrasp")
+file(RELATIVE_PATH CERTGRASP_RENDER_SCRIPT_RELATIVE "/prefix/${CMAKE_INSTALL_BINDIR}"
+     "/prefix/${CMAKE_INSTALL_DATADIR}/certgrasp/certgrasp_render.py")
+if(Python_EXECUTABLE)
+  set(CERTGRASP_RENDER_PYTHON "${Python_EXECUTABLE}")
+else()
+  set(CERTGRASP_RENDER_PYTHON /usr/bin/python3)
+endif()
+target_compile_definitions(certgrasp_cli PRIVATE
+  CERTGRASP_RENDER_SCRIPT_INSTALLED="${CERTGRASP_RENDER_SCRIPT_RELATIVE}"
+  CERTGRASP_RENDER_PYTHON="${CERTGRASP_RENDER_PYTHON}")
+
+if(CERTGRASP_BUILD_TESTS)
+  # The PNG of `certgrasp render` read back with matplotlib; skipped (77) without matplotlib.
+  add_test(NAME render_png
+           COMMAND "${CERTGRASP_RENDER_PYTHON}" test_render.py
+           WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/tests")
+  set_tests_properties(render_png PROPERTIES
+    TIMEOUT 600
+    SKIP_RETURN_CODE 77
+    LABELS python
+    ENVIRONMENT "CERTGRASP_CLI=$<TARGET_FILE:certgrasp_cli>;CERTGRASP_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+endif()
+
+if(NOT CERTGRASP_BUILD_PYTHON)
+  return()
+endif()
+
 find_package(pybind11 2.6 CONFIG REQUIRED)
 
 # NO_EXTRAS: no LTO / stripping (the library itself is not built with LTO; faster links).
@@ -18,6 +53,7 @@ set(CERTGRASP_PYTHON_INSTALL_DIR
     "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
     CACHE STRING "Where `cmake --install` puts the Python module (relative to the prefix)")
 install(TARGETS certgrasp_python LIBRARY DESTINATION "${CERTGRASP_PYTHON_INSTALL_DIR}")
+install(FILES certgrasp_render.py DESTINATION "${CERTGRASP_PYTHON_INSTALL_DIR}")
 
 if(CERTGRASP_BUILD_TESTS AND CERTGRASP_SANITIZE)
   message(STATUS "certgrasp: python_bindings test not added in a sanitizer build "

@@ -627,6 +627,14 @@ PYBIND11_MODULE(certgrasp, m) {
       .def_property_readonly("center_given", &cg::GraspObject::center_given)
       .def_property_readonly("rho", [](const cg::GraspObject& o) { return fraction(o.rho()); }, "torque scale (Fraction)")
       .def_property_readonly("mesh", &cg::GraspObject::mesh, py::return_value_policy::copy)
+      .def_property_readonly("closed", [](const cg::GraspObject& o) {
+                               return o.point_kind() != cg::PointKind::cloud && o.topology().closed();
+                             },
+                             "every mesh edge is shared by exactly two faces (False for clouds)")
+      .def_property_readonly("consistently_oriented",
+                             [](const cg::GraspObject& o) { return o.topology().consistently_oriented(); },
+                             "neighbouring faces agree on the orientation (a closed one is outward, repaired "
+                             "on loading)")
       .def_property_readonly("notes", &cg::GraspObject::notes)
       .def("__repr__", [](const cg::GraspObject& o) {
         return "GraspObject(" + std::to_string(o.num_points()) + " " + cg::to_string(o.point_kind()) + " points, rho=" +

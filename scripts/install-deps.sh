@@ -8,6 +8,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev                                # JSON output, command line
   libgtest-dev libgmock-dev libbenchmark-dev                     # tests and benchmarks
   pybind11-dev python3-dev python3-numpy                         # Python module (python/)
+  python3-matplotlib                                             # certgrasp render (PNG pictures)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -8,5 +8,6 @@ namespace certgrasp::cli {
 void register_quality(CLI::App& app, int& result);
 void register_icr(CLI::App& app, int& result);
 void register_grasp(CLI::App& app, int& result);
+void register_render(CLI::App& app, int& result);
 
 }  // namespace certgrasp::cli

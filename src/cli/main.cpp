@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   cli::register_quality(app, result);
   cli::register_icr(app, result);
   cli::register_grasp(app, result);
+  cli::register_render(app, result);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,533 @@
+"""Pictures of certgrasp results: the object with each independent contact region in its own
+colour and the starting contacts marked, drawn with matplotlib's mplot3d (Poly3DCollection).
+
+Two ways in:
+
+* ``certgrasp render RESULT.json --png out.png`` (the CLI) loads the object with the C++ library,
+  writes a *scene* (JSON, described below) and runs this file as a script on it::
+
+      /usr/bin/python3 certgrasp_render.py --scene scene.json --png out.png [--elev E --azim A]
+          [--size WxH] [--title TEXT] [--no-legend] [--views auto|1|2]
+
+* From Python, with the ``certgrasp`` module importable::
+
+      import certgrasp_render
+      certgrasp_render.render_result("result.json", "out.png")
+
+The scene is a dict with ``kind`` ("faces", "vertices" or "cloud"), ``vertices`` (n x 3, file
+units), ``faces`` (m x 3 vertex indices, empty for clouds), ``oriented`` (true when the mesh is
+closed and its faces are counter-clockwise seen from outside), ``point_normals`` (clouds only:
+one outward normal per point), ``regions`` (one list of point indices per finger), ``contacts``
+(one point index per finger), ``contact_points`` and ``contact_normals`` (inward, any length),
+and optionally ``title`` and ``labels`` (one legend text per finger).
+
+Exit codes of the script: 0 written, 2 bad scene or arguments, 5 matplotlib or numpy missing.
+Errors are one line on stderr starting with ``certgrasp: error:``.
+"""
+
+import json
+import math
+import os
+import sys
+import tempfile
+from fractions import Fraction
+
+EXIT_INPUT = 2
+EXIT_MISSING = 5
+
+# The colours of `certgrasp icr --ply` (ColorBrewer Set1 and a teal), one per finger.
+PALETTE = [(228, 26, 28), (55, 126, 184), (77, 175, 74), (152, 78, 163),
+           (255, 127, 0), (166, 86, 40), (247, 129, 191), (0, 170, 170)]
+GREY = (200, 200, 200)
+
+
+class SceneError(ValueError):
+    """The scene or an argument is malformed (exit code 2 from the script)."""
+
+
+def region_color(i):
+    """The RGB colour (0..255) of finger i's region."""
+    return PALETTE[i % len(PALETTE)]
+
+
+def _import_plotting():
+    try:
+        import numpy as np
+        import matplotlib
+    except ImportError as e:
+        raise ImportError(
+            f"{e.name} is not importable by {sys.executable}; "
+            "install Debian's python3-matplotlib (scripts/install-deps.sh)") from e
+    matplotlib.use("Agg")
+    return np, matplotlib
+
+
+def _direction(elev, azim, np):
+    """Unit vector from the centre towards matplotlib's camera for view_init(elev, azim)."""
+    e, a = math.radians(elev), math.radians(azim)
+    return np.array([math.cos(e) * math.cos(a), math.cos(e) * math.sin(a), math.sin(e)])
+
+
+def _region_elements(scene, np):
+    """Per region: unit outward normals and weights (area for faces, 1 for points)."""
+    kind = scene["kind"]
+    V = scene["_V"]
+    out = []
+    if kind == "cloud":
+        N = scene["_PN"]
+        for r in scene["regions"]:
+            idx = np.asarray(r, dtype=np.int64)
+            out.append((N[idx], np.ones(len(idx))))
+        return out
+    F = scene["_F"]
+    cross = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
+    area = np.linalg.norm(cross, axis=1)
+    unit = cross / np.maximum(area, 1e-300)[:, None]
+    if kind == "faces":
+        for r in scene["regions"]:
+            idx = np.asarray(r, dtype=np.int64)
+            out.append((unit[idx], area[idx]))
+        return out
+    # vertices: area-weighted vertex normals
+    vn = np.zeros_like(V)
+    for k in range(3):
+        np.add.at(vn, F[:, k], cross)
+    vn /= np.maximum(np.linalg.norm(vn, axis=1), 1e-300)[:, None]
+    for r in scene["regions"]:
+        idx = np.asarray(r, dtype=np.int64)
+        out.append((vn[idx], np.ones(len(idx))))
+    return out
+
+
+def _visible_fractions(elements, d, two_sided, np):
+    """Per region: the area-weighted mean of max(0, n . d) (|n . d| for a two-sided mesh)."""
+    out = []
+    for n, w in elements:
+        c = n @ d
+        c = np.abs(c) if two_sided else np.maximum(c, 0)
+        out.append(float((w * c).sum() / w.sum()))
+    return np.array(out)
+
+
+_CANDIDATE_ELEVS = (20, 30, 45, 60, -20, -30, -45, -60)
+
+
+def default_views(scene, count=None):
+    """The views [(elev, azim), ...] in degrees from which the regions are best seen.
+
+    Each candidate direction d is scored by the sum over regions of the fraction of the region's
+    (projected) area that faces d, so that every finger's region counts equally. The candidates
+    are oblique views that show the object's shape: elevations +-20..60 degrees, azimuths every
+    15 degrees but not along an axis; a small term prefers elevation 30 among nearly equal
+    candidates. A second view (count=2, or count=None when the first view shows some region by
+    less than a fifth) is the best one for what the first view shows poorly: each region weighted
+    by 1 minus its fraction in the first view. For an object without regions, [(30, -60)].
+    """
+    np, _ = _import_plotting()
+    _prepare(scene, np)
+    elements = [(n, w) for n, w in _region_elements(scene, np) if len(w) and w.sum() > 0]
+    if not elements:
+        return [(30.0, -60.0)] if count != 2 else [(30.0, -60.0), (-30.0, 120.0)]
+    two_sided = scene["kind"] != "cloud" and not scene["oriented"]
+    candidates = [(float(e), float(a)) for e in _CANDIDATE_ELEVS for a in range(-180, 180, 15) if a % 90 != 0]
+    fractions = [_visible_fractions(elements, _direction(e, a, np), two_sided, np) for e, a in candidates]
+
+    def best(weights):
+        top = None
+        for (e, a), f in zip(candidates, fractions):
+            score = float(weights @ f) - 0.02 * abs(e - 30) / 30
+            if top is None or score > top[0] + 1e-12:
+                top = (score, e, a, f)
+        return top
+
+    first = best(np.ones(len(elements)))
+    views = [(first[1], first[2])]
+    if count == 2 or (count is None and first[3].min() < 0.2):
+        second = best(1 - first[3])
+        views.append((second[1], second[2]))
+    return views
+
+
+def default_view(scene):
+    """The best single view (elev, azim) in degrees (see default_views)."""
+    return default_views(scene, 1)[0]
+
+
+def _prepare(scene, np):
+    if "_V" in scene:
+        return
+    kind = scene.get("kind")
+    if kind not in ("faces", "vertices", "cloud"):
+        raise SceneError(f"scene: kind must be faces, vertices or cloud (got {kind!r})")
+    V = np.asarray(scene.get("vertices", []), dtype=float).reshape(-1, 3)
+    F = np.asarray(scene.get("faces", []), dtype=np.int64).reshape(-1, 3)
+    if len(V) == 0:
+        raise SceneError("scene: no vertices")
+    if not np.all(np.isfinite(V)):
+        raise SceneError("scene: non-finite vertex coordinate")
+    if len(F) and (F.min() < 0 or F.max() >= len(V)):
+        raise SceneError("scene: face index out of range")
+    if kind != "cloud" and len(F) == 0:
+        raise SceneError("scene: a mesh scene needs faces")
+    n_points = len(V) if kind in ("vertices", "cloud") else len(F)
+    for i, r in enumerate(scene.get("regions", [])):
+        if any(not (0 <= int(p) < n_points) for p in r):
+            raise SceneError(f"scene: region {i + 1} has a point index outside [0, {n_points})")
+    for c in scene.get("contacts", []):
+        if not (0 <= int(c) < n_points):
+            raise SceneError(f"scene: contact {c} outside [0, {n_points})")
+    scene.setdefault("regions", [])
+    scene.setdefault("contacts", [])
+    scene.setdefault("oriented", False)
+    scene["_V"], scene["_F"], scene["_n"] = V, F, n_points
+    if kind == "cloud":
+        PN = np.asarray(scene.get("point_normals", []), dtype=float).reshape(-1, 3)
+        if len(PN) != len(V):
+            raise SceneError("scene: a cloud needs one normal per point")
+        scene["_PN"] = PN / np.maximum(np.linalg.norm(PN, axis=1), 1e-300)[:, None]
+
+
+def _membership(scene, np):
+    """Region index per point (-1: none) and the number of points in several regions."""
+    member = np.full(scene["_n"], -1, dtype=np.int64)
+    shared = 0
+    for i, r in enumerate(scene["regions"]):
+        idx = np.asarray(r, dtype=np.int64)
+        shared += int(np.count_nonzero(member[idx] >= 0))
+        free = idx[member[idx] < 0]
+        member[free] = i
+    return member, shared
+
+
+def _draw_view(ax, scene, elev, azim, np, zoom=1.5, far_labels=True):
+    """Draws the object, its regions and the contacts on the 3D axes `ax`; returns whether some
+    contact is on the far side."""
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    kind, V, F = scene["kind"], scene["_V"], scene["_F"]
+    member = scene["_member"]
+    ax.computed_zorder = False
+    ax.view_init(elev=elev, azim=azim)
+    ax.set_axis_off()
+    eye = _direction(elev, azim, np)
+    up = np.array([0.0, 0.0, 1.0]) - eye[2] * eye
+    up = up / np.linalg.norm(up) if np.linalg.norm(up) > 1e-9 else np.array([1.0, 0.0, 0.0])
+    right = np.cross(eye, up)
+    light = eye + 0.35 * up - 0.25 * right  # a headlight, a little from the upper left
+    light /= np.linalg.norm(light)
+    lo, hi = V.min(axis=0), V.max(axis=0)
+    half = max(float((hi - lo).max()) / 2, 1e-12)
+    pad = 0.3 * half  # room for the finger lines
+    lo, hi = lo - pad, hi + pad
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_zlim(lo[2], hi[2])
+    ax.set_box_aspect(tuple(hi - lo), zoom=zoom)  # equal scale on the three axes
+
+    palette = scene["_palette"]
+    grey = np.array(GREY, dtype=float) / 255
+    if kind == "cloud":
+        base = np.where(member[:, None] >= 0, palette[np.maximum(member, 0) % len(palette)], grey)
+        facing = scene["_PN"] @ eye
+        shade = 0.5 + 0.5 * np.clip(scene["_PN"] @ light, 0, 1)
+        keep = facing > 0.0  # a cloud hides nothing: draw only the points facing the camera
+        P = V[keep]
+        width = ax.figure.get_size_inches()[0] * ax.figure.dpi * ax.get_position().width
+        ax.scatter(P[:, 0], P[:, 1], P[:, 2], c=np.clip(base[keep] * shade[keep, None], 0, 1),
+                   s=max(6.0, 20.0 * width / 800), depthshade=False, linewidths=0, zorder=1)
+    else:
+        cross = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
+        unit = cross / np.maximum(np.linalg.norm(cross, axis=1), 1e-300)[:, None]
+        if kind == "faces":
+            face_region = member
+        else:
+            # a face takes the region that holds at least two of its vertices
+            vm = member[F]
+            face_region = np.full(len(F), -1, dtype=np.int64)
+            for a, b in ((0, 1), (0, 2), (1, 2)):
+                same = (vm[:, a] == vm[:, b]) & (vm[:, a] >= 0) & (face_region < 0)
+                face_region[same] = vm[same, a]
+        base = np.where(face_region[:, None] >= 0, palette[np.maximum(face_region, 0) % len(palette)], grey)
+        lit = unit @ light
+        if scene["oriented"]:
+            keep = unit @ eye > 0  # back faces of a closed, outward mesh are hidden anyway
+            lit = np.clip(lit, 0, 1)
+        else:
+            keep = np.ones(len(F), dtype=bool)
+            lit = np.abs(lit)
+        color = np.clip(base * (0.5 + 0.5 * lit)[:, None], 0, 1)
+        ax.add_collection3d(Poly3DCollection(V[F[keep]], facecolors=color[keep], edgecolors=color[keep],
+                                             linewidths=0.6, zorder=1))
+
+    contacts = list(scene["contacts"])
+    if not contacts:
+        return False
+    cp, cn = scene["_cp"], scene["_cn"]
+    length = 0.28 * half
+    visible = (-cn) @ eye > -1e-9
+    for i, (p, n) in enumerate(zip(cp, cn)):
+        tail = p - length * n  # the finger pushes along the inward normal
+        # a contact on the far side is drawn before (under) the object: only what sticks out of
+        # the silhouette shows, dotted
+        front = bool(visible[i])
+        ax.plot([tail[0], p[0]], [tail[1], p[1]], [tail[2], p[2]], color="black",
+                linestyle="-" if front else ":", linewidth=1.6, zorder=3 if front else 0)
+        ax.scatter([p[0]], [p[1]], [p[2]], s=70, marker="o", facecolors="black" if front else "white",
+                   edgecolors="black", linewidths=1.4, depthshade=False, zorder=4 if front else 0)
+        lab = tail - 0.12 * length * n
+        if not front and not far_labels:
+            continue
+        ax.text(lab[0], lab[1], lab[2], str(i + 1) if front else f"{i + 1} (far side)",
+                fontsize=11 if front else 9, fontweight="bold" if front else "normal", ha="center",
+                va="center", zorder=5, color="black" if front else "0.3",
+                bbox=dict(boxstyle="round,pad=0.15", facecolor="white", edgecolor="black" if front else "0.5",
+                          linewidth=0.6, linestyle="-" if front else ":"))
+    return not visible.all()
+
+
+def render_scene(scene, png_path, elev=None, azim=None, size=(800, 600), title=None, legend=True, views=None):
+    """Draws `scene` (see the module docstring) into the PNG file `png_path`, atomically (a
+    temporary file in the same directory, renamed over the target).
+
+    `elev` and `azim` are degrees (matplotlib's view_init) of the first view; a missing one is
+    chosen by default_views. `views` is 1 or 2 pictures side by side, None to add the second one
+    only when the first shows some region poorly (see default_views); a second view given
+    angles is the opposite side, (-elev, azim + 180). `size` is (width, height) in pixels.
+    Returns the list of (elev, azim) used."""
+    np, matplotlib = _import_plotting()
+    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    _prepare(scene, np)
+    width, height = size
+    if not (64 <= width <= 8000 and 64 <= height <= 8000):
+        raise SceneError(f"size: width and height must be between 64 and 8000 pixels (got {width}x{height})")
+    if views not in (None, 1, 2):
+        raise SceneError(f"views: 1 or 2 (got {views!r})")
+    if elev is None or azim is None:
+        chosen = default_views(scene, views)
+        e0, a0 = chosen[0]
+        first = (e0 if elev is None else elev, a0 if azim is None else azim)
+        if elev is None and azim is None:
+            angles = chosen
+        else:
+            angles = [first] + ([(-first[0], first[1] + 180)] if len(chosen) == 2 else [])
+    else:
+        angles = [(elev, azim)] + ([(-elev, azim + 180)] if views == 2 else [])
+    angles = [(float(e), float(((a + 180) % 360) - 180)) for e, a in angles]
+    kind = scene["kind"]
+    scene["_member"], shared = _membership(scene, np)
+    scene["_palette"] = np.array([region_color(i) for i in range(max(1, len(scene["regions"])))],
+                                 dtype=float) / 255
+    contacts = list(scene["contacts"])
+    if contacts:
+        cp = np.asarray(scene.get("contact_points", []), dtype=float).reshape(-1, 3)
+        cn = np.asarray(scene.get("contact_normals", []), dtype=float).reshape(-1, 3)
+        if len(cp) != len(contacts) or len(cn) != len(contacts):
+            raise SceneError("scene: contact_points and contact_normals need one row per contact")
+        scene["_cp"] = cp
+        scene["_cn"] = cn / np.maximum(np.linalg.norm(cn, axis=1), 1e-300)[:, None]
+
+    dpi = 100
+    fig = plt.figure(figsize=(width / dpi, height / dpi), dpi=dpi)
+    text = title if title is not None else scene.get("title")
+    if text is None and "result" in scene:
+        text = default_title(scene["result"], scene["result"].get("region_set", "certified"))
+    hidden = False
+    small = max(6, min(10, int(8 * width / 800)))
+    for k, (e, a) in enumerate(angles):
+        w = 1.0 / len(angles)
+        bottom = 0.16 if (legend and len(angles) == 2) else 0.0
+        ax = fig.add_axes([k * w, bottom, w, 0.94 - bottom], projection="3d", proj_type="ortho")
+        two = len(angles) == 2
+        hidden |= _draw_view(ax, scene, e, a, np, zoom=1.2 if two else 1.5, far_labels=not two)
+        fig.text(k * w + w - 0.01, bottom + 0.01, f"--elev {e:g} --azim {a:g}", ha="right", va="bottom",
+                 fontsize=small - 1, color="0.4")
+
+    handles = []
+    palette = scene["_palette"]
+    labels = scene.get("labels") or default_labels(contacts, scene["regions"], kind)
+    for i, r in enumerate(scene["regions"]):
+        label = labels[i] if i < len(labels) else f"finger {i + 1}: {len(r)} points"
+        handles.append(Patch(facecolor=palette[i % len(palette)], edgecolor="black", linewidth=0.5, label=label))
+    if scene["regions"]:
+        handles.append(Patch(facecolor=np.array(GREY) / 255, edgecolor="black", linewidth=0.5,
+                             label="not in a region"))
+    if contacts:
+        handles.append(Line2D([], [], color="black", marker="o", markersize=7, linewidth=1.6,
+                              label="starting contact and finger direction"))
+        if hidden:
+            handles.append(Line2D([], [], color="black", marker="o", markerfacecolor="white", markersize=7,
+                                  linestyle=":", linewidth=1.6, label="contact on the far side (hidden)"))
+    if shared:
+        handles.append(Patch(facecolor="none", edgecolor="none",
+                             label=f"{shared} point(s) in several regions: first finger's colour"))
+    if legend and handles:
+        fontsize = max(7, min(11, int(9 * width / 800)))
+        if len(angles) == 2:
+            fig.legend(handles=handles, loc="lower center", ncol=3 if len(handles) > 4 else len(handles),
+                       fontsize=fontsize, frameon=True, framealpha=0.9)
+        else:
+            fig.legend(handles=handles, loc="lower left", fontsize=fontsize, frameon=True, framealpha=0.9)
+    if text:
+        fig.suptitle(text, fontsize=max(8, min(13, int(11 * width / 800))), y=0.985)
+
+    directory = os.path.dirname(os.path.abspath(png_path))
+    fd, tmp = tempfile.mkstemp(prefix=".certgrasp-render-", suffix=".png", dir=directory)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            fig.savefig(f, format="png", dpi=dpi)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, png_path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+    finally:
+        plt.close(fig)
+    return angles
+
+
+def scene_from_result(result, region_set="certified", mesh_path=None):
+    """The scene of a RESULT.json of `certgrasp icr` (a dict, or a path to the file), built with
+    the `certgrasp` Python module so that point indices mean what they meant to the library.
+
+    `region_set` is "certified" (the key ``regions``), "nominal" or "maximal"; `mesh_path`
+    overrides the mesh or cloud path stored in the result."""
+    import numpy as np
+    import certgrasp
+
+    base_dir = "."
+    if isinstance(result, (str, os.PathLike)):
+        base_dir = os.path.dirname(os.path.abspath(result))
+        with open(result) as f:
+            result = json.load(f)
+    settings = result.get("settings", {})
+    path = mesh_path or result.get("mesh") or result.get("cloud")
+    if not path:
+        raise SceneError("RESULT.json has neither 'mesh' nor 'cloud'")
+    if not os.path.isabs(path) and not os.path.exists(path) and os.path.exists(os.path.join(base_dir, path)):
+        path = os.path.join(base_dir, path)
+    center = [Fraction(c) for c in result["center"]] if "center" in result else None
+    is_cloud = "cloud" in result and "mesh" not in result
+    kind = "cloud" if is_cloud else settings.get("points", "faces")
+    if is_cloud:
+        obj = certgrasp.load_cloud(path, neighbours=int(settings.get("neighbours", 8)),
+                                   normals=settings.get("cloud_normals", "outward"), center=center)
+    else:
+        obj = certgrasp.load_object(path, points=kind, center=center)
+    if "num_points" in result and int(result["num_points"]) != obj.num_points:
+        raise SceneError(f"{path} has {obj.num_points} {kind} points but RESULT.json was computed on "
+                         f"{result['num_points']}")
+    contacts, regions = _contacts_and_regions(result, region_set)
+    points, normals = np.asarray(obj.points), np.asarray(obj.normals)
+    scene = {
+        "kind": kind,
+        "vertices": points if is_cloud else np.asarray(obj.mesh.vertices),
+        "faces": np.zeros((0, 3), dtype=np.int64) if is_cloud else np.asarray(obj.mesh.faces),
+        "oriented": bool(obj.closed and obj.consistently_oriented),
+        "regions": regions,
+        "contacts": contacts,
+        "contact_points": points[contacts],
+        "contact_normals": normals[contacts],
+        "title": default_title(result, region_set),
+        "labels": default_labels(contacts, regions, kind),
+    }
+    if is_cloud:
+        scene["point_normals"] = -normals
+    return scene
+
+
+def _contacts_and_regions(result, region_set):
+    if result.get("command") == "grasp":
+        grasps = result.get("grasps") or []
+        return (list(grasps[0]["contacts"]) if grasps else []), []
+    key = {"certified": "regions", "nominal": "nominal_regions", "maximal": "maximal_regions"}.get(region_set)
+    if key is None:
+        raise SceneError(f"regions: certified, nominal or maximal (got {region_set!r})")
+    if key == "nominal_regions" and key not in result:
+        key = "regions"  # without uncertainty the certified regions are the nominal ones
+    if key not in result:
+        raise SceneError(f"RESULT.json has no '{key}' (computed without that uncertainty)")
+    return list(result.get("contacts", [])), [list(r) for r in result[key]]
+
+
+def default_title(result, region_set="certified"):
+    """One line: object, model, mu and the qualities."""
+    s = result.get("settings", {})
+    obj = os.path.basename(result.get("mesh") or result.get("cloud") or "object")
+    parts = [obj, f"{s.get('model', '?')} mu={s.get('mu', '?')}"]
+    if result.get("command") == "grasp":
+        g = (result.get("grasps") or [{}])[0]
+        if "quality" in g:
+            parts.append(f"Q = {g['quality']:.4g}")
+        return "certgrasp grasp: " + ", ".join(parts)
+    if "q_s" in result:
+        parts.append(f"Q_s = {result['q_s']:.4g}, Q_r = {result['q_r']:.4g}")
+    kind = result.get("regions_kind", "") if region_set == "certified" else region_set
+    return f"certgrasp icr ({kind} regions): " + ", ".join(parts)
+
+
+def default_labels(contacts, regions, kind):
+    unit = {"faces": "faces", "vertices": "vertices", "cloud": "points"}.get(kind, "points")
+    out = []
+    for i, r in enumerate(regions):
+        c = f" (start {contacts[i]})" if i < len(contacts) else ""
+        out.append(f"finger {i + 1}{c}: {len(r)} {unit}")
+    return out
+
+
+def render_result(result, png_path, elev=None, azim=None, size=(800, 600), region_set="certified",
+                  mesh_path=None, title=None, legend=True, views=None):
+    """Renders a RESULT.json of `certgrasp icr` (or the JSON of `certgrasp grasp`) to `png_path`
+    (see render_scene); needs the `certgrasp` module. Returns the list of (elev, azim) used."""
+    scene = scene_from_result(result, region_set, mesh_path)
+    return render_scene(scene, png_path, elev, azim, size, title, legend, views)
+
+
+def _parse_size(text):
+    try:
+        w, h = text.lower().split("x")
+        return int(w), int(h)
+    except ValueError:
+        raise SceneError(f"size: expected WIDTHxHEIGHT in pixels, e.g. 800x600 (got {text!r})") from None
+
+
+def main(argv=None):
+    import argparse
+
+    p = argparse.ArgumentParser(prog="certgrasp_render.py",
+                                description="draw a certgrasp scene (written by `certgrasp render`) to a PNG")
+    p.add_argument("--scene", required=True, help="scene JSON")
+    p.add_argument("--png", required=True, help="output PNG")
+    p.add_argument("--elev", type=float, help="camera elevation, degrees")
+    p.add_argument("--azim", type=float, help="camera azimuth, degrees")
+    p.add_argument("--size", default="800x600", help="WIDTHxHEIGHT in pixels")
+    p.add_argument("--title", help="title (default: the scene's)")
+    p.add_argument("--no-legend", action="store_true", help="no legend")
+    p.add_argument("--views", choices=("auto", "1", "2"), default="auto", help="pictures side by side")
+    args = p.parse_args(argv)
+    try:
+        _import_plotting()
+    except ImportError as e:
+        print(f"certgrasp: error: render: {e}", file=sys.stderr)
+        return EXIT_MISSING
+    try:
+        with open(args.scene) as f:
+            scene = json.load(f)
+        views = None if args.views == "auto" else int(args.views)
+        angles = render_scene(scene, args.png, args.elev, args.azim, _parse_size(args.size), args.title,
+                              not args.no_legend, views)
+    except (SceneError, OSError, json.JSONDecodeError, KeyError, TypeError) as e:
+        print(f"certgrasp: error: render: {e}", file=sys.stderr)
+        return EXIT_INPUT
+    print(json.dumps({"views": [{"elev": e, "azim": a} for e, a in angles]}))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

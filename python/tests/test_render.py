@@ -1,0 +1,163 @@
+"""Tests of `certgrasp render` (src/cli/render_command.cpp + python/certgrasp_render.py), run by
+CTest as `render_png` with Debian's /usr/bin/python3. Exits with 77 (CTest: skipped) when
+matplotlib is not importable.
+
+The picture is checked from its pixels, read back with matplotlib: its size, and for every
+finger's region a clearly visible patch of that region's hue (the legend alone is too small to
+pass), so a picture without the regions fails. Also: a failed render leaves no file, and a missing
+matplotlib or python3 gives exit code 5 and one line.
+
+Environment (set by python/CMakeLists.txt): CERTGRASP_CLI, CERTGRASP_SOURCE_DIR.
+"""
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+SOURCE_DIR = os.environ.get(
+    "CERTGRASP_SOURCE_DIR", os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
+CLI = os.environ.get("CERTGRASP_CLI", os.path.join(SOURCE_DIR, "build", "certgrasp"))
+BOX = os.path.join(SOURCE_DIR, "data", "box.off")
+GRASP = "2140,2212,2408,2646"
+# The colours of certgrasp_render.PALETTE / `icr --ply`, written out here independently.
+REGION_RGB = [(228, 26, 28), (55, 126, 184), (77, 175, 74), (152, 78, 163)]
+
+
+def run(*args, env=None):
+    return subprocess.run([CLI, *args], capture_output=True, text=True, cwd=SOURCE_DIR, timeout=600, env=env)
+
+
+def hue_pixels(img, rgb, tol=0.04):
+    """Number of pixels whose colour is a shade (0.25..1 times) of `rgb`: the direction of the
+    colour vector within `tol` (chromaticity), bright enough not to be a dark edge."""
+    import numpy as np
+
+    c = np.asarray(rgb, dtype=float) / 255
+    c_dir = c / np.linalg.norm(c)
+    px = img[..., :3].reshape(-1, 3).astype(float)
+    norm = np.linalg.norm(px, axis=1)
+    ok = norm > 0.25 * np.linalg.norm(c)
+    cos = np.zeros(len(px))
+    cos[ok] = (px[ok] @ c_dir) / norm[ok]
+    return int(np.count_nonzero(ok & (cos > 1 - tol) & (norm <= np.linalg.norm(c) * 1.02)))
+
+
+class RenderTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory(prefix=f"certgrasp-render-test-{os.getpid()}-")
+        cls.result = os.path.join(cls.tmp.name, "result.json")
+        p = run("icr", "--mesh", BOX, "--contacts", GRASP, "--mu", "1/2", "--alpha", "1/5", "--quiet",
+                "--out", cls.result)
+        assert p.returncode == 0, p.stderr
+        with open(cls.result) as f:
+            cls.icr = json.load(f)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def path(self, name):
+        return os.path.join(self.tmp.name, name)
+
+    def read_png(self, path):
+        import matplotlib.image
+
+        with open(path, "rb") as f:
+            self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+        return matplotlib.image.imread(path)
+
+    def test_regions_and_contacts_visible(self):
+        out = self.path("regions.png")
+        p = run("render", self.result, "--png", out, "--size", "640x480")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("wrote", p.stderr)
+        img = self.read_png(out)
+        self.assertEqual(img.shape[:2], (480, 640))
+        self.assertEqual(len(self.icr["regions"]), 4)
+        for i, rgb in enumerate(REGION_RGB):
+            self.assertGreater(hue_pixels(img, rgb), 250, f"region {i + 1} colour {rgb} not visible")
+        # the contacts are black dots with a black line: clearly more near-black pixels than text
+        dark = (img[..., :3].max(axis=2) < 0.08).sum()
+        self.assertGreater(dark, 200)
+
+    def test_regions_drawn_on_the_object(self):
+        # Without the legend every region's colour must still be there: on the object. The box's
+        # four contacts lie on four side faces, so the default (auto) adds the second view.
+        out = self.path("noleg.png")
+        p = run("render", self.result, "--png", out, "--no-legend", "--size", "640x480", "--quiet")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(p.stderr, "")
+        img = self.read_png(out)
+        for i, rgb in enumerate(REGION_RGB):
+            self.assertGreater(hue_pixels(img, rgb), 250, f"region {i + 1} colour {rgb} not on the object")
+
+    def test_one_given_view(self):
+        out = self.path("oneview.png")
+        p = run("render", self.result, "--png", out, "--no-legend", "--elev", "20", "--azim", "-135",
+                "--views", "1", "--size", "400x300", "--quiet")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        img = self.read_png(out)
+        self.assertEqual(img.shape[:2], (300, 400))
+        # from this side the regions of fingers 2 and 4 face the camera, 1 and 3 are behind
+        seen = [hue_pixels(img, rgb) > 100 for rgb in REGION_RGB]
+        self.assertEqual(seen, [False, True, False, True])
+
+    def test_grasp_json(self):
+        grasp = self.path("grasp.json")
+        p = run("grasp", "--mesh", BOX, "--fingers", "4", "--mu", "1/2", "--restarts", "1", "--json", "--quiet")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with open(grasp, "w") as f:
+            f.write(p.stdout)
+        out = self.path("grasp.png")
+        p = run("render", grasp, "--png", out, "--quiet")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(self.read_png(out).shape[:2], (600, 800))
+
+    def test_errors_leave_no_file(self):
+        out = self.path("never.png")
+        bad = self.path("bad.json")
+        with open(bad, "w") as f:
+            json.dump(dict(self.icr, regions=[[10 ** 6]]), f)
+        cases = [
+            (("render", self.result), 1),                                  # --png missing
+            (("render", self.result, "--png", out, "--size", "12x5000"), 2),
+            (("render", self.result, "--png", out, "--elev", "91"), 2),
+            (("render", self.path("missing.json"), "--png", out), 2),
+            (("render", bad, "--png", out), 2),                            # region point out of range
+            (("render", self.result, "--png", out, "--regions", "maximal"), 2),  # no uncertainty
+            (("render", self.result, "--png", out, "--python", self.path("no-such-python")), 5),
+        ]
+        for args, code in cases:
+            p = run(*args)
+            self.assertEqual(p.returncode, code, f"{args}: {p.stderr}")
+            self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+            self.assertTrue(p.stderr.startswith("certgrasp: error: "), p.stderr)
+            self.assertFalse(os.path.exists(out))
+
+    def test_missing_matplotlib(self):
+        # An interpreter that cannot see Debian's packages: python3 -S (no site directories).
+        fake = self.path("python-without-site")
+        with open(fake, "w") as f:
+            f.write(f"#!/bin/sh\nexec {sys.executable} -S \"$@\"\n")
+        os.chmod(fake, 0o755)
+        out = self.path("nompl.png")
+        p = run("render", self.result, "--png", out, "--python", fake)
+        self.assertEqual(p.returncode, 5, p.stderr)
+        self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+        self.assertIn("python3-matplotlib", p.stderr)
+        self.assertFalse(os.path.exists(out))
+        self.assertEqual([n for n in os.listdir(self.tmp.name) if n.startswith(".certgrasp")], [])
+
+
+if __name__ == "__main__":
+    try:
+        import matplotlib  # noqa: F401
+        import numpy  # noqa: F401
+    except ImportError as e:
+        print(f"SKIP: {e.name} is not importable by {sys.executable} (install python3-matplotlib)")
+        sys.exit(77)
+    unittest.main(verbosity=2)
