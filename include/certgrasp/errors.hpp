@@ -1,6 +1,7 @@
 #pragma once
-// Typed errors thrown by the library. Each carries the offending data in its message and fields;
-// the CLI turns them into one-line messages and non-zero exit codes.
+/// @file
+/// Typed errors thrown by the library. Each carries the offending data in its message and fields;
+/// the CLI turns them into one-line messages and non-zero exit codes.
 
 #include <stdexcept>
 #include <string>

@@ -1,7 +1,8 @@
 #pragma once
-// The object model shared by quality, ICR and synthesis: a mesh, its contact points (faces or
-// vertices) with inward normals and neighbours, the reference point c and the torque scale rho
-// (design.md section 1). Immutable once built; safe to share between threads.
+/// @file
+/// The object model shared by quality, ICR and synthesis: a mesh, its contact points (faces or
+/// vertices) with inward normals and neighbours, the reference point c and the torque scale rho
+/// (design.md section 1). Immutable once built; safe to share between threads.
 
 #include <optional>
 #include <string>
@@ -14,6 +15,7 @@
 
 namespace certgrasp {
 
+/// How a GraspObject is built from a mesh (design.md section 1).
 struct ObjectOptions {
   PointKind points = PointKind::faces;
   std::optional<Vec3<Exact>> center;  ///< required for open or inconsistently oriented meshes
@@ -21,6 +23,9 @@ struct ObjectOptions {
   bool rho_auto = false;              ///< rho = max distance from c to a vertex, rounded up
 };
 
+/// A grasped object: its contact points p_i (mesh units) with inward normals N_i, neighbours, the
+/// reference point c of the torques and the torque scale rho (paper eq. 2: w = (f, (p - c) x f /
+/// rho)). Built once by from_mesh or from_cloud.
 class GraspObject {
 public:
   /// Builds the model. Repairs it only by reorienting an inward-facing closed mesh (noted).
@@ -50,11 +55,13 @@ public:
 
   /// Contacts at the given point indices. Throws InputError for an index out of range, a
   /// duplicate index, or a point with a zero normal (degenerate face).
+  /// (Contact = exact or double point and inward normal; T = Exact or Float.)
   template <class T>
   std::vector<Contact<T>> contacts(const std::vector<int>& indices) const;
   /// The contact at one point (no validation beyond the range check).
   template <class T>
   Contact<T> contact(int index) const;
+  /// The reference point c and torque scale rho, converted to T.
   template <class T>
   TorqueFrame<T> torque_frame() const;
 

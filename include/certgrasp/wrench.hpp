@@ -1,6 +1,7 @@
 #pragma once
-// Wrenches w = (f, tau / rho) in R^6 (design.md section 1) and primitive-wrench sets grouped by
-// contact.
+/// @file
+/// Wrenches w = (f, tau / rho) in R^6 (design.md section 1) and primitive-wrench sets grouped by
+/// contact.
 
 #include <array>
 #include <cstddef>
@@ -10,6 +11,10 @@
 
 namespace certgrasp {
 
+/// A wrench (f_x, f_y, f_z, tau_x / rho, tau_y / rho, tau_z / rho): force in force units, torque
+/// divided by the torque scale rho (mesh units), so all six components share the force unit.
+/// Primitive wrenches are w = (f, ((p - c) x f + tau n_hat) / rho) (paper eq. 2 with the soft-finger
+/// torsion of eqs. 6-7).
 template <class T>
 using Wrench = std::array<T, 6>;
 
@@ -29,6 +34,7 @@ struct WrenchSet {
   }
 };
 
+/// The dot product a . b in R^6 (exact for T = Exact).
 template <class T>
 T dot6(const std::array<T, 6>& a, const std::array<T, 6>& b) {
   T s = a[0] * b[0];

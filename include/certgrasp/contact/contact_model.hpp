@@ -1,5 +1,6 @@
 #pragma once
-// Contact models and their linearisations (design.md section 2, paper eqs. 1, 4-7).
+/// @file
+/// Contact models and their linearisations (design.md section 2, paper eqs. 1, 4-7).
 
 #include <array>
 #include <string>
@@ -10,30 +11,42 @@
 
 namespace certgrasp {
 
+/// The contact type (paper section 2).
 enum class ContactType {
   hard,  ///< hard finger, linearised Coulomb cone with m edges (eq. 1)
   sfl,   ///< soft finger, linear model (eq. 4), eq. 7 primitives: m edges + 2 torsion wrenches
   sfe    ///< soft finger, elliptic model (eq. 5 in design.md's form), eq. 6 primitives
 };
+/// How the ideal (non-linear) contact set is replaced by finitely many primitives (design.md
+/// section 6: Q_inner <= Q_true <= Q_outer).
 enum class Linearisation {
   inner,  ///< every primitive inside the ideal contact set (certified force closure)
   outer   ///< the primitives' hull contains the ideal set truncated at f.n <= 1
 };
 
+/// "hard", "sfl" or "sfe".
 std::string to_string(ContactType t);
+/// "inner" or "outer".
 std::string to_string(Linearisation l);
+/// Parses "hard", "sfl" or "sfe"; throws InputError otherwise.
 ContactType parse_contact_type(std::string_view text);
+/// Parses "inner" or "outer"; throws InputError otherwise.
 Linearisation parse_linearisation(std::string_view text);
 
-/// Validated settings of one contact model; immutable once built.
+/// Validated settings of one contact model; immutable once built. The coefficients are exact and
+/// dimensionless (mu: tangential over normal force; mu_l, mu_e: torsion over normal force, in the
+/// length unit of rho). The factories throw InputError for values outside the stated ranges.
 class ContactModel {
 public:
-  /// Hard finger, friction mu > 0, m >= 3 cone edges.
+  /// Hard finger (eq. 1): friction mu > 0, m >= 3 cone edges f_j = n + mu (cos(2 pi j/m) t1 +
+  /// sin(2 pi j/m) t2).
   static ContactModel hard(const Exact& mu, int edges, Linearisation lin = Linearisation::inner);
-  /// SFL: friction mu > 0, torsional coefficient mu_l > 0, m >= 3 edges (m + 2 primitives).
+  /// SFL (eqs. 4 and 7): friction mu > 0, torsional coefficient mu_l > 0, m >= 3 edges; m + 2
+  /// primitives (the cone edges and (n, +-mu_l n)).
   static ContactModel sfl(const Exact& mu, const Exact& mu_l, int edges,
                           Linearisation lin = Linearisation::inner);
-  /// SFE: mu > 0, mu_e > 0, J >= 3, K >= 1 ((2K - 1) J + 2 primitives).
+  /// SFE (eqs. 5-6): ||f_t||^2/mu^2 + tau_n^2/mu_e^2 <= f_n^2 sampled with mu > 0, mu_e > 0,
+  /// J >= 3 points per latitude, K >= 1 latitudes per hemisphere: (2K - 1) J + 2 primitives.
   static ContactModel sfe(const Exact& mu, const Exact& mu_e, int J, int K,
                           Linearisation lin = Linearisation::inner);
 

@@ -1,13 +1,14 @@
 #pragma once
-// Primitive wrenches of a grasp (design.md sections 1-2): for each contact point p with inward
-// normal N (not unit), the model's primitive forces f and torsions tau about n, mapped to
-// w = (f, ((p - c) x f + tau n_hat) / rho).
-//
-// Exact mode certifies the generator (design.md section 2): n_hat is replaced by q N with a
-// rational q proven <= 1/|N| (inner) or >= 1/|N| (outer); tangents q1 (N x a), q2 (N x (N x a))
-// are exactly orthogonal to N with norms proven <= 1 (inner) or >= q|N| (outer); the inner radius
-// factor lambda satisfies lambda^2 <= q^2 |N|^2. Every primitive is then re-checked against the
-// model's inequality about the exact normal with squared rational tests.
+/// @file
+/// Primitive wrenches of a grasp (design.md sections 1-2): for each contact point p with inward
+/// normal N (not unit), the model's primitive forces f and torsions tau about n, mapped to
+/// w = (f, ((p - c) x f + tau n_hat) / rho).
+///
+/// Exact mode certifies the generator (design.md section 2): n_hat is replaced by q N with a
+/// rational q proven <= 1/|N| (inner) or >= 1/|N| (outer); tangents q1 (N x a), q2 (N x (N x a))
+/// are exactly orthogonal to N with norms proven <= 1 (inner) or >= q|N| (outer); the inner radius
+/// factor lambda satisfies lambda^2 <= q^2 |N|^2. Every primitive is then re-checked against the
+/// model's inequality about the exact normal with squared rational tests.
 
 #include <vector>
 
@@ -49,17 +50,22 @@ struct ContactPrimitives {
   Exact mu_scale = 1;      ///< exact mode only
 };
 
-/// The model's primitives at one contact (independent of position).
+/// The model's primitives at one contact (independent of position): eq. 1 (hard), eq. 7 (SFL) or
+/// eq. 6 (SFE) in the certified local frame of `normal` (inward, any positive length).
 /// Throws GeometryError if N is zero.
 template <class T>
 ContactPrimitives<T> contact_primitives(const Vec3<T>& normal, const ContactModel& model);
 
-/// Appends the wrenches of one contact to `out` under contact index `contact`.
+/// Appends the wrenches w = (f, ((p - c) x f + tau) / rho) of one contact to `out` under contact
+/// index `contact_index` (design.md section 1; paper eq. 2).
 template <class T>
 void append_contact_wrenches(const Contact<T>& contact, const ContactPrimitives<T>& prims,
                              const TorqueFrame<T>& frame, int contact_index, WrenchSet<T>& out);
 
-/// All primitive wrenches W of a grasp (total primitives x 6, grouped by contact in order).
+/// All primitive wrenches W of a grasp (total primitives x 6, grouped by contact in order): the
+/// generating set whose convex hull is the grasp wrench space of eq. 2. `report` (exact mode)
+/// receives the certified mu scale per contact and the effective mu. Throws GeometryError for a
+/// zero normal.
 template <class T>
 WrenchSet<T> primitive_wrenches(const std::vector<Contact<T>>& contacts, const ContactModel& model,
                                 const TorqueFrame<T>& frame, GeneratorReport* report = nullptr);

@@ -1,6 +1,7 @@
 #pragma once
-// Output files are written whole or not at all: into a temporary file in the target's directory,
-// flushed, then renamed over the target.
+/// @file
+/// Output files are written whole or not at all: into a temporary file in the target's directory,
+/// flushed, then renamed over the target.
 
 #include <functional>
 #include <iosfwd>

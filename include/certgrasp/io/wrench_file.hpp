@@ -1,7 +1,8 @@
 #pragma once
-// Wrench files: one wrench per line, six numbers (decimal or exact rational p/q), '#' starts a
-// comment, blank lines ignored. An optional leading integer column (the contact index) is
-// accepted when a line has seven fields, as written by --dump-wrenches.
+/// @file
+/// Wrench files: one wrench per line, six numbers (decimal or exact rational p/q), '#' starts a
+/// comment, blank lines ignored. An optional leading integer column (the contact index) is
+/// accepted when a line has seven fields, as written by --dump-wrenches.
 
 #include <iosfwd>
 #include <string>

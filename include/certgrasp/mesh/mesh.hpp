@@ -1,9 +1,10 @@
 #pragma once
-// A triangle mesh as read from a file (design.md section 1) and its edge topology.
-//
-// Vertex coordinates are doubles and are exact rationals from there on: nothing in certgrasp
-// perturbs them. Faces are index triples into `vertices`; a face (a, b, c) is counter-clockwise
-// seen from outside when the mesh is outward oriented, so its inward normal is (c-a) x (b-a).
+/// @file
+/// A triangle mesh as read from a file (design.md section 1) and its edge topology.
+///
+/// Vertex coordinates are doubles and are exact rationals from there on: nothing in certgrasp
+/// perturbs them. Faces are index triples into `vertices`; a face (a, b, c) is counter-clockwise
+/// seen from outside when the mesh is outward oriented, so its inward normal is (c-a) x (b-a).
 
 #include <array>
 #include <cstddef>

@@ -1,5 +1,6 @@
 #pragma once
-// Reading triangle meshes (OFF, OBJ, PLY, STL) and writing ASCII PLY (design.md section 1).
+/// @file
+/// Reading triangle meshes (OFF, OBJ, PLY, STL) and writing ASCII PLY (design.md section 1).
 
 #include <array>
 #include <string>

@@ -1,12 +1,13 @@
 #pragma once
-// Point clouds with normals as grasp objects (issue 3, "a cloud or a mesh of points"): reading
-// PLY / XYZ files, the contact points of a cloud with k-nearest-neighbour adjacency, and the
-// cloud's reference point.
-//
-// A cloud's normals are taken as given: they are estimates (whatever produced the file), not
-// exact surface normals, and every output that uses them must say so. Coordinates are read as
-// the nearest double (text) or as stored (binary) and are exact rationals from there on, as for
-// meshes (design.md section 1).
+/// @file
+/// Point clouds with normals as grasp objects (issue 3, "a cloud or a mesh of points"): reading
+/// PLY / XYZ files, the contact points of a cloud with k-nearest-neighbour adjacency, and the
+/// cloud's reference point.
+///
+/// A cloud's normals are taken as given: they are estimates (whatever produced the file), not
+/// exact surface normals, and every output that uses them must say so. Coordinates are read as
+/// the nearest double (text) or as stored (binary) and are exact rationals from there on, as for
+/// meshes (design.md section 1).
 
 #include <string>
 #include <string_view>

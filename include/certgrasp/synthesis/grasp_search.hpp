@@ -1,58 +1,59 @@
 #pragma once
-// Grasp synthesis on a mesh: locally optimal force-closure grasps found by hill climbing over
-// mesh neighbours with random restarts, in the spirit of Roa & Suarez, "Finding locally optimum
-// force-closure grasps" (2009), the first step of Algorithm 1 ("find a starting grasp").
-//
-// The search evaluates candidates with the fast float quality (qhull); only the returned grasps
-// are certified in exact arithmetic (design.md section 3): their exact status and Q^2, and an
-// exact check that no single neighbour move improves Q^2.
-//
-// Search, precisely:
-// - Points. A point is usable when its exact normal and its double normal are both non-zero
-//   (degenerate faces are never chosen). Moves follow the object's neighbour lists (faces that
-//   share an edge, design.md section 1).
-// - Score. A candidate's float score is the minimum over the float hull's facets of the offset
-//   b_k (qhull's facet normals are unit): it equals the float Ferrari-Canny Q when the origin is
-//   inside CH(W), and it is <= 0 otherwise (minus the largest facet violation), so that climbing
-//   also leads a start that is not force closure towards force closure. A degenerate W
-//   (affine rank < 6) or a qhull failure (HullError, counted in hull_failures) scores -infinity:
-//   such a candidate has quality 0 and is never accepted as an improvement.
-// - Climbing. Steepest ascent: each iteration evaluates every move of one contact to one of its
-//   neighbours (skipping points already in the grasp) and accepts the best one, if it improves
-//   the score by more than a relative 1e-10 (so float noise between exactly equal qualities,
-//   frequent on symmetric objects, never makes the climb wander). Ties are broken by the first
-//   move found (contacts in grasp order, neighbours ascending). A climb stops at a float local
-//   optimum (no improving move), after max_iterations accepted moves, or when the time budget
-//   is exhausted.
-// - Starts. Restart 0 starts from `initial` when it is given. Other starts are random and spread
-//   over the surface by best-candidate sampling: the first contact is a uniform random usable
-//   point; each further contact is, among 8 uniform random usable points not yet chosen, the one
-//   farthest (Euclidean, in double) from the contacts chosen so far.
-// - Randomness. std::mt19937_64 seeded with `seed`, and our own unbiased bounded integers by
-//   rejection (not std::uniform_int_distribution, whose algorithm is implementation defined):
-//   the sequence of starts is the same on every platform. The result is deterministic for a seed
-//   as long as the time budget is 0 or is not reached (qhull itself is deterministic).
-// - Selection. The end points of all climbs with float score > 0 are ranked by float score
-//   (descending; ties by contact indices, ascending). Grasps are taken in that order and kept
-//   when they are far enough from the grasps already kept (min_spacing below) and certified
-//   force closure exactly; a candidate the exact hull finds not force closure is dropped (the
-//   message says how many).
-// - Spacing. min_spacing is a graph distance: two kept grasps A, B must have Hausdorff distance
-//   >= max(1, min_spacing) in BFS hops over the neighbour graph, where
-//   d(A, B) = max(max_{a in A} min_{b in B} hops(a, b), max_{b in B} min_{a in A} hops(a, b)).
-//   With min_spacing <= 1 kept grasps are merely distinct sets of points.
-// - Exact verification (verify_local_optimum). For a kept grasp, the exact Q^2 of every single
-//   neighbour move is computed (one exact hull each: about 1 + 3 n hulls on a triangle mesh).
-//   local_optimum_verified is true when none exceeds the grasp's exact Q^2. When one does (the
-//   float climb missed an improvement smaller than its tolerance or its rounding), the grasp
-//   moves to the best such neighbour, float climbing resumes from there (if the time budget
-//   allows), and the result is verified again, at most 4 times; if it still fails,
-//   local_optimum_verified is false and the grasp is kept as found.
-// - Budget. restarts x max_iterations bounds the climbs, and time_budget_seconds (if > 0) bounds
-//   the search wall time; both are checked before every float evaluation. The exact
-//   certification of the kept grasps runs after the search and is not cut by the time budget:
-//   about best x (1 + moves) exact hulls, at most 5 times that when refinements are needed,
-//   plus one per candidate found not force closure (moves: about 3 n on a triangle mesh).
+/// @file
+/// Grasp synthesis on a mesh: locally optimal force-closure grasps found by hill climbing over
+/// mesh neighbours with random restarts, in the spirit of Roa & Suarez, "Finding locally optimum
+/// force-closure grasps" (2009), the first step of Algorithm 1 ("find a starting grasp").
+///
+/// The search evaluates candidates with the fast float quality (qhull); only the returned grasps
+/// are certified in exact arithmetic (design.md section 3): their exact status and Q^2, and an
+/// exact check that no single neighbour move improves Q^2.
+///
+/// Search, precisely:
+/// - Points. A point is usable when its exact normal and its double normal are both non-zero
+///   (degenerate faces are never chosen). Moves follow the object's neighbour lists (faces that
+///   share an edge, design.md section 1).
+/// - Score. A candidate's float score is the minimum over the float hull's facets of the offset
+///   b_k (qhull's facet normals are unit): it equals the float Ferrari-Canny Q when the origin is
+///   inside CH(W), and it is <= 0 otherwise (minus the largest facet violation), so that climbing
+///   also leads a start that is not force closure towards force closure. A degenerate W
+///   (affine rank < 6) or a qhull failure (HullError, counted in hull_failures) scores -infinity:
+///   such a candidate has quality 0 and is never accepted as an improvement.
+/// - Climbing. Steepest ascent: each iteration evaluates every move of one contact to one of its
+///   neighbours (skipping points already in the grasp) and accepts the best one, if it improves
+///   the score by more than a relative 1e-10 (so float noise between exactly equal qualities,
+///   frequent on symmetric objects, never makes the climb wander). Ties are broken by the first
+///   move found (contacts in grasp order, neighbours ascending). A climb stops at a float local
+///   optimum (no improving move), after max_iterations accepted moves, or when the time budget
+///   is exhausted.
+/// - Starts. Restart 0 starts from `initial` when it is given. Other starts are random and spread
+///   over the surface by best-candidate sampling: the first contact is a uniform random usable
+///   point; each further contact is, among 8 uniform random usable points not yet chosen, the one
+///   farthest (Euclidean, in double) from the contacts chosen so far.
+/// - Randomness. std::mt19937_64 seeded with `seed`, and our own unbiased bounded integers by
+///   rejection (not std::uniform_int_distribution, whose algorithm is implementation defined):
+///   the sequence of starts is the same on every platform. The result is deterministic for a seed
+///   as long as the time budget is 0 or is not reached (qhull itself is deterministic).
+/// - Selection. The end points of all climbs with float score > 0 are ranked by float score
+///   (descending; ties by contact indices, ascending). Grasps are taken in that order and kept
+///   when they are far enough from the grasps already kept (min_spacing below) and certified
+///   force closure exactly; a candidate the exact hull finds not force closure is dropped (the
+///   message says how many).
+/// - Spacing. min_spacing is a graph distance: two kept grasps A, B must have Hausdorff distance
+///   >= max(1, min_spacing) in BFS hops over the neighbour graph, where
+///   d(A, B) = max(max_{a in A} min_{b in B} hops(a, b), max_{b in B} min_{a in A} hops(a, b)).
+///   With min_spacing <= 1 kept grasps are merely distinct sets of points.
+/// - Exact verification (verify_local_optimum). For a kept grasp, the exact Q^2 of every single
+///   neighbour move is computed (one exact hull each: about 1 + 3 n hulls on a triangle mesh).
+///   local_optimum_verified is true when none exceeds the grasp's exact Q^2. When one does (the
+///   float climb missed an improvement smaller than its tolerance or its rounding), the grasp
+///   moves to the best such neighbour, float climbing resumes from there (if the time budget
+///   allows), and the result is verified again, at most 4 times; if it still fails,
+///   local_optimum_verified is false and the grasp is kept as found.
+/// - Budget. restarts x max_iterations bounds the climbs, and time_budget_seconds (if > 0) bounds
+///   the search wall time; both are checked before every float evaluation. The exact
+///   certification of the kept grasps runs after the search and is not cut by the time budget:
+///   about best x (1 + moves) exact hulls, at most 5 times that when refinements are needed,
+///   plus one per candidate found not force closure (moves: about 3 n on a triangle mesh).
 
 #include <cstddef>
 #include <cstdint>
@@ -66,6 +67,7 @@
 
 namespace certgrasp {
 
+/// Settings of synthesize(); the contact model is that of the quality (design.md section 2).
 struct SynthesisSettings {
   ContactModel model;
   int fingers;                        ///< n >= 2 contacts, at most the number of usable points
@@ -79,6 +81,7 @@ struct SynthesisSettings {
   bool verify_local_optimum = true;   ///< exact check of all single neighbour moves
 };
 
+/// One returned grasp with its exact certificate (Ferrari-Canny Q^2, design.md section 3).
 struct SynthesizedGrasp {
   std::vector<int> contacts;          ///< point indices, ascending
   double float_quality = 0;           ///< float Q of the grasp (qhull)
@@ -90,6 +93,7 @@ struct SynthesizedGrasp {
   int refinements = 0;                ///< exact-improving moves taken after float convergence
 };
 
+/// All returned grasps and the counters of the search.
 struct SynthesisResult {
   std::vector<SynthesizedGrasp> grasps;  ///< best first (by exact Q^2); empty if none was found
   std::size_t evaluations = 0;        ///< float hulls computed (distinct grasps; cached)
