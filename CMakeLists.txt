@@ -52,6 +52,7 @@ file(GLOB CERTGRASP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sr
 add_executable(certgrasp_cli ${CERTGRASP_CLI_SOURCES})
 set_target_properties(certgrasp_cli PROPERTIES OUTPUT_NAME certgrasp)
 target_compile_options(certgrasp_cli PRIVATE -Wall -Wextra)
+target_compile_definitions(certgrasp_cli PRIVATE CERTGRASP_VERSION="${PROJECT_VERSION}")  # --version
 target_link_libraries(certgrasp_cli PRIVATE certgrasp nlohmann_json::nlohmann_json CLI11::CLI11)
 
 if(CERTGRASP_BUILD_TESTS)

@@ -7,12 +7,34 @@
 #include "certgrasp/errors.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "interrupt.hpp"
+
+#ifndef CERTGRASP_VERSION
+#define CERTGRASP_VERSION "unknown"
+#endif
 
 int main(int argc, char** argv) {
   using namespace certgrasp;
+  cli::install_interrupt_handlers();
   CLI::App app{"certgrasp: certified force closure, Ferrari-Canny quality and independent contact "
                "regions in exact arithmetic"};
-  app.set_version_flag("--version", "certgrasp 0.1.0");
+  app.set_version_flag("--version", "certgrasp " CERTGRASP_VERSION);
+  app.footer(
+      "Run `certgrasp SUBCOMMAND --help` for its options and examples, e.g.\n"
+      "  certgrasp quality --mesh data/box.off --contacts 2140,2212,2408,2646 --mu 1/2\n"
+      "  certgrasp icr --mesh data/box.off --contacts 2140,2212,2408,2646 --mu 1/2 --alpha 1/2 --out result.json\n"
+      "  certgrasp render result.json --png regions.png\n"
+      "Numbers are exact: 0.3 is 3/10, 1/3 is 1/3. Results go to stdout or the named files;\n"
+      "progress and summaries of icr, grasp and render go to stderr (--quiet silences them).\n"
+      "Exit codes:\n"
+      "  0  success (also \"not force closure\" from quality: that is an answer)\n"
+      "  1  bad command line (unknown option, missing value)\n"
+      "  2  bad input value or file\n"
+      "  3  the geometry does not allow the computation (open mesh without --center, starting\n"
+      "     grasp not force closure for icr, no grasp found, hull engine failure in float mode)\n"
+      "  4  internal error (a bug; please report)\n"
+      "  5  a helper program is missing (render: python3 or matplotlib)\n"
+      "Errors are one line on stderr starting with `certgrasp: error:`.");
   app.require_subcommand(1);
   int result = cli::kOk;
   cli::register_quality(app, result);
