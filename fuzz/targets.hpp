@@ -294,12 +294,17 @@ inline void rational_target(const std::uint8_t* data, std::size_t size) {
     expect(d == lo || d == hi, "to_double is neither the lower nor the upper rounding");
     expect(std::nextafter(lo, std::numeric_limits<double>::infinity()) >= hi, "the bracket is wider than one ulp");
   }
-  // sqrt_nearest is only checked where it is known to work: see
-  // FuzzRegression.DISABLED_SqrtNearestOutsideTheDoubleRange (SIGFPE above, hang below).
-  if (sgn(q) > 0 && std::isfinite(d) && d > 1e-290 && d < 1e290) {
+  // sqrt_nearest over the whole range of q (was SIGFPE above ~1e308, a hang below ~1e-323).
+  if (sgn(q) > 0) {
     // sqrt_nearest(q) = r is correctly rounded: q lies between the squares of the midpoints
-    // to its neighbours.
+    // to its neighbours; +inf only from (DBL_MAX + half an ulp)^2 on.
     const double r = sqrt_nearest(q);
+    expect(!std::isnan(r) && r >= 0, "sqrt_nearest gave NaN or a negative value");
+    if (std::isinf(r)) {
+      const Exact boundary = Exact(std::numeric_limits<double>::max()) + Exact(std::ldexp(1.0, 970));
+      expect(q >= boundary * boundary, "sqrt_nearest is inf below the overflow boundary");
+      return;
+    }
     const Exact er(r);
     const Exact below = (Exact(std::nextafter(r, 0.0)) + er) / 2, above = (Exact(std::nextafter(r, INFINITY)) + er) / 2;
     expect(below * below <= q && q <= above * above, "sqrt_nearest is not the nearest double to sqrt(q)");

@@ -20,18 +20,45 @@ std::string to_string(ClosureStatus s) {
 double sqrt_nearest(const Exact& q) {
   if (sgn(q) < 0) throw InputError("sqrt", to_string(q), "negative argument");
   if (sgn(q) == 0) return 0.0;
-  double d = std::sqrt(to_double(q));
   const double inf = std::numeric_limits<double>::infinity();
-  // Move d until q lies between the squares of the midpoints to its neighbours.
-  for (;;) {
-    double up = std::nextafter(d, inf);
-    Exact mid_up = (Exact(d) + Exact(up)) / 2;
-    if (mid_up * mid_up < q) { d = up; continue; }
-    double down = std::nextafter(d, 0.0);
-    Exact mid_down = (Exact(d) + Exact(down)) / 2;
-    if (mid_down * mid_down > q) { d = down; continue; }
-    return d;
+  // q = p 4^k with p in [1, 4): sqrt(q) = sqrt(p) 2^k, sqrt(p) in [1, 2). Everything exact.
+  long k = (static_cast<long>(mpz_sizeinbase(q.get_num_mpz_t(), 2)) -
+            static_cast<long>(mpz_sizeinbase(q.get_den_mpz_t(), 2))) / 2;
+  Exact p = q;
+  if (k > 0) mpq_div_2exp(p.get_mpq_t(), p.get_mpq_t(), static_cast<unsigned long>(2 * k));
+  if (k < 0) mpq_mul_2exp(p.get_mpq_t(), p.get_mpq_t(), static_cast<unsigned long>(-2 * k));
+  while (p < 1) { p *= 4; --k; }
+  while (p >= 4) { p /= 4; ++k; }
+  if (k > 1023) return inf;  // sqrt(q) >= 2^1024
+  if (k < -1022) {
+    // Subnormal (or zero) result: the nearest multiple n 2^-1074 of the smallest subnormal,
+    // n = round(sqrt(Q)) with Q = q 4^1074, ties to even.
+    Exact Q = q;
+    mpq_mul_2exp(Q.get_mpq_t(), Q.get_mpq_t(), 2 * 1074);
+    mpz_class fl = Q.get_num() / Q.get_den(), n;
+    mpz_sqrt(n.get_mpz_t(), fl.get_mpz_t());  // floor(sqrt(Q)) = floor(sqrt(floor(Q)))
+    const mpz_class mid = 2 * n + 1;          // (n + 1/2)^2 against Q, times 4
+    const int c = cmp(Exact(mid * mid), 4 * Q);
+    if (c < 0 || (c == 0 && mpz_odd_p(n.get_mpz_t()))) ++n;
+    return std::ldexp(n.get_d(), -1074);  // n <= 2^52: exact
   }
+  // Correctly rounded sqrt(p) in [1, 2]: move d until p lies between the squares of the
+  // midpoints to its neighbours (one or two steps from the double estimate), ties to even.
+  double d = std::sqrt(to_double(p));
+  for (;;) {
+    const double up = std::nextafter(d, inf), down = std::nextafter(d, 0.0);
+    const Exact mid_up = (Exact(d) + Exact(up)) / 2, mid_down = (Exact(d) + Exact(down)) / 2;
+    const int cu = cmp(mid_up * mid_up, p), cd = cmp(mid_down * mid_down, p);
+    if (cu < 0) { d = up; continue; }
+    if (cd > 0) { d = down; continue; }
+    int e = 0;
+    const bool odd = (static_cast<unsigned long long>(std::ldexp(std::frexp(d, &e), 53)) & 1ULL) != 0;
+    if (cu == 0 && odd) d = up;
+    else if (cd == 0 && odd) d = down;
+    break;
+  }
+  if (k == 1023 && d == 2.0) return inf;  // rounds to 2^1024: beyond DBL_MAX
+  return std::ldexp(d, static_cast<int>(k));  // exact: the result is a normal double
 }
 
 template <class T>

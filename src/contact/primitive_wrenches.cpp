@@ -9,17 +9,15 @@ namespace certgrasp {
 
 namespace {
 
-// A power of two k such that |k N|^2 lies in [1/16, 16]: keeps the double roundings below in
-// range for any mesh scale. The direction, hence the physics, is unchanged.
-Exact unit_range_factor(const Vec3<Exact>& n) {
-  Exact s = squared_norm(n);
-  long bits = static_cast<long>(mpz_sizeinbase(s.get_num_mpz_t(), 2)) -
-              static_cast<long>(mpz_sizeinbase(s.get_den_mpz_t(), 2));
-  long k = -bits / 2;  // |N|^2 scales by 4^k
-  Exact f = 1;
-  if (k > 0) mpq_mul_2exp(f.get_mpq_t(), f.get_mpq_t(), static_cast<unsigned long>(k));
-  if (k < 0) mpq_div_2exp(f.get_mpq_t(), f.get_mpq_t(), static_cast<unsigned long>(-k));
-  return f;
+// k = 1 / max_i |N_i|, exact: k N has largest |component| exactly 1, so |k N|^2 lies in [1, 3]
+// and the double roundings below stay in range for any mesh scale. k scales exactly with the
+// mesh (N -> s^2 N gives k N unchanged), so the primitives of a scaled mesh are those of the
+// unscaled one for every scale s, not only powers of two. The direction is unchanged.
+Exact unit_max_factor(const Vec3<Exact>& n) {
+  Exact m = abs(n[0]);
+  for (int i = 1; i < 3; ++i)
+    if (abs(n[i]) > m) m = abs(n[i]);
+  return Exact(1) / m;
 }
 
 inline Exact magnitude(const Exact& x) { return abs(x); }
@@ -65,7 +63,7 @@ template <>
 ContactPrimitives<Exact> contact_primitives<Exact>(const Vec3<Exact>& normal,
                                                    const ContactModel& model) {
   if (sgn(squared_norm(normal)) == 0) throw GeometryError("contact normal is zero (degenerate face)");
-  const Exact k = unit_range_factor(normal);
+  const Exact k = unit_max_factor(normal);
   const Vec3<Exact> N = k * normal;
   const Exact s = squared_norm(N);
   const bool inner = model.linearisation() == Linearisation::inner;

@@ -24,7 +24,13 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <cstdlib>
 #include <fstream>
 #include <functional>
@@ -342,39 +348,95 @@ TEST(DegenerateGeometry, TinyFrictionHugeTorqueScaleThreeEdges) {
   expect_matches_oracle(a);
 }
 
-// FINDING (not fixed: src/closure.cpp, sqrt_nearest, used for the double `quality` of every
-// exact answer): Q as the nearest double fails outside the double range.
-//  - Q^2 above ~1.8e308 (Q above ~1.3e154): to_double(Q^2) is +inf and Exact(inf) raises SIGFPE
-//    inside GMP (mpq_set_d). Input: data/cross_polytope.txt with every 1 replaced by 1e200
-//    (Q^2 = 10^400/6); also `quality --mesh data/cube.off --contacts 8,10,0,2,4,6 --mu 1e300` and
-//    `icr ... --mu 1e300 --alpha 1/2`. Expected: status interior, exact Q^2, quality = inf (or
-//    DBL_MAX, flagged). Got: SIGFPE, exit 136, no output.
-//  - Q^2 below the smallest subnormal (Q below ~1e-162): to_double(Q^2) is 0, the search starts
-//    at d = 0 and steps one ulp at a time towards 4e-201: a hang (killed after 10 min). Input:
-//    the cross-polytope with 1e-200. Expected: quality ~ 4.08e-201. Got: no answer.
-// A fix of a few lines: scale q by an even power of two into [1, 4) (mpq_mul_2exp), take the
-// correctly rounded root there, scale back with ldexp, return +inf above DBL_MAX.
-// Run here through the CLI in a subprocess with a time limit, so that enabling this test
-// reports the failure instead of killing the test binary.
-TEST(DegenerateGeometry, DISABLED_QualityBeyondTheDoubleRange) {
-  for (const char* scale : {"1e200", "1e-200"}) {
+// Q as the nearest double outside the double range (was open finding O4: SIGFPE above Q^2 ~
+// 1.8e308 from Exact(inf) in GMP, a hang below Q ~ 1e-162 stepping one ulp at a time from 0).
+// sqrt_nearest now scales q by an even power of two into [1, 4), rounds there and scales back
+// (subnormal results on the grid of 2^-1074, +inf from 2^1024 - 2^970 on). Independent check:
+// the definition of correct rounding, q between the squares of the midpoints to the neighbours.
+void expect_nearest_sqrt(const Exact& q) {
+  const double r = sqrt_nearest(q);
+  ASSERT_FALSE(std::isnan(r));
+  if (std::isinf(r)) {
+    const Exact max(std::numeric_limits<double>::max());
+    const Exact half_ulp = Exact(std::ldexp(1.0, 970));
+    EXPECT_GE(q, (max + half_ulp) * (max + half_ulp)) << "inf for a root below DBL_MAX + half an ulp";
+    return;
+  }
+  const Exact er(r);
+  const Exact below = (Exact(std::nextafter(r, 0.0)) + er) / 2;
+  const Exact above = (Exact(std::nextafter(r, INFINITY)) + er) / 2;
+  EXPECT_LE(below * below, q) << format_double(r);
+  EXPECT_LE(q, above * above) << format_double(r);
+}
+
+TEST(DegenerateGeometry, SqrtNearestOverTheWholeRange) {
+  for (int e = -1080; e <= 1030; e += 7) {
+    for (double m : {1.0, 1.5, 1.9999999999999998, 1.2345678901234567}) {
+      const double d = std::ldexp(m, e);
+      if (d == 0 || std::isinf(d)) continue;
+      SCOPED_TRACE(format_double(d));
+      EXPECT_EQ(sqrt_nearest(Exact(d) * Exact(d)), d);  // exact squares give their root back
+      expect_nearest_sqrt(Exact(d));
+      expect_nearest_sqrt(Exact(d) * Exact(d) + Exact(std::ldexp(1.0, -1100)));
+    }
+  }
+  const double max = std::numeric_limits<double>::max(), tiny = std::numeric_limits<double>::denorm_min();
+  const Exact boundary = Exact(max) + Exact(std::ldexp(1.0, 970));  // DBL_MAX + half an ulp
+  EXPECT_EQ(sqrt_nearest(Exact(max) * Exact(max)), max);
+  EXPECT_EQ(sqrt_nearest(boundary * boundary - 1), max);
+  EXPECT_EQ(sqrt_nearest(boundary * boundary), INFINITY);  // a tie rounds to even: 2^1024
+  EXPECT_EQ(sqrt_nearest(Exact(10) * Exact(max) * Exact(max)), INFINITY);
+  EXPECT_EQ(sqrt_nearest(Exact(tiny) * Exact(tiny)), tiny);
+  EXPECT_EQ(sqrt_nearest(Exact(tiny) * Exact(tiny) / 5), 0.0);          // below half the subnormal step
+  EXPECT_EQ(sqrt_nearest(Exact(tiny) * Exact(tiny) / 4), 0.0);          // a tie: to even (0)
+  EXPECT_EQ(sqrt_nearest(Exact(tiny) * Exact(tiny) * 9 / 4), 2 * tiny);  // 1.5 steps: to even (2)
+  Exact huge_den(mpz_class(1), mpz_class(1));
+  mpq_div_2exp(huge_den.get_mpq_t(), huge_den.get_mpq_t(), 100000);
+  EXPECT_EQ(sqrt_nearest(huge_den), 0.0);
+  Exact huge(1);
+  mpq_mul_2exp(huge.get_mpq_t(), huge.get_mpq_t(), 100000);
+  EXPECT_EQ(sqrt_nearest(huge), INFINITY);
+}
+
+// Through the CLI in a subprocess with a time limit (a regression kills only the child): the
+// cross-polytope scaled by s has Q^2 = s^2 / 6 exactly. 1e200: Q^2 above DBL_MAX, Q = 4.08e199;
+// 1e-200: Q = 4.08e-201 (Q^2 below the subnormals); 1e400: Q above DBL_MAX, printed as inf and
+// in JSON as null (JSON has no infinity; quality_squared is exact). `--arith exact`: this is the
+// test of sqrt_nearest; the filtered engine's own handling of wrenches beyond the double range
+// is the hull's business (tests/hull).
+TEST(DegenerateGeometry, QualityBeyondTheDoubleRange) {
+  for (const char* scale : {"1e200", "1e-200", "1e400"}) {
     SCOPED_TRACE(scale);
-    const std::string file = std::string("/tmp/certgrasp-cross-polytope-") + scale + ".txt";
+    const std::string base = "/tmp/certgrasp-cross-polytope-" + std::to_string(::getpid()) + "-" + scale;
+    const std::string file = base + ".txt", out = base + ".json";
     {
-      std::ofstream out(file);
+      std::ofstream o(file);
       for (int i = 0; i < 6; ++i)
         for (const char* sign : {"", "-"}) {
-          for (int k = 0; k < 6; ++k) out << (k ? " " : "") << (k == i ? std::string(sign) + scale : "0");
-          out << "\n";
+          for (int k = 0; k < 6; ++k) o << (k ? " " : "") << (k == i ? std::string(sign) + scale : "0");
+          o << "\n";
         }
     }
-    const std::string cmd = std::string("timeout 60 '") + CERTGRASP_CLI + "' quality --wrenches " + file +
-                            " --json >/dev/null 2>&1";
+    const std::string cmd = std::string("timeout 60 '") + CERTGRASP_CLI + "' quality --arith exact --wrenches " + file +
+                            " --json >" + out + " 2>/dev/null";
     const int status = std::system(cmd.c_str());
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
         << "exit " << (WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status))
         << " (136: SIGFPE, 124: the 60 s limit)";
+    std::ifstream in(out);
+    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    ASSERT_FALSE(j.is_discarded()) << "stdout is not JSON";
+    EXPECT_EQ(j["status"], "interior");
+    const Exact s = num(scale), q2 = s * s / 6;
+    EXPECT_EQ(j["quality_squared"], to_string(q2));
+    if (std::string(scale) == "1e400") {
+      EXPECT_TRUE(j["quality"].is_null()) << j["quality"];
+    } else {
+      EXPECT_EQ(j["quality"].get<double>(), sqrt_nearest(q2));
+      expect_nearest_sqrt(q2);
+    }
     std::remove(file.c_str());
+    std::remove(out.c_str());
   }
 }
 

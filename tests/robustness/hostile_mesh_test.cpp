@@ -335,16 +335,26 @@ TEST_F(HostileMesh, UnreferencedDuplicateVertexChangesNothing) {
   EXPECT_EQ(r.json()["quality_squared"], to_string(quality(ref, kGrasp).q2));
 }
 
-// FINDING (not fixed, outside the parsers): --rho auto is the largest distance from c to ANY
-// vertex, including vertices no face uses. A stray unreferenced vertex far away (a common
-// leftover in exported meshes) silently changes rho, hence Q. Expected: rho from the vertices
-// of the surface only (or a note). Got: rho = 100 instead of the smallest double >= sqrt(3).
-TEST_F(HostileMesh, DISABLED_AutoRhoIgnoresUnreferencedVertices) {
+// --rho auto is the largest distance from c to a vertex of the surface: a stray vertex no face
+// uses (a common leftover in exported meshes), far away, changes nothing. Was open finding O1
+// (rho = 100 instead of the smallest double >= sqrt(3)). Independent value: the smallest double
+// r with r^2 >= 3, found by stepping from sqrt(3.0).
+TEST_F(HostileMesh, AutoRhoIgnoresUnreferencedVertices) {
   Mesh m = cube();
   m.vertices.push_back({100, 0, 0});
   ObjectOptions o;
   o.rho_auto = true;
+  double r = std::sqrt(3.0);
+  while (Exact(r) * Exact(r) < 3) r = std::nextafter(r, 10.0);
+  while (Exact(std::nextafter(r, 0.0)) * Exact(std::nextafter(r, 0.0)) >= 3) r = std::nextafter(r, 0.0);
+  EXPECT_EQ(GraspObject::from_mesh(m, o).rho(), Exact(r));
   EXPECT_EQ(GraspObject::from_mesh(m, o).rho(), GraspObject::from_mesh(cube(), o).rho());
+  const CliRun a = quality_cli(write("stray.off", m), kGraspText, {"--rho", "auto"});
+  const CliRun ref = quality_cli(write("cube.off", cube()), kGraspText, {"--rho", "auto"});
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(ref.code, 0) << ref.err;
+  EXPECT_EQ(a.json()["rho"], ref.json()["rho"]);
+  EXPECT_EQ(a.json()["quality_squared"], ref.json()["quality_squared"]);
 }
 
 // Zero-area faces. (a) A face with a repeated index, (0, 0, 1): it has no edges (counted in
@@ -453,10 +463,9 @@ std::string exact_text(double x) { return to_string(Exact(x)); }
 
 // Huge and tiny coordinates: the cube scaled by s. Everything is exact: the centroid is exactly
 // 0, the volume exactly 8 s^3 (about 1e900 for s = 1e300: no overflow). Scale invariance: with
-// rho = s the wrenches of the scaled grasp are those of the unit grasp up to the generator's
-// rounding of the unit normal, and Q(s mesh, rho = s) == Q(mesh, rho = 1). For s a power of two
-// the identity holds exactly (checked here, library and CLI). For s = 1e300 / 1e-300 see
-// DISABLED_ScaleInvarianceIsExactForAnyScale: it holds to a relative 1e-15 only (checked here).
+// rho = s the wrenches of the scaled grasp are exactly those of the unit grasp (the generator
+// normalises the normal by its largest |component|, exactly), so Q(s mesh, rho = s) ==
+// Q(mesh, rho = 1) exactly, for powers of two and for 1e300 alike (library and CLI).
 TEST_F(HostileMesh, HugeAndTinyCoordinatesAreExact) {
   const GraspObject unit = GraspObject::from_mesh(cube());
   const Quality qu = quality(unit, kGrasp);
@@ -471,13 +480,7 @@ TEST_F(HostileMesh, HugeAndTinyCoordinatesAreExact) {
     const GraspObject g = GraspObject::from_mesh(m, o);
     const Quality q = quality(g, kGrasp);
     EXPECT_EQ(q.status, qu.status);
-    int exponent = 0;
-    const bool power_of_two = std::frexp(s, &exponent) == 0.5;
-    if (power_of_two) {
-      EXPECT_EQ(q.q2, qu.q2);
-    } else {
-      EXPECT_LT(to_double(abs(q.q2 - qu.q2) / qu.q2), 1e-14);
-    }
+    EXPECT_EQ(q.q2, qu.q2);
 
     // The CLI: exact rho given as the exact value of the double s.
     const std::string file = write("scaled.off", m);
@@ -495,20 +498,29 @@ TEST_F(HostileMesh, HugeAndTinyCoordinatesAreExact) {
   }
 }
 
-// FINDING (not fixed: src/contact/primitive_wrenches.cpp, not a parser): scale invariance
-// Q(s mesh, rho = s) == Q(mesh, rho = 1) is exact only when s is a power of two. The generator
-// normalises the face normal N by a power of two (unit_range_factor) and then rounds q ~ 1/|N|
-// to a double; for s = 1e300 the normal of the scaled cube is 4 s^2 e_z, 1/|kN| is not a
-// double, q |kN| < 1, and every primitive force is shorter by a relative ~1e-16 than on the unit
-// cube. Both answers are certified (inner) lower bounds; they differ in the last bits.
-// A fix: normalise N by an exact rational that is scale invariant (e.g. divide by its largest
-// |component|) before rounding q. Expected Q^2 equal; got a relative difference ~1e-16.
-TEST_F(HostileMesh, DISABLED_ScaleInvarianceIsExactForAnyScale) {
-  const Quality qu = quality(GraspObject::from_mesh(cube()), kGrasp);
-  for (double s : {1e300, 1e-300, 3.0}) {
+// Scale invariance for any scale, not only powers of two (was open finding O3: the generator
+// normalised N by a power of two and rounded q ~ 1/|N| to a double, which does not commute with
+// a non-binary scale; Q^2 differed in the last bits, for 1e300 even the facet count). Now k N
+// with k = 1 / max |N_i| is the same rational for every scale, hence the same primitives.
+// Checked on the primitives themselves too (forces identical, torsion factors scale by 1/s^2).
+TEST_F(HostileMesh, ScaleInvarianceIsExactForAnyScale) {
+  const GraspObject unit = GraspObject::from_mesh(cube());
+  const Quality qu = quality(unit, kGrasp);
+  const ContactModel sfl = ContactModel::sfl(rat(1, 2), rat(1, 5), 6);
+  for (double s : {1e300, 1e-300, 3.0, 0.1, 1e-7}) {
+    SCOPED_TRACE(format_double(s));
     ObjectOptions o;
     o.rho = Exact(s);
-    EXPECT_EQ(quality(GraspObject::from_mesh(cube(s), o), kGrasp).q2, qu.q2) << format_double(s);
+    const GraspObject g = GraspObject::from_mesh(cube(s), o);
+    EXPECT_EQ(quality(g, kGrasp).q2, qu.q2);
+    for (int f : kGrasp) {
+      const Vec3<Exact> n = g.contacts<Exact>({f})[0].normal, nu = unit.contacts<Exact>({f})[0].normal;
+      const ContactPrimitives<Exact> p = contact_primitives<Exact>(n, sfl), pu = contact_primitives<Exact>(nu, sfl);
+      EXPECT_EQ(p.forces, pu.forces);
+      ASSERT_EQ(p.torsion.size(), pu.torsion.size());
+      for (std::size_t k = 0; k < p.torsion.size(); ++k)
+        EXPECT_EQ(p.torsion[k] * Exact(s) * Exact(s), pu.torsion[k]);
+    }
   }
 }
 
@@ -568,17 +580,99 @@ TEST_F(HostileMesh, InwardComponentInsideIsACavity) {
   EXPECT_TRUE(g.notes().empty());
 }
 
-// FINDING (not fixed, src/mesh/mass_properties.cpp / grasp_object.cpp): a DISJOINT component
-// that is inward facing is taken as a cavity too. Input: the cube plus a unit cube at (10, 0, 0)
-// with reversed faces. Expected: GeometryError (or a per-component repair with a note).
-// Got: volume 7 and centroid (-10/7, 0, 0), outside the object, without a note.
-TEST_F(HostileMesh, DISABLED_DisjointInwardComponentIsNotACavity) {
+// A DISJOINT component that is inward facing is a solid with reversed faces, not a cavity (was
+// open finding O2: volume 7 and centroid (-10/7, 0, 0), outside the object, without a note).
+// Rule (orient_outward): components nest; outward ones at even depth, inward (cavities) at odd
+// depth; a separate part (outermost component and what it contains) that is exactly reversed is
+// reoriented with a note. Input: the cube plus a unit cube at (10, 0, 0) with reversed faces.
+// Expected: volume 9, centroid of the two outward cubes (8*0 + 1*10)/9, a note; the library's
+// solid_properties refuses the mixed mesh instead of returning a silently wrong centroid.
+TEST_F(HostileMesh, DisjointInwardComponentIsNotACavity) {
   const Mesh m = merged(cube(), reversed(cube(0.5, {10, 0, 0})));
-  try {
+  EXPECT_THROW(solid_properties(m), GeometryError);
+  const GraspObject g = GraspObject::from_mesh(m);
+  EXPECT_TRUE(has_note(g, "1 of the mesh's 2 separate closed parts were inward-oriented")) << g.notes().size();
+  EXPECT_TRUE(has_note(g, "containing faces 12"));
+  EXPECT_EQ(solid_properties(g.mesh()).volume, 9);
+  EXPECT_EQ(g.center(), (V{rat(10, 9), 0, 0}));
+  // The repaired faces are the file's faces of the first cube unchanged, of the second reversed.
+  EXPECT_EQ(g.mesh().faces, merged(cube(), cube(0.5, {10, 0, 0})).faces);
+  const CliRun r = quality_cli(write("disjoint.off", m), kGraspText);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.json()["center"].dump(), Json::array({"10/9", "0", "0"}).dump());
+  EXPECT_NE(r.json()["notes"].dump().find("inward-oriented"), std::string::npos) << r.out;
+}
+
+// More nestings, each against the centroid of the intended solid computed from the boxes'
+// volumes and centres:
+//  - an inward hollow cube (both shells reversed: the outer inward, the cavity outward) is a
+//    wholly reversed mesh: all faces reversed, the cavity's centroid (-1/14, 0, 0);
+//  - that inward hollow cube next to an outward cube at (10, 0, 0): only its part is reversed,
+//    volume 7 + 8, centroid (7 (-1/14) + 8 * 10) / 15 = 53/10;
+//  - an island (outward) inside a cavity inside a cube: side 4 (64) - side 2 (8) + side 1 at
+//    x = 1/4 (1): volume 57, centroid (1/4) / 57 = 1/228; no note;
+//  - two outward cubes touching at a corner (shared vertex): separate components, nesting decided
+//    from other vertices; side 2 at 0 and side 1 at (3/2, 3/2, 3/2): centroid 1/6 each; the same
+//    with the small one reversed: repaired, same centroid.
+TEST_F(HostileMesh, NestedAndTouchingComponents) {
+  const Mesh hollow = merged(cube(), reversed(cube(0.5, {0.5, 0, 0})));
+  {
+    const GraspObject g = GraspObject::from_mesh(reversed(hollow));
+    EXPECT_TRUE(has_note(g, "all faces reversed"));
+    EXPECT_EQ(solid_properties(g.mesh()).volume, 7);
+    EXPECT_EQ(g.center(), (V{rat(-1, 14), 0, 0}));
+    EXPECT_EQ(solid_properties(reversed(hollow)).volume, -7);
+  }
+  {
+    const GraspObject g = GraspObject::from_mesh(merged(reversed(hollow), cube(1, {10, 0, 0})));
+    EXPECT_TRUE(has_note(g, "1 of the mesh's 2 separate closed parts"));
+    EXPECT_EQ(solid_properties(g.mesh()).volume, 15);
+    EXPECT_EQ(g.center(), (V{rat(53, 10), 0, 0}));
+  }
+  {
+    const Mesh island = merged(merged(cube(2), reversed(cube())), cube(0.5, {0.25, 0, 0}));
+    const GraspObject g = GraspObject::from_mesh(island);
+    EXPECT_TRUE(g.notes().empty());
+    EXPECT_EQ(solid_properties(island).volume, 57);
+    EXPECT_EQ(g.center(), (V{rat(1, 228), 0, 0}));
+    const GraspObject r = GraspObject::from_mesh(reversed(island));
+    EXPECT_TRUE(has_note(r, "all faces reversed"));
+    EXPECT_EQ(r.center(), g.center());
+  }
+  for (bool flip : {false, true}) {
+    SCOPED_TRACE(flip ? "small cube reversed" : "both outward");
+    Mesh small = cube(0.5, {1.5, 1.5, 1.5});
+    if (flip) small = reversed(small);
+    Mesh m = merged(cube(), small);
+    // Share the corner vertex (1, 1, 1) = cube vertex 7 = small cube vertex 0 (index 8).
+    for (auto& f : m.faces)
+      for (int& v : f)
+        if (v == 8) v = 7;
+    EXPECT_EQ(m.vertices[7], m.vertices[8]);
     const GraspObject g = GraspObject::from_mesh(m);
-    EXPECT_FALSE(g.notes().empty()) << "silent";
-    EXPECT_EQ(g.center(), (V{rat(10, 9), 0, 0})) << "centroid of the two outward cubes: (8*0 + 1*10)/9";
-  } catch (const GeometryError&) {
+    EXPECT_EQ(g.center(), (V{rat(1, 6), rat(1, 6), rat(1, 6)}));
+    EXPECT_EQ(has_note(g, "separate closed parts"), flip);
+  }
+}
+
+// Nestings that have no single reading are refused (GeometryError, CLI exit 3), never guessed:
+//  - an outward cube inside an outward cube: a cavity with reversed faces, or a second shell
+//    overlapping the first (union: the big cube)? The winding number is 2 inside;
+//  - an island with reversed faces inside a cavity;
+//  - two overlapping outward cubes (a vertex of one inside the other).
+TEST_F(HostileMesh, AmbiguousNestingIsRefused) {
+  const std::vector<std::pair<std::string, Mesh>> cases = {
+      {"shell-in-shell", merged(cube(), cube(0.5, {0.5, 0, 0}))},
+      {"reversed-island", merged(merged(cube(2), reversed(cube())), reversed(cube(0.5, {0.25, 0, 0})))},
+      {"overlapping", merged(cube(), cube(1, {1, 1, 1}))},
+  };
+  for (const auto& [name, m] : cases) {
+    SCOPED_TRACE(name);
+    EXPECT_THROW(GraspObject::from_mesh(m), GeometryError);
+    EXPECT_THROW(solid_properties(m), GeometryError);
+    expect_clear_error(quality_cli(write(name + ".off", m), kGraspText), 3, "component");
+    // An explicit centre does not help: the contact normals need the orientation too.
+    expect_clear_error(quality_cli(write(name + ".off", m), kGraspText, {"--center", "0,0,0"}), 3, "component");
   }
 }
 
