@@ -4,7 +4,9 @@
 #include "certgrasp/io/atomic_file.hpp"
 
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -118,6 +120,51 @@ TEST_F(AtomicFile, NewFileGetsUmaskMode) {
   struct stat st {};
   ASSERT_EQ(stat(p.c_str(), &st), 0);
   EXPECT_EQ(st.st_mode & 0777, 0666 & ~mask) << std::oct << (st.st_mode & 0777);
+}
+
+// A signal in the middle of a write: the handler a program installs (the CLI's,
+// src/cli/interrupt.cpp) calls remove_pending_temporary_files and ends the process. Run in a
+// forked child whose writer raises the signal after writing half; the parent sees the child's
+// exit code, the old file untouched and no temporary file (the target before and after).
+TEST_F(AtomicFile, SignalDuringWriteLeavesNoTemporary) {
+  const fs::path p = dir_ / "out.json";
+  write_file_atomically(p.string(), [](std::ostream& o) { o << "old\n"; });
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    struct sigaction sa {};
+    sa.sa_handler = [](int) {
+      remove_pending_temporary_files();
+      _exit(130);
+    };
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    write_file_atomically(p.string(), [](std::ostream& o) {
+      o << "{\"half\": ";
+      o.flush();
+      raise(SIGINT);
+      o << "1}\n";
+    });
+    _exit(0);  // not reached
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_EQ(slurp(p), "old\n");
+  EXPECT_EQ(entries(), std::vector<std::string>{"out.json"});
+}
+
+// Completed writes unregister their temporary file: a later call removes nothing (the output
+// stays), and several writes in a row each register and release a slot.
+TEST_F(AtomicFile, CompletedWritesAreNotPending) {
+  for (int i = 0; i < 3 * kMaxPendingTemporaryFiles; ++i) {
+    const fs::path p = dir_ / ("out" + std::to_string(i) + ".txt");
+    write_file_atomically(p.string(), [&](std::ostream& o) { o << i << "\n"; });
+  }
+  remove_pending_temporary_files();
+  EXPECT_EQ(entries().size(), static_cast<std::size_t>(3 * kMaxPendingTemporaryFiles));
+  EXPECT_EQ(slurp(dir_ / "out7.txt"), "7\n");
 }
 
 }  // namespace

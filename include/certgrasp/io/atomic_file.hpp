@@ -12,6 +12,19 @@ namespace certgrasp {
 /// Calls write(stream) on a temporary file next to `path`, then renames it to `path`.
 /// On any exception (from write or from I/O) the temporary file is removed and the exception
 /// propagates; `path` is left untouched. Throws FileError on I/O failure.
+/// While the write is in progress the temporary file's name is registered (with SIGINT, SIGTERM
+/// and SIGHUP blocked in the calling thread from its creation to its registration), so that
+/// remove_pending_temporary_files can delete it if the process is ended by a signal.
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write);
+
+/// Deletes the temporary files of every write_file_atomically in progress (any thread).
+/// Async-signal-safe (only unlink(2) on preregistered names): meant for a signal handler that
+/// ends the process right after, as the CLI's SIGINT / SIGTERM handler does. At most
+/// kMaxPendingTemporaryFiles concurrent writes with names shorter than kMaxTemporaryPath bytes
+/// are registered; others are still written atomically but not removed on a signal.
+void remove_pending_temporary_files() noexcept;
+
+inline constexpr int kMaxPendingTemporaryFiles = 16;
+inline constexpr int kMaxTemporaryPath = 4096;
 
 }  // namespace certgrasp

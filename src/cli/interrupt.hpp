@@ -1,0 +1,18 @@
+#pragma once
+// Ending a run by a signal without losing anything: SIGINT, SIGTERM and SIGHUP remove the
+// temporary files of output writes in progress (io/atomic_file.hpp) and end the process with
+// exit code 128 + the signal number: 130 for SIGINT (Ctrl-C), 143 for SIGTERM, 129 for SIGHUP.
+// Every output is written to a temporary file and renamed when complete, so after a signal an
+// output either exists whole (renamed before the signal) or not at all, and no temporary file
+// remains. Signal handling lives in the CLI only; the library never ends the process.
+
+namespace certgrasp::cli {
+
+/// Exit code of a run ended by SIGINT (documented in the README with the other codes).
+inline constexpr int kInterrupted = 130;
+
+/// Installs the handlers (sigaction; the default disposition is restored inside the handler so
+/// a second signal ends the process at once). Call once, first thing in main.
+void install_interrupt_handlers();
+
+}  // namespace certgrasp::cli
