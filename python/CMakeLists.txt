@@ -63,6 +63,15 @@ elseif(CERTGRASP_BUILD_TESTS)
   add_test(NAME python_bindings
            COMMAND "${Python_EXECUTABLE}" -m unittest -v test_certgrasp
            WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/tests")
+  # The command-line and Python snippets of docs/tutorial.md, run as written.
+  add_test(NAME tutorial
+           COMMAND "${Python_EXECUTABLE}" test_tutorial.py
+           WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/tests")
+  set_tests_properties(tutorial PROPERTIES
+    TIMEOUT 600
+    SKIP_RETURN_CODE 77
+    LABELS python
+    ENVIRONMENT "CERTGRASP_PYTHON_DIR=${CMAKE_CURRENT_BINARY_DIR};CERTGRASP_CLI=$<TARGET_FILE:certgrasp_cli>;CERTGRASP_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
   set_tests_properties(python_bindings PROPERTIES
     TIMEOUT 600
     LABELS python

@@ -12,7 +12,8 @@ Two ways in:
 * From Python, with the ``certgrasp`` module importable::
 
       import certgrasp_render
-      certgrasp_render.render_result("result.json", "out.png")
+      certgrasp_render.render_result("result.json", "out.png")            # a RESULT.json
+      certgrasp_render.render_regions(obj, contacts, icr.regions, "out.png")  # objects in memory
 
 The scene is a dict with ``kind`` ("faces", "vertices" or "cloud"), ``vertices`` (n x 3, file
 units), ``faces`` (m x 3 vertex indices, empty for clouds), ``oriented`` (true when the mesh is
@@ -398,7 +399,6 @@ def scene_from_result(result, region_set="certified", mesh_path=None):
 
     `region_set` is "certified" (the key ``regions``), "nominal" or "maximal"; `mesh_path`
     overrides the mesh or cloud path stored in the result."""
-    import numpy as np
     import certgrasp
 
     base_dir = "."
@@ -424,22 +424,7 @@ def scene_from_result(result, region_set="certified", mesh_path=None):
         raise SceneError(f"{path} has {obj.num_points} {kind} points but RESULT.json was computed on "
                          f"{result['num_points']}")
     contacts, regions = _contacts_and_regions(result, region_set)
-    points, normals = np.asarray(obj.points), np.asarray(obj.normals)
-    scene = {
-        "kind": kind,
-        "vertices": points if is_cloud else np.asarray(obj.mesh.vertices),
-        "faces": np.zeros((0, 3), dtype=np.int64) if is_cloud else np.asarray(obj.mesh.faces),
-        "oriented": bool(obj.closed and obj.consistently_oriented),
-        "regions": regions,
-        "contacts": contacts,
-        "contact_points": points[contacts],
-        "contact_normals": normals[contacts],
-        "title": default_title(result, region_set),
-        "labels": default_labels(contacts, regions, kind),
-    }
-    if is_cloud:
-        scene["point_normals"] = -normals
-    return scene
+    return scene_from_object(obj, contacts, regions, default_title(result, region_set))
 
 
 def _contacts_and_regions(result, region_set):
@@ -487,6 +472,39 @@ def render_result(result, png_path, elev=None, azim=None, size=(800, 600), regio
     (see render_scene); needs the `certgrasp` module. Returns the list of (elev, azim) used."""
     scene = scene_from_result(result, region_set, mesh_path)
     return render_scene(scene, png_path, elev, azim, size, title, legend, views)
+
+
+def scene_from_object(obj, contacts, regions=(), title=None):
+    """The scene of a `certgrasp.GraspObject` with regions (lists or arrays of point indices, one
+    per finger, e.g. IcrResult.regions) and starting contacts (point indices)."""
+    import numpy as np
+
+    kind = obj.point_kind
+    contacts = [int(c) for c in contacts]
+    regions = [[int(p) for p in r] for r in regions]
+    points, normals = np.asarray(obj.points), np.asarray(obj.normals)
+    scene = {
+        "kind": kind,
+        "vertices": points if kind == "cloud" else np.asarray(obj.mesh.vertices),
+        "faces": np.zeros((0, 3), dtype=np.int64) if kind == "cloud" else np.asarray(obj.mesh.faces),
+        "oriented": bool(obj.closed and obj.consistently_oriented),
+        "regions": regions,
+        "contacts": contacts,
+        "contact_points": points[contacts] if contacts else np.zeros((0, 3)),
+        "contact_normals": normals[contacts] if contacts else np.zeros((0, 3)),
+        "labels": default_labels(contacts, regions, kind),
+    }
+    if title is not None:
+        scene["title"] = title
+    if kind == "cloud":
+        scene["point_normals"] = -normals
+    return scene
+
+
+def render_regions(obj, contacts, regions, png_path, title=None, **options):
+    """Draws a `certgrasp.GraspObject` with `regions` and the starting `contacts` into `png_path`
+    (options as for render_scene: elev, azim, size, legend, views). Returns the views used."""
+    return render_scene(scene_from_object(obj, contacts, regions, title), png_path, title=title, **options)
 
 
 def _parse_size(text):

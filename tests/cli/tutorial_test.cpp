@@ -1,0 +1,110 @@
+// Runs the C++ program of docs/tutorial.md: the region between the markers below must be the
+// tutorial's ```cpp block character for character (checked here), and it is compiled into this
+// test with its main() renamed, run in a temporary directory that has the source tree's data/,
+// and its output compared with what the tutorial says it prints.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#define main certgrasp_tutorial_main
+// [tutorial]
+#include <array>
+#include <iostream>
+#include <vector>
+
+#include "certgrasp/closure.hpp"
+#include "certgrasp/grasp_object.hpp"
+#include "certgrasp/hull/convex_hull.hpp"
+#include "certgrasp/icr/independent_contact_regions.hpp"
+#include "certgrasp/mesh/mesh_io.hpp"
+#include "certgrasp/synthesis/grasp_search.hpp"
+
+int main() {
+  using namespace certgrasp;
+  const GraspObject object = GraspObject::from_mesh(read_mesh("data/box.off"));
+  const ContactModel model = ContactModel::hard(parse_rational("1/2"), 8);
+
+  const SynthesisSettings search{model, 4};  // 4 fingers, seed 1, 8 restarts
+  const std::vector<int> contacts = synthesize(object, search).grasps.at(0).contacts;
+
+  const WrenchSet<Exact> w = primitive_wrenches(object.contacts<Exact>(contacts), model,
+                                                object.torque_frame<Exact>());
+  const ClosureResult<Exact> q = evaluate_closure(convex_hull(w.wrenches));
+  std::cout << to_string(q.status) << ", Q = " << format_double(q.quality)
+            << ", Q^2 = " << to_string(q.quality_squared) << "\n";
+
+  IcrSettings settings{model, contacts};
+  settings.alpha = parse_rational("1/5");
+  const IcrResult<Exact> icr = independent_contact_regions<Exact>(object, settings);
+  std::cout << "Q_r = " << format_double(icr.qr) << ", faces per region:";
+  for (const auto& region : icr.certified().regions) std::cout << " " << region.size();
+  std::cout << "\n";
+
+  // A picture: the mesh with one colour per region, for MeshLab (or use `certgrasp render`).
+  const std::array<std::array<unsigned char, 3>, 4> palette{
+      {{228, 26, 28}, {55, 126, 184}, {77, 175, 74}, {152, 78, 163}}};
+  std::vector<std::array<unsigned char, 3>> colors(object.num_points(), {200, 200, 200});
+  for (std::size_t i = 0; i < icr.certified().regions.size(); ++i)
+    for (int face : icr.certified().regions[i]) colors[face] = palette[i % palette.size()];
+  write_ply("regions.ply", object.mesh(), &colors);
+  return 0;
+}
+// [/tutorial]
+#undef main
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+std::string between(const std::string& text, const std::string& begin, const std::string& end) {
+  const auto a = text.find(begin);
+  if (a == std::string::npos) return "";
+  const auto b = text.find(end, a + begin.size());
+  return b == std::string::npos ? "" : text.substr(a + begin.size(), b - a - begin.size());
+}
+
+TEST(Tutorial, CppSnippetIsTheTutorials) {
+  const std::string md = slurp(std::string(CERTGRASP_SOURCE_DIR) + "/docs/tutorial.md");
+  const std::string self = slurp(std::string(CERTGRASP_SOURCE_DIR) + "/tests/cli/tutorial_test.cpp");
+  const std::string snippet = between(md, "```cpp\n", "```");
+  ASSERT_FALSE(snippet.empty());
+  EXPECT_EQ(between(self, "// [tutorial]\n", "// [/tutorial]"), snippet);
+}
+
+TEST(Tutorial, CppSnippetRunsAndPrintsWhatTheTutorialSays) {
+  const std::string tmpl_text = (fs::temp_directory_path() / "certgrasp-tutorial-XXXXXX").string();
+  std::string tmpl = tmpl_text;
+  ASSERT_NE(::mkdtemp(tmpl.data()), nullptr);
+  const fs::path dir = tmpl;
+  fs::create_directory_symlink(fs::path(CERTGRASP_SOURCE_DIR) / "data", dir / "data");
+  const fs::path old = fs::current_path();
+  fs::current_path(dir);
+  testing::internal::CaptureStdout();
+  const int code = certgrasp_tutorial_main();
+  const std::string out = testing::internal::GetCapturedStdout();
+  const bool ply = fs::is_regular_file(dir / "regions.ply");
+  fs::current_path(old);
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+  EXPECT_EQ(code, 0);
+  EXPECT_TRUE(ply);
+  EXPECT_EQ(out.rfind("interior, Q = 0.30736205819188456, Q^2 = 27820855", 0), 0u) << out;
+  EXPECT_NE(out.find("\nQ_r = 0.061472411638376905, faces per region: 127 228 78 89\n"), std::string::npos) << out;
+  const std::string md = slurp(std::string(CERTGRASP_SOURCE_DIR) + "/docs/tutorial.md");
+  EXPECT_NE(md.find("faces per region: 127 228 78 89"), std::string::npos);
+}
+
+}  // namespace
