@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
       "     grasp not force closure for icr, no grasp found, hull engine failure in float mode)\n"
       "  4  internal error (a bug; please report)\n"
       "  5  a helper program is missing (render: python3 or matplotlib)\n"
+      "  128 + signal: ended by SIGINT (130), SIGTERM (143) or SIGHUP (129); outputs are then\n"
+      "     whole or absent\n"
       "Errors are one line on stderr starting with `certgrasp: error:`.");
   app.require_subcommand(1);
   int result = cli::kOk;
