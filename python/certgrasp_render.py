@@ -275,7 +275,9 @@ def _draw_view(ax, scene, elev, azim, np, zoom=1.5, far_labels=True):
                 linestyle="-" if front else ":", linewidth=1.6, zorder=3 if front else 0)
         ax.scatter([p[0]], [p[1]], [p[2]], s=70, marker="o", facecolors="black" if front else "white",
                    edgecolors="black", linewidths=1.4, depthshade=False, zorder=4 if front else 0)
-        lab = tail - 0.12 * length * n
+        # beyond the tail; a finger pointing (nearly) at the camera would hide its dot behind
+        # the label: moved up on the screen then
+        lab = tail - 0.12 * length * n + (0.18 * half * up if abs(float(n @ eye)) > 0.8 else 0)
         if not front and not far_labels:
             continue
         ax.text(lab[0], lab[1], lab[2], str(i + 1) if front else f"{i + 1} (far side)",
