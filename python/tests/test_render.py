@@ -3,9 +3,10 @@ CTest as `render_png` with Debian's /usr/bin/python3. Exits with 77 (CTest: skip
 matplotlib is not importable.
 
 The picture is checked from its pixels, read back with matplotlib: its size, and for every
-finger's region a clearly visible patch of that region's hue (the legend alone is too small to
-pass), so a picture without the regions fails. Also: a failed render leaves no file, and a missing
-matplotlib or python3 gives exit code 5 and one line.
+finger's region a clearly visible patch of that region's hue, also without the legend, so a
+picture without the regions fails. Also: a failed render leaves no file, a missing matplotlib or
+python3 gives exit code 5 and one line, and a signal leaves a whole PNG or none and no temporary
+file.
 
 Environment (set by python/CMakeLists.txt): CERTGRASP_CLI, CERTGRASP_SOURCE_DIR.
 """
@@ -137,6 +138,32 @@ class RenderTest(unittest.TestCase):
             self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
             self.assertTrue(p.stderr.startswith("certgrasp: error: "), p.stderr)
             self.assertFalse(os.path.exists(out))
+
+    def test_signal_leaves_whole_png_or_none_and_no_temporary_files(self):
+        import signal
+        import time
+
+        for sig, group in ((signal.SIGTERM, False), (signal.SIGINT, True)):
+            with self.subTest(signal=sig.name):
+                tmpdir = tempfile.mkdtemp(dir=self.tmp.name)
+                out = self.path(f"signal-{sig.name}.png")
+                env = dict(os.environ, TMPDIR=tmpdir)
+                p = subprocess.Popen([CLI, "render", self.result, "--png", out], cwd=SOURCE_DIR, env=env,
+                                     stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
+                time.sleep(0.5)
+                if group:  # Ctrl-C: the whole process group, the script included
+                    os.killpg(p.pid, sig)
+                else:
+                    p.send_signal(sig)
+                _, err = p.communicate(timeout=600)
+                self.assertIn(p.returncode, (0, 128 + sig, -sig), err)
+                self.assertEqual(os.listdir(tmpdir), [])
+                if os.path.exists(out):  # finished before the signal: whole
+                    with open(out, "rb") as f:
+                        data = f.read()
+                    self.assertEqual(data[:8], b"\x89PNG\r\n\x1a\n")
+                    self.assertEqual(data[-8:-4], b"IEND")
+                self.assertEqual([n for n in os.listdir(self.tmp.name) if n.startswith(".")], [])
 
     def test_missing_matplotlib(self):
         # An interpreter that cannot see Debian's packages: python3 -S (no site directories).

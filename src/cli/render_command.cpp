@@ -4,6 +4,7 @@
 // (matplotlib's mplot3d) on it in a private temporary directory and moves the PNG into place
 // atomically.
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -100,6 +101,25 @@ struct TempDir {
   TempDir& operator=(const TempDir&) = delete;
 };
 
+/// Defers SIGINT, SIGTERM and SIGHUP for its lifetime (declared before the TempDir, so the
+/// directory is removed first): a signal during the run ends the process (interrupt.hpp, exit
+/// 128 + signal) only after the temporary directory is gone and the PNG is either whole or not
+/// written. Ctrl-C reaches the script too (same process group), which then stops at once.
+struct DeferSignals {
+  sigset_t old;
+  DeferSignals() {
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    sigaddset(&set, SIGHUP);
+    pthread_sigmask(SIG_BLOCK, &set, &old);
+  }
+  ~DeferSignals() { pthread_sigmask(SIG_SETMASK, &old, nullptr); }
+  DeferSignals(const DeferSignals&) = delete;
+  DeferSignals& operator=(const DeferSignals&) = delete;
+};
+
 /// The render script next to the executable: build tree (<bin>/python/) or installed
 /// (<prefix>/share/certgrasp/).
 std::string find_script() {
@@ -127,11 +147,19 @@ int run_program(const std::vector<std::string>& args, const std::string& out, co
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  // The child starts with no signal blocked (the parent defers them, see DeferSignals).
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none;
+  sigemptyset(&none);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
   pid_t pid = 0;
   const bool has_slash = args[0].find('/') != std::string::npos;
-  const int rc = has_slash ? posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ)
-                           : posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  const int rc = has_slash ? posix_spawn(&pid, argv[0], &actions, &attr, argv.data(), environ)
+                           : posix_spawnp(&pid, argv[0], &actions, &attr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attr);
   if (rc != 0) throw ToolExit(kMissingTool, "cannot run " + args[0] + ": " + std::strerror(rc));
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0)
@@ -306,6 +334,7 @@ int run(const RenderOptions& o) {
 
   const std::string python = o.python;
   const std::string script = find_script();
+  const DeferSignals defer;
   TempDir tmp;
   const std::string scene_path = tmp.path + "/scene.json";
   const std::string png_path = tmp.path + "/out.png";
