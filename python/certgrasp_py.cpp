@@ -191,18 +191,18 @@ cg::Linearisation linearisation(const std::string& s) { return cg::parse_lineari
 
 /// A wrench set in exact or float arithmetic (k x 6), grouped by contact.
 struct Wrenches {
-  cg::Arithmetic arith = cg::Arithmetic::exact;
+  cg::Arithmetic arith = cg::Arithmetic::filtered;
   cg::WrenchSet<Exact> exact;     // arith == exact
   cg::WrenchSet<Float> floating;  // arith == floating
   std::optional<Exact> mu_effective;
 
-  std::size_t size() const { return arith == cg::Arithmetic::exact ? exact.size() : floating.size(); }
+  std::size_t size() const { return cg::is_certified(arith) ? exact.size() : floating.size(); }
   const std::vector<int>& contact_of() const {
-    return arith == cg::Arithmetic::exact ? exact.contact_of : floating.contact_of;
+    return cg::is_certified(arith) ? exact.contact_of : floating.contact_of;
   }
-  int num_contacts() const { return arith == cg::Arithmetic::exact ? exact.num_contacts : floating.num_contacts; }
+  int num_contacts() const { return cg::is_certified(arith) ? exact.num_contacts : floating.num_contacts; }
   cg::WrenchSet<Exact> as_exact() const {
-    if (arith == cg::Arithmetic::exact) return exact;
+    if (cg::is_certified(arith)) return exact;
     cg::WrenchSet<Exact> out;
     for (std::size_t k = 0; k < floating.size(); ++k) {
       cg::Wrench<Exact> w;
@@ -265,7 +265,7 @@ py::array_t<double> wrench_array(const Wrenches& w) {
   auto m = a.mutable_unchecked<2>();
   for (std::size_t k = 0; k < n; ++k)
     for (int i = 0; i < 6; ++i)
-      m(k, i) = w.arith == cg::Arithmetic::exact ? cg::to_double(w.exact.wrenches[k][i]) : w.floating.wrenches[k][i];
+      m(k, i) = cg::is_certified(w.arith) ? cg::to_double(w.exact.wrenches[k][i]) : w.floating.wrenches[k][i];
   return a;
 }
 
@@ -301,8 +301,9 @@ Quality make_quality(const cg::ClosureResult<T>& r, std::size_t wrenches) {
 }
 
 Quality wrench_set_quality(const Wrenches& w) {
-  if (w.arith == cg::Arithmetic::exact) {
-    auto r = without_gil([&] { return cg::evaluate_closure(cg::convex_hull(w.exact.wrenches)); });
+  if (cg::is_certified(w.arith)) {
+    auto r = without_gil(
+        [&] { return cg::evaluate_closure(cg::certified_convex_hull(w.exact.wrenches, w.arith), w.arith); });
     return make_quality(r, w.size());
   }
   auto r = without_gil([&] { return cg::evaluate_closure(cg::convex_hull(w.floating.wrenches)); });
@@ -314,7 +315,7 @@ Wrenches grasp_wrench_set(const cg::GraspObject& object, const std::vector<int>&
   Wrenches w;
   w.arith = arith;
   without_gil([&] {
-    if (arith == cg::Arithmetic::exact) {
+    if (cg::is_certified(arith)) {
       cg::GeneratorReport report;
       w.exact = cg::primitive_wrenches(object.contacts<Exact>(contacts), model, object.torque_frame<Exact>(), &report);
       w.mu_effective = report.mu_effective;
@@ -794,7 +795,7 @@ PYBIND11_MODULE(certgrasp, m) {
       "grasp_wrenches",
       [](const cg::GraspObject& object, const std::vector<int>& contacts, const cg::ContactModel& model,
          const std::string& arith) { return grasp_wrench_set(object, contacts, model, cg::parse_arithmetic(arith)); },
-      py::arg("object"), py::arg("contacts"), py::arg("model"), py::arg("arith") = "exact",
+      py::arg("object"), py::arg("contacts"), py::arg("model"), py::arg("arith") = "filtered",
       "The primitive wrenches of a grasp (point indices `contacts`) under `model`.");
 
   py::class_<Quality>(m, "Quality", "Force-closure status and Ferrari-Canny quality.")
@@ -828,7 +829,7 @@ PYBIND11_MODULE(certgrasp, m) {
         q.mu_effective = optional_fraction(w.mu_effective);
         return q;
       },
-      py::arg("object"), py::arg("contacts"), py::arg("model"), py::arg("arith") = "exact",
+      py::arg("object"), py::arg("contacts"), py::arg("model"), py::arg("arith") = "filtered",
       "Status and quality of the grasp with contacts at point indices `contacts` ('exact' or 'float').");
   m.def(
       "wrench_quality",
@@ -842,7 +843,7 @@ PYBIND11_MODULE(certgrasp, m) {
         if (a == cg::Arithmetic::floating) w.floating = cg::convert_wrenches<Float>(w.exact);
         return wrench_set_quality(w);
       },
-      py::arg("wrenches"), py::arg("arith") = "exact",
+      py::arg("wrenches"), py::arg("arith") = "filtered",
       "Status and quality of a wrench set: Wrenches, a k x 6 array (each double exactly) or rows of numbers "
       "(str such as '1/3', int, Fraction, float).");
 
@@ -941,7 +942,8 @@ PYBIND11_MODULE(certgrasp, m) {
         s.uncertainty.kappa = to_exact(kappa, "kappa");
         s.uncertainty.theta_degrees = to_exact(theta, "normal-uncertainty");
         s.uncertainty.dp = to_exact(dp, "position-uncertainty");
-        if (cg::parse_arithmetic(arith) == cg::Arithmetic::exact) {
+        s.arithmetic = cg::parse_arithmetic(arith);
+        if (cg::is_certified(s.arithmetic)) {
           const auto r = without_gil([&] { return cg::independent_contact_regions<Exact>(object, s); });
           return make_icr(r, s);
         }
@@ -950,10 +952,10 @@ PYBIND11_MODULE(certgrasp, m) {
       },
       py::arg("object"), py::arg("contacts"), py::arg("model"), py::kw_only(), py::arg("alpha") = py::none(),
       py::arg("qr") = py::none(), py::arg("rule") = "primitive", py::arg("kappa") = 1, py::arg("theta") = 0,
-      py::arg("dp") = 0, py::arg("arith") = "exact",
+      py::arg("dp") = 0, py::arg("arith") = "filtered",
       "ICRs around the starting grasp `contacts` (as `certgrasp icr`): exactly one of alpha (Q_r = alpha Q_s, "
       "0 < alpha <= 1) or qr (absolute Q_r); rule 'primitive' or 'paper'; friction uncertainty kappa >= 1; "
-      "normal uncertainty theta (degrees); position uncertainty dp (mesh units); arith 'exact' or 'float'.");
+      "normal uncertainty theta (degrees); position uncertainty dp (mesh units); arith 'filtered' (default), 'exact' or 'float'.");
 
   // Grasp synthesis.
   py::class_<SynthGrasp>(m, "SynthesizedGrasp", "A locally optimal force-closure grasp found by synthesize().")

@@ -15,6 +15,7 @@ namespace certgrasp {
 std::string to_string(Arithmetic a) {
   switch (a) {
     case Arithmetic::exact: return "exact";
+    case Arithmetic::filtered: return "filtered";
     case Arithmetic::floating: return "float";
   }
   return "?";
@@ -22,8 +23,9 @@ std::string to_string(Arithmetic a) {
 
 Arithmetic parse_arithmetic(std::string_view text) {
   if (text == "exact") return Arithmetic::exact;
+  if (text == "filtered") return Arithmetic::filtered;
   if (text == "float") return Arithmetic::floating;
-  throw InputError("arith", std::string(text), "expected 'exact' or 'float'");
+  throw InputError("arith", std::string(text), "expected 'exact', 'filtered' or 'float'");
 }
 
 namespace {

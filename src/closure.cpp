@@ -1,7 +1,9 @@
 #include "certgrasp/closure.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <limits>
+#include <vector>
 
 #include "certgrasp/errors.hpp"
 
@@ -97,6 +99,85 @@ ClosureResult<T> evaluate_closure(const ConvexHull<T>& hull) {
   } else {
     r.quality = std::sqrt(r.quality_squared);
   }
+  return r;
+}
+
+namespace {
+
+/// b^2 / |a|^2 for integer a, b, in double, within 32 u relatively (entries scaled by the bit
+/// length of a, truncated to double; squares, a 6-term sum and one division), or NaN when a
+/// scaled value is outside the normal double range (then it is decided exactly).
+double approximate_quality_squared(const HullFacet<Exact>& f) {
+  long bits = 0;
+  for (const auto& a : f.normal) bits = std::max<long>(bits, static_cast<long>(mpz_sizeinbase(a.get_num_mpz_t(), 2)));
+  // v 2^-bits as a double: v = m 2^e with 0.5 <= |m| < 1 (truncated); NaN when far out of range.
+  auto scaled = [bits](const mpz_class& v, bool drop_tiny) {
+    long e = 0;
+    const double m = mpz_get_d_2exp(&e, v.get_mpz_t());
+    if (m == 0) return 0.0;
+    const long shift = e - bits;
+    if (shift < -400) return drop_tiny ? 0.0 : std::nan("");
+    if (shift > 400) return std::nan("");
+    return std::ldexp(m, static_cast<int>(shift));
+  };
+  const double b = scaled(f.offset.get_num(), false);
+  double n2 = 0;
+  // A normal entry below 2^-400 of the largest changes |a|^2 by less than 2^-800 relatively.
+  for (const auto& a : f.normal) {
+    const double x = scaled(a.get_num(), true);
+    n2 += x * x;
+  }
+  return b * b / n2;
+}
+
+}  // namespace
+
+ClosureResult<Exact> evaluate_closure(const ConvexHull<Exact>& hull, Arithmetic mode, FilterStats* stats) {
+  if (mode != Arithmetic::filtered) return evaluate_closure(hull);
+  FilterStats local;
+  FilterStats& st = stats ? *stats : local;
+  ClosureResult<Exact> r;
+  r.rank = hull.affine_rank;
+  r.num_facets = hull.facets.size();
+  if (hull.affine_rank < 6) return r;
+  bool on_boundary = false;
+  for (const auto& f : hull.facets) {
+    const int s = sgn(f.offset);  // an integer: its sign costs nothing
+    if (s < 0) {
+      r.status = ClosureStatus::outside;
+      return r;
+    }
+    on_boundary |= s == 0;
+  }
+  if (on_boundary) {
+    r.status = ClosureStatus::boundary;
+    return r;
+  }
+  r.status = ClosureStatus::interior;
+  // A facet whose double value exceeds the smallest reliable one by more than both error
+  // bounds cannot be the minimum; every other facet (ties included) is compared exactly, in
+  // index order, so the first facet reaching the minimum is the one the exact path reports.
+  constexpr double kSlack = 1 + 0x1p-40;  // far above (1 + 32 u)^2
+  std::vector<double> approx(hull.facets.size());
+  double threshold = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < hull.facets.size(); ++k) {
+    approx[k] = approximate_quality_squared(hull.facets[k]);
+    if (std::isnormal(approx[k])) threshold = std::min(threshold, approx[k] * kSlack);
+  }
+  for (std::size_t k = 0; k < hull.facets.size(); ++k) {
+    if (std::isnormal(approx[k]) && approx[k] > threshold) {
+      ++st.filtered;
+      continue;
+    }
+    ++st.exact_fallbacks;
+    const auto& f = hull.facets[k];
+    const Exact q2 = f.offset * f.offset / dot6(f.normal, f.normal);
+    if (r.closest_facet < 0 || q2 < r.quality_squared) {
+      r.quality_squared = q2;
+      r.closest_facet = static_cast<int>(k);
+    }
+  }
+  r.quality = sqrt_nearest(r.quality_squared);
   return r;
 }
 

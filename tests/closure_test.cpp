@@ -14,7 +14,10 @@
 #include <string>
 #include <vector>
 
+#include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/errors.hpp"
+#include "certgrasp/grasp_object.hpp"
+#include "certgrasp/mesh/mesh_io.hpp"
 #include "oracle/brute_force_hull.hpp"
 
 namespace certgrasp {
@@ -354,6 +357,61 @@ TEST(Closure, ExactMatchesOracleOnRandomSets) {
   EXPECT_GE(count[static_cast<int>(ClosureStatus::interior)], 4);
   EXPECT_GE(count[static_cast<int>(ClosureStatus::boundary)], 4);
   EXPECT_GE(count[static_cast<int>(ClosureStatus::outside)], 4);
+}
+
+// ----------------------------------------------------------------------------------------------
+// Filtered mode: the exact answer, bit for bit (status, rank, Q^2, Q, the facet reported).
+
+void expect_filtered_equals_exact(const Points& pts, FilterStats& stats) {
+  const auto exact = evaluate_closure(convex_hull<Exact>(pts));
+  const auto filtered = evaluate_closure(filtered_convex_hull(pts, &stats), Arithmetic::filtered, &stats);
+  EXPECT_EQ(filtered.status, exact.status);
+  EXPECT_EQ(filtered.rank, exact.rank);
+  EXPECT_EQ(filtered.quality_squared, exact.quality_squared);
+  EXPECT_EQ(filtered.quality, exact.quality);
+  EXPECT_EQ(filtered.closest_facet, exact.closest_facet);
+  EXPECT_EQ(filtered.num_facets, exact.num_facets);
+}
+
+TEST(Closure, FilteredEqualsExactOnRandomSets) {
+  FilterStats stats;
+  for (std::uint32_t seed = 1; seed <= 150; ++seed) {
+    std::mt19937 g(seed);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    expect_filtered_equals_exact(random_grasp(g, pick(g, 7, 16), static_cast<int>(seed % 3)), stats);
+  }
+  EXPECT_EQ(stats.hulls, 150u);
+  ::testing::Test::RecordProperty("hull_fallbacks", static_cast<int>(stats.hull_fallbacks));
+}
+
+// Grasps on meshes with every model and both linearisations: the cone edges of a contact are
+// exactly coplanar, so many wrenches lie exactly on facets (the filter's hardest case).
+TEST(Closure, FilteredEqualsExactOnMeshGrasps) {
+  const std::string dir = std::string(CERTGRASP_SOURCE_DIR) + "/data/";
+  const std::vector<ContactModel> models = {
+      ContactModel::hard(rat(1, 2), 4), ContactModel::hard(rat(3, 10), 5, Linearisation::outer),
+      ContactModel::sfl(rat(1, 2), rat(1, 5), 4), ContactModel::sfe(rat(1, 2), rat(1, 5), 3, 1),
+      ContactModel::sfe(rat(2, 5), rat(1, 4), 3, 2, Linearisation::outer)};
+  FilterStats stats;
+  std::size_t grasps = 0;
+  for (const char* mesh : {"box.off", "cylinder.off", "ellipsoid.off"}) {
+    const GraspObject object = GraspObject::from_mesh(read_mesh(dir + mesh));
+    std::mt19937 g(7);
+    for (const ContactModel& model : models) {
+      for (int k = 0; k < 6; ++k) {
+        std::vector<int> idx;
+        const int n = k % 4 == 0 ? 2 : (k % 4 == 1 ? 3 : 4);
+        for (int c = 0; c < n; ++c) idx.push_back(pick(g, 0, static_cast<int>(object.num_points()) - 1));
+        SCOPED_TRACE(std::string(mesh) + " grasp " + std::to_string(k));
+        const auto w = primitive_wrenches(object.contacts<Exact>(idx), model, object.torque_frame<Exact>());
+        expect_filtered_equals_exact(w.wrenches, stats);
+        ++grasps;
+      }
+    }
+  }
+  EXPECT_EQ(stats.hulls, grasps);
+  EXPECT_LT(stats.hull_fallbacks, grasps);  // most hulls are certified from double
+  ::testing::Test::RecordProperty("hull_fallbacks", static_cast<int>(stats.hull_fallbacks));
 }
 
 TEST(Closure, FloatAgreesWithExactOnClearCutSets) {

@@ -4,6 +4,8 @@
 //
 //   Exact = mpq_class  every decision in GMP rationals; the certified path, no tolerance.
 //   Float = double     the same algorithms in double; qhull-class speed, no certificate.
+// The `filtered` mode computes Exact values: each sign is first evaluated in double with a
+// proven error bound and only decided in rationals when that bound does not settle it.
 //
 // Algorithms are templates over the scalar type T with explicit instantiations for both in src/.
 
@@ -19,12 +21,14 @@ namespace certgrasp {
 using Exact = mpq_class;
 using Float = double;
 
-enum class Arithmetic { exact, floating };
+enum class Arithmetic { exact, filtered, floating };
 
-/// "exact" or "float".
+/// "exact", "filtered" or "float".
 std::string to_string(Arithmetic a);
-/// Parses "exact" or "float"; throws InputError otherwise.
+/// Parses "exact", "filtered" or "float"; throws InputError otherwise.
 Arithmetic parse_arithmetic(std::string_view text);
+/// True for the modes whose answers are certified (exact and filtered: Exact values).
+inline bool is_certified(Arithmetic a) { return a != Arithmetic::floating; }
 
 template <class T>
 inline constexpr bool is_exact_v = std::is_same_v<T, Exact>;

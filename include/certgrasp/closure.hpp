@@ -34,6 +34,11 @@ struct ClosureResult {
 template <class T>
 ClosureResult<T> evaluate_closure(const ConvexHull<T>& hull);
 
+/// The same result as evaluate_closure(hull); in Arithmetic::filtered the minimum over the facets
+/// is found in double with a proven relative error bound, and only the facets the bound cannot
+/// rule out are compared in rationals (counted in `stats`).
+ClosureResult<Exact> evaluate_closure(const ConvexHull<Exact>& hull, Arithmetic mode, FilterStats* stats = nullptr);
+
 /// The nearest double to sqrt(q), q >= 0, correctly rounded.
 double sqrt_nearest(const Exact& q);
 

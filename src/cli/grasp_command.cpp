@@ -24,6 +24,7 @@ struct GraspOptions {
   std::string best = "1";
   std::string min_spacing = "0";
   std::string initial;
+  std::string arith = "filtered";
   bool no_verify = false;
   bool json = false;
   bool quiet = false;
@@ -83,6 +84,9 @@ int run(const GraspOptions& o) {
   s.min_spacing = parse_int(o.min_spacing, "min-spacing", 0, 1000000);
   if (!o.initial.empty()) s.initial = parse_index_list(o.initial, "initial");
   s.verify_local_optimum = !o.no_verify;
+  s.certification = parse_arithmetic(o.arith);
+  if (!is_certified(s.certification))
+    throw InputError("arith", o.arith, "grasp certifies its result: 'filtered' (default) or 'exact'");
 
   // Progress on stderr: one line per restart, and at most one per second within a climb.
   SynthesisProgress progress;
@@ -129,6 +133,12 @@ int run(const GraspOptions& o) {
   out["found"] = !r.grasps.empty();
   out["evaluations"] = r.evaluations;
   out["exact_evaluations"] = r.exact_evaluations;
+  out["arithmetic"] = to_string(s.certification);
+  if (s.certification == Arithmetic::filtered)
+    out["filter"] = {{"filtered_decisions", r.filter.filtered},
+                     {"exact_fallbacks", r.filter.exact_fallbacks},
+                     {"hulls", r.filter.hulls},
+                     {"hull_fallbacks", r.filter.hull_fallbacks}};
   out["hull_failures"] = r.hull_failures;
   out["restarts_done"] = r.restarts_done;
   out["local_optima"] = r.local_optima;
@@ -198,6 +208,9 @@ void register_grasp(CLI::App& app, int& result) {
                   "minimum Hausdorff distance in neighbour hops between returned grasps")
       ->capture_default_str();
   sub->add_option("--initial", opts->initial, "start the first climb from these point indices i,j,k,...");
+  sub->add_option("--arith", opts->arith, "engine of the certification: filtered (exact answers, double filter "
+                                         "in front) or exact")
+      ->capture_default_str();
   sub->add_flag("--no-verify", opts->no_verify, "skip the exact local-optimum check of the result");
   sub->add_flag("--json", opts->json, "print one JSON object on stdout");
   sub->add_flag("--quiet,-q", opts->quiet, "no progress on stderr");

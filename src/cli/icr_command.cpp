@@ -22,7 +22,7 @@ struct IcrOptions {
   std::string alpha, qr;
   std::string kappa = "1", theta = "0", dp = "0";
   std::string rule = "primitive";
-  std::string arith = "exact";
+  std::string arith = "filtered";
   std::string out;
   std::string ply;
   std::string fingers = "4";
@@ -107,11 +107,13 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
   s.uncertainty.theta_degrees = parse_rational(o.theta, "normal-uncertainty");
   s.uncertainty.dp = parse_rational(o.dp, "position-uncertainty");
   s.uncertainty.validate();
+  s.arithmetic = arith;
   const GraspObject object = o.model.object();
   Json synthesis;
   if (auto_contacts) {
     // Step 1 of Algorithm 1: find a starting force-closure grasp (local optimum of the quality).
     SynthesisSettings ss{model, parse_int(o.fingers, "fingers", 2, 64)};
+    if (is_certified(arith)) ss.certification = arith;
     ss.seed = static_cast<std::uint64_t>(parse_int(o.seed, "seed", 0, 2000000000));
     ss.restarts = parse_int(o.restarts, "restarts", 1, 100000);
     const SynthesisResult found = synthesize(object, ss);
@@ -147,7 +149,7 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
   j["start_facets"] = r.start.num_facets;
   j["q_s"] = r.qs;
   j["q_r"] = r.qr;
-  if (arith == Arithmetic::exact) {
+  if (is_certified(arith)) {
     j["q_s_squared"] = to_string(r.qs_squared);
     j["q_r_squared"] = to_string(r.qr_squared);
   } else {
@@ -190,6 +192,22 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
   j["timings"] = {{"setup_seconds", setup}, {"total_seconds", total},
                   {"hull_seconds", cert.seconds_hull}, {"growing_seconds", cert.seconds_growing}};
   std::vector<std::string> notes = object.notes();
+  if (arith == Arithmetic::filtered) {
+    // Decisions the double filters proved, and those left to rationals: hull certificates,
+    // closure minima and zone tests (the zone filter runs in both certified modes).
+    std::size_t zone_tests = 0, zone_exact = 0;
+    for (const auto* rs : {&r.nominal, r.minimal ? &*r.minimal : nullptr, r.maximal ? &*r.maximal : nullptr}) {
+      if (!rs) continue;
+      for (const auto& st : rs->stats) zone_tests += st.zone_tests.tests, zone_exact += st.zone_tests.exact_fallbacks;
+    }
+    j["filter"] = {{"hull_and_closure_filtered_decisions", r.filter.filtered},
+                   {"hull_and_closure_exact_fallbacks", r.filter.exact_fallbacks},
+                   {"hulls", r.filter.hulls},
+                   {"hull_fallbacks", r.filter.hull_fallbacks},
+                   {"zone_tests", zone_tests},
+                   {"zone_exact_fallbacks", zone_exact}};
+    j["exact_fallbacks"] = r.filter.exact_fallbacks + zone_exact;
+  }
   if (cert.certified && arith == Arithmetic::floating)
     notes.push_back("float arithmetic: zone tests decided in double, regions are not certified");
   if (!notes.empty()) j["notes"] = notes;
@@ -223,7 +241,7 @@ int run(const IcrOptions& o) {
   if (o.alpha.empty() == o.qr.empty()) throw InputError("icr", "", "give exactly one of --alpha A or --qr Q");
   if (o.out.empty()) throw InputError("out", "", "--out RESULT.json is required ('-' for stdout)");
   const Arithmetic arith = parse_arithmetic(o.arith);
-  return arith == Arithmetic::exact ? run_mode<Exact>(o, arith) : run_mode<Float>(o, arith);
+  return is_certified(arith) ? run_mode<Exact>(o, arith) : run_mode<Float>(o, arith);
 }
 
 }  // namespace
@@ -254,7 +272,7 @@ void register_icr(CLI::App& app, int& result) {
   sub->add_option("--position-uncertainty", opts->dp, "radius dp of the contact position ball, mesh units (eqs. 8-11)")
       ->capture_default_str();
   sub->add_option("--rule", opts->rule, "inclusion rule: primitive or paper")->capture_default_str();
-  sub->add_option("--arith", opts->arith, "arithmetic: exact or float")->capture_default_str();
+  sub->add_option("--arith", opts->arith, "arithmetic: filtered (exact answers, double filter in front), exact or float")->capture_default_str();
   sub->add_option("--out", opts->out, "RESULT.json ('-' for stdout)")->required();
   sub->add_option("--ply", opts->ply, "write the mesh with the regions coloured (PLY)");
   sub->add_flag("--quiet,-q", opts->quiet, "no summary on stderr");

@@ -22,11 +22,20 @@ struct QualityOptions {
   ModelOptions model;
   std::string wrenches;
   std::string contacts;
-  std::string arith = "exact";
+  std::string arith = "filtered";
   std::string dump;
   bool json = false;
   bool cross = false;
 };
+
+Json filter_json(const FilterStats& s) {
+  Json j;
+  j["filtered_decisions"] = s.filtered;
+  j["exact_fallbacks"] = s.exact_fallbacks;
+  j["hull_fallbacks"] = s.hull_fallbacks;
+  if (!s.hull_fallback_reason.empty()) j["hull_fallback_reason"] = s.hull_fallback_reason;
+  return j;
+}
 
 template <class T>
 Json closure_json(const ClosureResult<T>& r) {
@@ -75,7 +84,7 @@ int run(const QualityOptions& o) {
     out["center_given"] = object.center_given();
     out["rho"] = to_string(object.rho());
     GeneratorReport report;
-    if (arith == Arithmetic::exact || o.cross) {
+    if (is_certified(arith) || o.cross) {
       exact_w = primitive_wrenches(object.contacts<Exact>(idx), model, object.torque_frame<Exact>(), &report);
       out["mu_effective"] = to_string(report.mu_effective);
       out["mu_effective_double"] = to_double(report.mu_effective);
@@ -91,10 +100,10 @@ int run(const QualityOptions& o) {
     out["wrenches_file"] = o.wrenches;
     if (arith == Arithmetic::floating) float_w = convert_wrenches<Float>(exact_w);
   }
-  out["wrenches"] = arith == Arithmetic::exact ? exact_w.size() : float_w.size();
+  out["wrenches"] = is_certified(arith) ? exact_w.size() : float_w.size();
   if (!o.dump.empty()) {
     write_file_atomically(o.dump, [&](std::ostream& s) {
-      if (arith == Arithmetic::exact) {
+      if (is_certified(arith)) {
         write_wrenches(s, exact_w);
       } else {
         WrenchSet<Exact> as_exact;
@@ -112,9 +121,11 @@ int run(const QualityOptions& o) {
   ClosureStatus status;
   double quality;
   std::string q2;
-  if (arith == Arithmetic::exact) {
-    auto r = evaluate_closure(convex_hull(exact_w.wrenches));
+  if (is_certified(arith)) {
+    FilterStats stats;
+    auto r = evaluate_closure(certified_convex_hull(exact_w.wrenches, arith, &stats), arith, &stats);
     out.update(closure_json(r));
+    if (arith == Arithmetic::filtered) out["filter"] = filter_json(stats);
     status = r.status, status_rank = r.rank, quality = r.quality, q2 = to_string(r.quality_squared);
   } else {
     auto r = evaluate_closure(convex_hull(float_w.wrenches));
@@ -176,7 +187,7 @@ void register_quality(CLI::App& app, int& result) {
   opts->model.add_to(*sub, false);
   sub->add_option("--wrenches", opts->wrenches, "wrench file: six numbers per line, '#' comments");
   sub->add_option("--contacts", opts->contacts, "contact point indices i,j,k,... (0-based)");
-  sub->add_option("--arith", opts->arith, "arithmetic: exact or float")->capture_default_str();
+  sub->add_option("--arith", opts->arith, "arithmetic: filtered (exact answers, double filter in front), exact or float")->capture_default_str();
   sub->add_option("--dump-wrenches", opts->dump, "write the primitive wrenches used (exact rationals)");
   sub->add_flag("--json", opts->json, "print one JSON object");
   sub->add_flag("--cross-check", opts->cross, "also run exact and float side by side and report disagreements");

@@ -112,7 +112,26 @@ ConvexHull<Exact> convex_hull<Exact>(const std::vector<Wrench<Exact>>& points) {
     on_facet_mask.push_back(std::move(mask));
   }
   CERTGRASP_ASSERT(hull.facets.size() >= 7, "a 6D polytope has at least 7 facets");
+  sort_facets(hull);
   return hull;
+}
+
+void sort_facets(ConvexHull<Exact>& hull) {
+  std::sort(hull.facets.begin(), hull.facets.end(), [](const HullFacet<Exact>& a, const HullFacet<Exact>& b) {
+    for (int i = 0; i < 6; ++i)
+      if (a.normal[i] != b.normal[i]) return a.normal[i] < b.normal[i];
+    return a.offset < b.offset;
+  });
+}
+
+ConvexHull<Exact> certified_convex_hull(const std::vector<Wrench<Exact>>& points, Arithmetic mode,
+                                        FilterStats* stats) {
+  switch (mode) {
+    case Arithmetic::exact: return convex_hull<Exact>(points);
+    case Arithmetic::filtered: return filtered_convex_hull(points, stats);
+    case Arithmetic::floating: break;
+  }
+  throw InternalError("certified_convex_hull: the float mode is not certified");
 }
 
 }  // namespace certgrasp

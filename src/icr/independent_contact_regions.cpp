@@ -31,10 +31,25 @@ Exact quality_squared_exact(const ClosureResult<T>& r) {
 // Hull and closure of the starting grasp under `model`.
 template <class T>
 std::pair<ConvexHull<T>, WrenchSet<T>> start_hull(const GraspObject& object, const ContactModel& model,
-                                                  const std::vector<int>& contacts) {
+                                                  const std::vector<int>& contacts, Arithmetic mode,
+                                                  FilterStats& stats) {
   WrenchSet<T> w = primitive_wrenches(object.contacts<T>(contacts), model, object.torque_frame<T>());
-  ConvexHull<T> hull = convex_hull(w.wrenches);
-  return {std::move(hull), std::move(w)};
+  if constexpr (is_exact_v<T>) {
+    ConvexHull<T> hull = certified_convex_hull(w.wrenches, mode, &stats);
+    return {std::move(hull), std::move(w)};
+  } else {
+    ConvexHull<T> hull = convex_hull(w.wrenches);
+    return {std::move(hull), std::move(w)};
+  }
+}
+
+template <class T>
+ClosureResult<T> closure_of(const ConvexHull<T>& hull, Arithmetic mode, FilterStats& stats) {
+  if constexpr (is_exact_v<T>) {
+    return evaluate_closure(hull, mode, &stats);
+  } else {
+    return evaluate_closure(hull);
+  }
 }
 
 // One family of regions: hull of the start grasp under model (computed unless given), zones,
@@ -42,7 +57,8 @@ std::pair<ConvexHull<T>, WrenchSet<T>> start_hull(const GraspObject& object, con
 template <class T>
 RegionSet<T> region_set(const GraspObject& object, const IcrSettings& s, const ContactModel& model,
                         const std::string& kind, bool certified, const Exact& qr_squared,
-                        const Exact& dp, std::optional<std::pair<ConvexHull<T>, WrenchSet<T>>> given = {}) {
+                        const Exact& dp, FilterStats& filter,
+                        std::optional<std::pair<ConvexHull<T>, WrenchSet<T>>> given = {}) {
   RegionSet<T> rs;
   rs.kind = kind;
   rs.certified = certified;
@@ -53,8 +69,8 @@ RegionSet<T> region_set(const GraspObject& object, const IcrSettings& s, const C
   rs.empty_reasons.assign(n, "");
   rs.stats.assign(n, {});
   auto t0 = Clock::now();
-  auto [hull, w] = given ? std::move(*given) : start_hull<T>(object, model, s.contacts);
-  rs.start = evaluate_closure(hull);
+  auto [hull, w] = given ? std::move(*given) : start_hull<T>(object, model, s.contacts, s.arithmetic, filter);
+  rs.start = closure_of(hull, s.arithmetic, filter);
   rs.seconds_hull = since(t0);
   if (!rs.start.force_closure()) {
     for (auto& r : rs.empty_reasons)
@@ -97,8 +113,8 @@ IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSet
   IcrResult<T> out;
   // Nominal start grasp: must be force closure.
   const auto t_hull = Clock::now();
-  auto nominal_hull = start_hull<T>(object, s.model, s.contacts);
-  out.start = evaluate_closure(nominal_hull.first);
+  auto nominal_hull = start_hull<T>(object, s.model, s.contacts, s.arithmetic, out.filter);
+  out.start = closure_of(nominal_hull.first, s.arithmetic, out.filter);
   const double nominal_hull_seconds = since(t_hull);
   if (!out.start.force_closure())
     throw GeometryError("the starting grasp is not force closure: status " + to_string(out.start.status) +
@@ -122,7 +138,7 @@ IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSet
 
   const auto& u = s.uncertainty;
   out.nominal = region_set<T>(object, s, s.model, "nominal", !u.any(), out.qr_squared, Exact(0),
-                              std::move(nominal_hull));
+                              out.filter, std::move(nominal_hull));
   out.nominal.seconds_hull += nominal_hull_seconds;
   if (!u.any()) return out;
 
@@ -146,11 +162,11 @@ IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSet
     out.minimal = std::move(rs);
   } else {
     const ContactModel m = u.friction_changes() ? s.model.with_mu(*out.mu_min) : s.model;
-    out.minimal = region_set<T>(object, s, m, "minimal", true, out.qr_squared, u.dp);
+    out.minimal = region_set<T>(object, s, m, "minimal", true, out.qr_squared, u.dp, out.filter);
   }
   if (sgn(u.theta_degrees) > 0 && out.mu_max) {
     out.maximal = region_set<T>(object, s, s.model.with_mu(*out.mu_max), "maximal", false, out.qr_squared,
-                                Exact(0));
+                                Exact(0), out.filter);
   }
   return out;
 }

@@ -63,7 +63,7 @@ std::vector<int> grow_region(const GraspObject& object, const ContactModel& mode
         continue;
       }
       ++st.points_tested;
-      if (passes_rule(zones, contact, point_wrenches<T>(object, model, s))) {
+      if (passes_rule(zones, contact, point_wrenches<T>(object, model, s), &st.zone_tests)) {
         region.push_back(s);
         open.push_back(s);
       }

@@ -49,6 +49,8 @@ std::vector<int> sorted(std::vector<int> v) {
 
 struct Counters {
   std::size_t evaluations = 0, hull_failures = 0, exact_evaluations = 0;
+  Arithmetic certification = Arithmetic::filtered;
+  FilterStats filter;
   std::size_t degenerate = 0, outside = 0, boundary = 0, interior = 0;
 };
 
@@ -109,7 +111,8 @@ public:
       w.insert(w.end(), pw.begin(), pw.end());
     }
     ++counters_.exact_evaluations;
-    ClosureResult<Exact> r = evaluate_closure(convex_hull<Exact>(w));
+    ClosureResult<Exact> r = evaluate_closure(certified_convex_hull(w, counters_.certification, &counters_.filter),
+                                              counters_.certification, &counters_.filter);
     exact_memo_.emplace(std::move(key), r);
     return r;
   }
@@ -172,6 +175,9 @@ public:
   Search(const GraspObject& object, const SynthesisSettings& s, const SynthesisProgress& progress)
       : object_(object), settings_(s), progress_(progress), eval_(object, s.model, counters_),
         rng_(s.seed), start_time_(Clock::now()) {
+    if (!is_certified(s.certification))
+      throw InputError("certification", to_string(s.certification), "grasps are certified in 'filtered' or 'exact'");
+    counters_.certification = s.certification;
     const auto& ep = object.exact_points();
     const auto& fp = object.float_points();
     usable_.assign(object.num_points(), false);
@@ -446,6 +452,7 @@ SynthesisResult Search::run() {
   result.evaluations = counters_.evaluations;
   result.hull_failures = counters_.hull_failures;
   result.exact_evaluations = counters_.exact_evaluations;
+  result.filter = counters_.filter;
   std::ostringstream msg;
   auto budget_text = [&]() {
     std::ostringstream t;

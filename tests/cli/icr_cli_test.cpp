@@ -252,6 +252,26 @@ Ply read_ply(const std::string& p) {
 
 // ---- RESULT.json: keys, values, independent re-check, PLY ------------------------------------
 
+// The filtered default and --arith exact write the same answer: qualities, regions and zones.
+TEST_F(IcrCli, FilteredAndExactWriteTheSameResult) {
+  const std::string box = data_file("box.off"), cyl = data_file("cylinder.off");
+  const std::vector<std::string> cases = {
+      "--mesh '" + box + "' --contacts " + kBoxStart + " --model hard --mu 1/2 --edges 4 --alpha 1/2",
+      "--mesh '" + box + "' --contacts " + kBoxStart +
+          " --model sfl --mu 0.3 --mu-torsion 0.5 --edges 4 --qr 0.01 --kappa 5/4 --position-uncertainty 0.002",
+      "--mesh '" + cyl + "' --contacts auto --fingers 3 --mu 1/2 --edges 5 --alpha 3/5 --normal-uncertainty 2"};
+  for (const std::string& c : cases) {
+    SCOPED_TRACE(c);
+    ASSERT_EQ(icr(c + " --out '" + path("f.json") + "' --quiet"), 0) << err_;
+    ASSERT_EQ(icr(c + " --arith exact --out '" + path("e.json") + "' --quiet"), 0) << err_;
+    const Json f = read_json("f.json"), e = read_json("e.json");
+    for (const char* key : {"contacts", "q_s_squared", "q_r_squared", "regions", "region_sizes", "zones", "mu_min",
+                            "nominal_regions", "maximal_regions", "start_facets"})
+      EXPECT_EQ(f.contains(key) ? f.at(key) : Json(), e.contains(key) ? e.at(key) : Json()) << key;
+    EXPECT_FALSE(e.contains("filter"));
+  }
+}
+
 TEST_F(IcrCli, ResultJsonKeysRecheckAndPlyBoxHard) {
   const std::string mesh = data_file("box.off");
   ASSERT_EQ(icr("--mesh '" + mesh + "' --contacts " + kBoxStart + " --model hard --mu 1/2 --edges 4 --alpha 1/2 --out '" +
@@ -275,7 +295,9 @@ TEST_F(IcrCli, ResultJsonKeysRecheckAndPlyBoxHard) {
   EXPECT_EQ(q(s.at("kappa")), Exact(1));
   EXPECT_EQ(q(s.at("normal_uncertainty_degrees")), Exact(0));
   EXPECT_EQ(q(s.at("position_uncertainty")), Exact(0));
-  EXPECT_EQ(s.at("arith"), "exact");
+  EXPECT_EQ(s.at("arith"), "filtered");  // the default
+  ASSERT_TRUE(j.contains("exact_fallbacks"));
+  EXPECT_EQ(j.at("filter").at("hulls"), 1);
   EXPECT_EQ(s.at("points"), "faces");
   EXPECT_EQ(j.at("contacts").get<std::vector<int>>(), (std::vector<int>{2140, 2212, 2408, 2646}));
   // Qualities: exact squares, Q_r^2 = alpha^2 Q_s^2, doubles near their roots.

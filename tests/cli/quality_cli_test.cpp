@@ -205,8 +205,35 @@ TEST_F(QualityCli, CrossPolytopeJson) {
   EXPECT_EQ(j["rank"], 6);
   EXPECT_EQ(j["quality_squared"], "1/6");
   EXPECT_EQ(j["facets"], 64);
-  EXPECT_EQ(j["arithmetic"], "exact");
+  EXPECT_EQ(j["arithmetic"], "filtered");  // the default
+  ASSERT_TRUE(j.contains("filter"));
+  for (const char* key : {"filtered_decisions", "exact_fallbacks", "hull_fallbacks"})
+    EXPECT_TRUE(j["filter"].contains(key)) << key;
   EXPECT_TRUE(is_nearest_sqrt(j["quality"].get<double>(), rat(1, 6))) << j["quality"];
+}
+
+// The filtered default and --arith exact give the same answer, string for string.
+TEST_F(QualityCli, FilteredAndExactPrintTheSameAnswer) {
+  const std::string cp = wrench_file("cp2.txt", cross_polytope());
+  const std::string box = std::string(CERTGRASP_SOURCE_DIR) + "/data/box.off";
+  const std::string boundary = std::string(CERTGRASP_SOURCE_DIR) + "/data/boundary_wrenches.txt";
+  const std::vector<std::vector<std::string>> inputs = {
+      {"--wrenches", cp},
+      {"--wrenches", boundary},
+      {"--mesh", box, "--contacts", "2140,2212,2408,2646", "--mu", "1/2", "--edges", "6"},
+      {"--mesh", box, "--contacts", "2140,2212,2408,2646", "--model", "sfl", "--mu", "0.3", "--mu-torsion", "0.5",
+       "--edges", "5"},
+      {"--mesh", box, "--contacts", "2140,2212", "--mu", "1/2", "--edges", "4"}};
+  for (const auto& in : inputs) {
+    std::vector<std::string> fa = {"quality"}, ea = {"quality", "--arith", "exact"};
+    fa.insert(fa.end(), in.begin(), in.end());
+    ea.insert(ea.end(), in.begin(), in.end());
+    const Json f = run_json(fa), e = run_json(ea);
+    SCOPED_TRACE(in[1]);
+    for (const char* key : {"status", "force_closure", "rank", "quality", "quality_squared", "facets"})
+      EXPECT_EQ(f[key], e[key]) << key;
+    EXPECT_FALSE(e.contains("filter"));
+  }
 }
 
 TEST_F(QualityCli, RationalAndDecimalEntriesAreExact) {

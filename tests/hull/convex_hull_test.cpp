@@ -734,5 +734,98 @@ TEST(FloatHull, ConcurrentCallsGiveTheSerialResults) {
   }
 }
 
+
+// ----------------------------------------------------------------------------------------------
+// Filtered engine: the same hull as the exact engine, facet for facet, on every kind of input,
+// whether the double hull was certified or the exact engine had to rebuild it.
+
+void expect_identical(const ConvexHull<Exact>& filtered, const ConvexHull<Exact>& exact) {
+  EXPECT_EQ(filtered.num_points, exact.num_points);
+  EXPECT_EQ(filtered.affine_rank, exact.affine_rank);
+  ASSERT_EQ(filtered.facets.size(), exact.facets.size());
+  for (std::size_t k = 0; k < exact.facets.size(); ++k) {
+    SCOPED_TRACE("facet " + std::to_string(k));
+    for (int i = 0; i < 6; ++i) EXPECT_EQ(filtered.facets[k].normal[i], exact.facets[k].normal[i]);
+    EXPECT_EQ(filtered.facets[k].offset, exact.facets[k].offset);
+    EXPECT_EQ(filtered.facets[k].on_facet, exact.facets[k].on_facet);
+  }
+}
+
+/// Runs both engines; returns the filter's counts.
+FilterStats expect_filtered_equals_exact(const Points& pts) {
+  FilterStats stats;
+  const ConvexHull<Exact> f = filtered_convex_hull(pts, &stats);
+  expect_identical(f, convex_hull<Exact>(pts));
+  EXPECT_EQ(stats.hulls, 1u);
+  return stats;
+}
+
+TEST(FilteredHull, ClosedFormPolytopesAreCertifiedFromDouble) {
+  for (const Points& pts : {cross_polytope(), hypercube(), simplex()}) {
+    const FilterStats s = expect_filtered_equals_exact(pts);
+    EXPECT_EQ(s.hull_fallbacks, 0u) << s.hull_fallback_reason;
+  }
+}
+
+TEST(FilteredHull, RandomGeneralPositionSets) {
+  std::size_t fallbacks = 0;
+  for (std::uint32_t seed = 1; seed <= 60; ++seed) {
+    std::mt19937 g(seed);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    fallbacks += expect_filtered_equals_exact(random_dyadic(g, pick(g, 7, 30))).hull_fallbacks;
+  }
+  ::testing::Test::RecordProperty("hull_fallbacks", static_cast<int>(fallbacks));
+}
+
+TEST(FilteredHull, RandomSetsWithDuplicatesAndPointsOnFacets) {
+  for (std::uint32_t seed = 100; seed < 160; ++seed) {
+    std::mt19937 g(seed);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    expect_filtered_equals_exact(random_degenerate(g));
+  }
+}
+
+TEST(FilteredHull, RankDeficientSetsFallBackWithTheirRank) {
+  for (int dim = 0; dim <= 5; ++dim) {
+    std::mt19937 g(40 + dim);
+    SCOPED_TRACE("dim " + std::to_string(dim));
+    const FilterStats s = expect_filtered_equals_exact(random_subspace(g, 16, dim));
+    EXPECT_EQ(s.hull_fallbacks, 1u);
+  }
+}
+
+TEST(FilteredHull, CoplanarPointsThatDoubleCannotRepresent) {
+  const FilterStats s = expect_filtered_equals_exact(coplanar_thirds_fifths_sevenths());
+  EXPECT_GT(s.exact_fallbacks, 0u);
+}
+
+// Points whose doubles lie exactly on a hyperplane although the exact points do not: double
+// sees coplanar points (or the wrong side), the answer must still be the exact one.
+TEST(FilteredHull, SignsThatDoubleGetsWrong) {
+  for (unsigned e : {60u, 80u, 200u}) {
+    SCOPED_TRACE("2^-" + std::to_string(e));
+    Points pts = cross_polytope();
+    // On the facet x1 + ... + x6 = 1 of the cross-polytope, pushed out or in by 2^-e.
+    for (int k = 0; k < 6; ++k) {
+      Wrench<Exact> w = zero6();
+      for (int i = 0; i < 6; ++i) w[i] = Exact(i == k ? 1 : 1, 6);
+      w[k] += (k % 2 ? Exact(1) : Exact(-1)) / pow2(e);
+      for (auto& x : w) x.canonicalize();
+      pts.push_back(w);
+    }
+    const FilterStats s = expect_filtered_equals_exact(pts);
+    EXPECT_GT(s.exact_fallbacks + s.hull_fallbacks, 0u);
+  }
+}
+
+TEST(FilteredHull, OriginOnTheBoundaryAndShiftedPolytopes) {
+  Wrench<Exact> t = zero6();
+  t[0] = 1;  // the cross-polytope shifted by e_1: the origin lies on a 5-face, on 32 facets
+  expect_filtered_equals_exact(shifted(cross_polytope(), t));
+  t[0] = rat(1, 3);
+  t[4] = rat(-2, 7);
+  expect_filtered_equals_exact(shifted(hypercube(), t));
+}
+
 }  // namespace
 }  // namespace certgrasp

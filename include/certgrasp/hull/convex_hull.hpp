@@ -5,19 +5,27 @@
 // Exact (T = Exact): CGAL dD triangulation with exact predicates for the combinatorics, facet
 // hyperplanes recomputed from the input by fraction-free integer elimination, coplanar simplices
 // merged, incidence decided exactly, every input re-checked against every facet (a certificate).
+// Filtered (T = Exact, filtered_convex_hull): qhull in double proposes a triangulated boundary,
+// which is certified in exact arithmetic (every simplex on an exact supporting hyperplane, the
+// simplices an oriented cycle whose non-degenerate members all face outwards, hence covering the
+// boundary); the exact engine rebuilds the hull when that certificate fails. Same result as the
+// exact engine, facet for facet.
 // Float (T = Float): qhull in double with its default facet merging; qhull errors are reported,
 // never hidden.
 
 #include <cstddef>
 #include <vector>
 
+#include "certgrasp/arithmetic.hpp"
+#include "certgrasp/filter_stats.hpp"
 #include "certgrasp/wrench.hpp"
 
 namespace certgrasp {
 
 /// One facet: the hyperplane normal . x = offset, normal pointing out of the hull, so that
 /// normal . x <= offset for every input wrench x.
-/// Exact: normal and offset are coprime integers (as rationals), a canonical form.
+/// Exact: normal and offset are coprime integers (as rationals), a canonical form; the facets of
+/// an exact hull are sorted by (normal, offset), so both certified engines list them alike.
 /// Float: normal is a unit vector (qhull's).
 template <class T>
 struct HullFacet {
@@ -45,6 +53,17 @@ int affine_rank(const std::vector<Wrench<T>>& points);
 /// other than a flat input (which is reported as affine_rank < 6).
 template <class T>
 ConvexHull<T> convex_hull(const std::vector<Wrench<T>>& points);
+
+/// CH(points) by the filtered engine: identical to convex_hull<Exact>(points). `stats` (optional)
+/// receives the filter's counts and, when the double hull could not be certified, the reason.
+ConvexHull<Exact> filtered_convex_hull(const std::vector<Wrench<Exact>>& points, FilterStats* stats = nullptr);
+
+/// CH(points) by the engine of a certified mode: Arithmetic::exact or Arithmetic::filtered.
+ConvexHull<Exact> certified_convex_hull(const std::vector<Wrench<Exact>>& points, Arithmetic mode,
+                                        FilterStats* stats = nullptr);
+
+/// Sorts exact facets by (normal, offset): the canonical order of both certified engines.
+void sort_facets(ConvexHull<Exact>& hull);
 
 // The two engines (src/hull/exact_hull.cpp, src/hull/float_hull.cpp).
 template <>

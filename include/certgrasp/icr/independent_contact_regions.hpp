@@ -22,6 +22,9 @@ struct IcrSettings {
   std::optional<Exact> qr;          ///< absolute Q_r > 0
   InclusionRule rule = InclusionRule::primitive;
   Uncertainty uncertainty;
+  /// Exact results (T = Exact): the hull engine, Arithmetic::filtered (default) or ::exact; the
+  /// regions are the same. Ignored for T = Float.
+  Arithmetic arithmetic = Arithmetic::filtered;
 };
 
 /// One family of regions (nominal, minimal or maximal) with everything needed to re-check it.
@@ -43,6 +46,7 @@ struct RegionSet {
 template <class T>
 struct IcrResult {
   ClosureResult<T> start;           ///< the starting grasp, nominal
+  FilterStats filter;               ///< filtered mode: the hulls' and the closures' filter counts
   Exact qs_squared, qr_squared;     ///< exact in exact mode; rationals of the doubles in float
   double qs = 0, qr = 0;
   std::optional<Exact> mu_min, mu_max;

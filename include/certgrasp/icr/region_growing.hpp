@@ -14,6 +14,7 @@ namespace certgrasp {
 struct GrowthStats {
   std::size_t points_tested = 0;
   std::size_t points_skipped = 0;  ///< zero-normal (degenerate) points never join
+  ZoneTestCounters zone_tests;     ///< exact mode: zone tests and those the double filter left to rationals
 };
 
 /// The primitive wrenches of the object's point `index` under `model` (primitives x 6).

@@ -27,6 +27,14 @@ struct IntegerHyperplane {
 /// Orientation is arbitrary. Throws InternalError if the points are affinely dependent.
 IntegerHyperplane hyperplane_through(const IntegerPoints& pts, const std::array<int, 6>& idx);
 
+/// As hyperplane_through, but returns false (h untouched) for affinely dependent points. The
+/// orientation is the cofactor one: a.x - b = -c det[(w_idx[0], 1); ...; (w_idx[5], 1); (x, 1)]
+/// with c > 0, so the orientation depends only on the order of idx.
+bool hyperplane_if_independent(const IntegerPoints& pts, const std::array<int, 6>& idx, IntegerHyperplane& h);
+
+/// Sign of the determinant of a 6x6 integer matrix (fraction-free elimination; destroys m).
+int determinant_sign(std::array<std::array<mpz_class, 6>, 6>& m);
+
 /// Sign of a.x - b for point p: +1 above, 0 on, -1 below.
 int side(const IntegerPoints& pts, std::size_t p, const IntegerHyperplane& h);
 

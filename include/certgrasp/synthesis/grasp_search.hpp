@@ -79,6 +79,8 @@ struct SynthesisSettings {
   int min_spacing = 0;                ///< Hausdorff hop distance between kept grasps (see above)
   std::vector<int> initial = {};      ///< optional start: `fingers` distinct point indices
   bool verify_local_optimum = true;   ///< exact check of all single neighbour moves
+  /// Engine of the certification: Arithmetic::filtered (default) or ::exact, the same answers.
+  Arithmetic certification = Arithmetic::filtered;
 };
 
 /// One returned grasp with its exact certificate (Ferrari-Canny Q^2, design.md section 3).
@@ -99,6 +101,7 @@ struct SynthesisResult {
   std::size_t evaluations = 0;        ///< float hulls computed (distinct grasps; cached)
   std::size_t hull_failures = 0;      ///< float hulls that threw HullError (scored -infinity)
   std::size_t exact_evaluations = 0;  ///< exact hulls computed (certification, verification)
+  FilterStats filter;                 ///< filtered certification: the filter's counts
   int restarts_done = 0;              ///< climbs run (one cut by the time budget included)
   std::size_t local_optima = 0;       ///< distinct float-force-closure climb end points
   bool budget_exhausted = false;      ///< the time budget stopped the search
