@@ -5,6 +5,7 @@
 
 #include "certgrasp/errors.hpp"
 #include "certgrasp/io/atomic_file.hpp"
+#include "certgrasp/io/input_limits.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
 
 namespace certgrasp::cli {
@@ -72,8 +73,13 @@ ContactModel ModelOptions::contact_model() const {
       return ContactModel::hard(m, parse_int(edges, "edges", 3, 4096), lin);
     case ContactType::sfl:
       return ContactModel::sfl(m, torsion(), parse_int(edges, "edges", 3, 4096), lin);
-    case ContactType::sfe:
-      return ContactModel::sfe(m, torsion(), parse_int(J, "J", 3, 4096), parse_int(K, "K", 1, 512), lin);
+    case ContactType::sfe: {
+      const int j = parse_int(J, "J", 3, 4096), k = parse_int(K, "K", 1, 512);
+      if ((2L * k - 1) * j + 2 > limits::kMaxPrimitivesPerContact)
+        throw InputError("J", J + " (K " + K + ")", "(2K - 1) J + 2 primitives per contact exceed the limit of " +
+                                                      std::to_string(limits::kMaxPrimitivesPerContact));
+      return ContactModel::sfe(m, torsion(), j, k, lin);
+    }
   }
   throw InternalError("unknown contact type");
 }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "certgrasp/errors.hpp"
+#include "certgrasp/io/input_limits.hpp"
 
 namespace certgrasp {
 
@@ -44,6 +45,9 @@ WrenchSet<Exact> parse_wrenches(std::istream& in, const std::string& name) {
         throw FileError(name, lineno, e.what());
       }
     }
+    if (out.size() >= limits::kMaxWrenches)
+      throw FileError(name, lineno, "more than " + std::to_string(limits::kMaxWrenches) +
+                                        " wrenches (certgrasp::limits::kMaxWrenches)");
     out.add(w, contact);
   }
   if (in.bad()) throw FileError(name, lineno, "read error");
@@ -54,6 +58,7 @@ WrenchSet<Exact> parse_wrenches(std::istream& in, const std::string& name) {
 WrenchSet<Exact> read_wrench_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw FileError(path, 0, "cannot open file");
+  limits::check_file_size(path);
   return parse_wrenches(in, path);
 }
 

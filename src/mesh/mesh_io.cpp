@@ -28,6 +28,8 @@
 
 #include "certgrasp/arithmetic.hpp"
 #include "certgrasp/errors.hpp"
+#include "certgrasp/io/atomic_file.hpp"
+#include "certgrasp/io/input_limits.hpp"
 
 namespace certgrasp {
 
@@ -490,6 +492,40 @@ void check_readable(const std::string& path) {
   if (std::filesystem::is_directory(status)) throw FileError(path, 0, "is a directory, not a mesh file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError(path, 0, std::string("cannot open file: ") + std::strerror(errno));
+  limits::check_file_size(path);
+}
+
+// Refuses a mesh larger than the documented limits (input_limits.hpp), before CGAL reads it
+// where the file announces its counts, after reading otherwise (then the file size bounds it).
+void check_mesh_counts(const std::string& path, unsigned long long vertices, unsigned long long faces) {
+  if (vertices > limits::kMaxMeshVertices || faces > limits::kMaxMeshFaces)
+    throw FileError(path, 0, "the mesh has " + std::to_string(vertices) + " vertices and " + std::to_string(faces) +
+                                 " faces; the limit is " + std::to_string(limits::kMaxMeshVertices) + " vertices and " +
+                                 std::to_string(limits::kMaxMeshFaces) + " faces (certgrasp::limits)");
+}
+
+// Vertex and face records of a text OBJ or STL file, counted without parsing them: lines whose
+// first token is "v" / "f" (OBJ) or "facet" (STL faces; its merged vertices are checked after
+// reading).
+std::pair<unsigned long long, unsigned long long> count_text_records(const std::string& text, bool obj) {
+  unsigned long long v = 0, f = 0;
+  for (std::size_t i = 0; i < text.size();) {
+    std::size_t end = text.find('\n', i);
+    if (end == std::string::npos) end = text.size();
+    std::size_t a = i;
+    while (a < end && (text[a] == ' ' || text[a] == '\t')) ++a;
+    std::size_t b = a;
+    while (b < end && !std::isspace(static_cast<unsigned char>(text[b]))) ++b;
+    const std::string_view tok(text.data() + a, b - a);
+    if (obj) {
+      v += tok == "v";
+      f += tok == "f";
+    } else if (tok == "facet") {
+      ++f;
+    }
+    i = end + 1;
+  }
+  return {v, f};
 }
 
 // CGAL 5.5's PLY reader adds each header `property` to m_elements.back(): a property line before
@@ -524,6 +560,7 @@ void check_ply_lists(const std::string& path) {
   };
   struct Property { std::string count_type; int size; };  // count_type empty: a scalar
   std::vector<std::pair<unsigned long long, std::vector<Property>>> elements;
+  std::vector<std::string> names;
   std::istringstream in(text);
   std::string format;
   bool ended = false;
@@ -536,6 +573,7 @@ void check_ply_lists(const std::string& path) {
       unsigned long long n = 0;
       f >> a >> n;
       elements.push_back({n, {}});
+      names.push_back(a);
     }
     // As CGAL: a property of an unknown type is dropped, a list needs an integer length type.
     if (kw == "property" && !elements.empty() && f >> a >> b) {
@@ -553,6 +591,10 @@ void check_ply_lists(const std::string& path) {
     if ((count > 0 && props.empty()) || count > text.size())
       throw FileError(path, 0, "a PLY element declares " + std::to_string(count) + " records" +
                                    (props.empty() ? " and no properties" : ", more than the file can hold"));
+  for (std::size_t e = 0; e < elements.size(); ++e) {
+    if (names[e] == "vertex") check_mesh_counts(path, elements[e].first, 0);
+    if (names[e] == "face") check_mesh_counts(path, 0, elements[e].first);
+  }
   if (!ended) return;
   const std::size_t data = static_cast<std::size_t>(std::max<std::streamoff>(0, in.tellg()));
   const bool ascii = format == "ascii", big = format == "binary_big_endian";
@@ -697,6 +739,7 @@ Mesh read_mesh(const std::string& path) {
     if (kw.size() >= 3 && kw.substr(kw.size() - 3) == "OFF" && in >> std::ws && in.get(c)) {
       in.unget();
       if (std::isdigit(static_cast<unsigned char>(c)) && (in >> nv >> nf)) {
+        if (nv >= 0 && nf >= 0) check_mesh_counts(path, static_cast<unsigned long long>(nv), static_cast<unsigned long long>(nf));
         const auto bytes = static_cast<long double>(file_size);
         if (nv * 6.0L + nf * 8.0L > bytes + (1 << 20))
           throw FileError(path, 0, "the header announces " + std::to_string(nv) + " vertices and " +
@@ -718,7 +761,19 @@ Mesh read_mesh(const std::string& path) {
     if (!s.error.empty()) throw FileError(path, s.error_line, s.error);
     if (s.binary) check_binary_off(path, text);
   }
-  if (format == Format::stl) check_binary_stl(path, read_all(path));
+  if (format == Format::stl || format == Format::obj) {
+    const std::string text = read_all(path);
+    if (format == Format::stl) check_binary_stl(path, text);
+    const bool binary_stl = format == Format::stl && text.size() >= 84 && text.compare(0, 5, "solid") != 0;
+    if (binary_stl) {
+      std::uint32_t n = 0;
+      std::memcpy(&n, text.data() + 80, 4);
+      check_mesh_counts(path, 0, n);  // corners are merged: vertices are checked after reading
+    } else {
+      const auto [v, f] = count_text_records(text, format == Format::obj);
+      check_mesh_counts(path, v, f);
+    }
+  }
 
   std::vector<Point> points;
   std::vector<Polygon> polygons;
@@ -749,6 +804,7 @@ Mesh read_mesh(const std::string& path) {
     throw FileError(path, line, why);
   };
 
+  check_mesh_counts(path, points.size(), polygons.size());
   Mesh mesh;
   if (points.size() > static_cast<std::size_t>(INT_MAX) || polygons.size() > static_cast<std::size_t>(INT_MAX) / 3)
     throw FileError(path, 0, "the mesh is too large (more than 2^31 vertices or faces)");
@@ -786,41 +842,10 @@ Mesh read_mesh(const std::string& path) {
 
 namespace {
 
-// Writes `out` to path + ".tmp-XXXXXX" in the same directory, flushes it, renames it over path.
+// Writes `out` whole or not at all (io/atomic_file.hpp: a temporary file next to path, renamed
+// over it; removed again if the process is ended by a signal in the CLI).
 void write_text_atomically(const std::string& path, const std::string& out) {
-  std::string tmp = path + ".tmp-XXXXXX";
-  std::vector<char> buf(tmp.begin(), tmp.end());
-  buf.push_back('\0');
-  const int fd = ::mkstemp(buf.data());
-  if (fd < 0) throw FileError(path, 0, std::string("cannot create a temporary file: ") + std::strerror(errno));
-  tmp.assign(buf.data());
-  auto fail = [&](const std::string& what) {
-    const int err = errno;
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw FileError(path, 0, what + ": " + std::strerror(err));
-  };
-  ::fchmod(fd, 0644);
-  std::size_t done = 0;
-  while (done < out.size()) {
-    const ssize_t n = ::write(fd, out.data() + done, out.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail("cannot write");
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) fail("cannot flush");
-  if (::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw FileError(path, 0, std::string("cannot close: ") + std::strerror(err));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw FileError(path, 0, std::string("cannot rename the temporary file into place: ") + std::strerror(err));
-  }
+  write_file_atomically(path, [&](std::ostream& o) { o.write(out.data(), static_cast<std::streamsize>(out.size())); });
 }
 
 void append_point(std::string& out, const Vec3<double>& v) {

@@ -26,6 +26,7 @@
 #include <utility>
 
 #include "certgrasp/errors.hpp"
+#include "certgrasp/io/input_limits.hpp"
 #include "certgrasp/mesh/mesh.hpp"
 
 namespace certgrasp {
@@ -64,6 +65,13 @@ void check_readable(const std::string& path) {
     throw FileError(path, 0, "is a directory, not a point-cloud file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError(path, 0, std::string("cannot open file: ") + std::strerror(errno));
+  limits::check_file_size(path);
+}
+
+void check_cloud_size(const std::string& path, int line, unsigned long long points) {
+  if (points > limits::kMaxCloudPoints)
+    throw FileError(path, line, "the cloud has " + std::to_string(points) + " points; the limit is " +
+                                    std::to_string(limits::kMaxCloudPoints) + " (certgrasp::limits::kMaxCloudPoints)");
 }
 
 std::string read_all(const std::string& path) {
@@ -492,6 +500,7 @@ PointCloud read_ply_cloud(const std::string& path) {
                                          "; point coordinates and normals must be float or double");
   if (vertex->count == 0) throw FileError(path, vertex->line, "the file holds no points");
   if (vertex->count >= INT_MAX) throw FileError(path, vertex->line, "too many points (more than 2^31 - 1)");
+  check_cloud_size(path, vertex->line, static_cast<unsigned long long>(vertex->count));
 
   const bool ascii = h.format == "ascii";
   std::vector<int> vertex_lines;
@@ -644,7 +653,9 @@ int facing_sign(const Vec3<double>& n, const Vec3<double>& p, const Vec3<double>
 PointCloud read_point_cloud(const std::string& path) {
   const CloudFormat format = cloud_format_of(path);
   check_readable(path);
-  return format == CloudFormat::ply ? read_ply_cloud(path) : read_text_cloud(path);
+  PointCloud cloud = format == CloudFormat::ply ? read_ply_cloud(path) : read_text_cloud(path);
+  check_cloud_size(path, 0, cloud.points.size());
+  return cloud;
 }
 
 CloudNormals parse_cloud_normals(std::string_view text) {
