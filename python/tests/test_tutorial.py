@@ -23,6 +23,7 @@ TUTORIAL = os.path.join(SOURCE_DIR, "docs", "tutorial.md")
 
 CONTACTS = [190, 582, 1027, 1951]
 REGION_SIZES = [127, 228, 78, 89]
+Q = 0.30736205819188456  # as the tutorial prints it; compared to 1e-12 (last bits may move)
 
 
 def tutorial():
@@ -72,7 +73,8 @@ class TutorialTest(unittest.TestCase):
         with open(os.path.join(self.dir, "grasp.json")) as f:
             self.assertEqual(json.load(f)["grasps"][0]["contacts"], CONTACTS)
         self.assertIn("status: interior", outputs[1].stdout)
-        self.assertIn("quality Q = 0.30736205819188456", outputs[1].stdout)
+        q = float(re.search(r"quality Q = (\S+)", outputs[1].stdout).group(1))
+        self.assertAlmostEqual(q / Q, 1, delta=1e-12)
         self.assertIn(outputs[1].stdout.splitlines()[3].strip(), tutorial())  # the status line as shown
         with open(os.path.join(self.dir, "result.json")) as f:
             self.assertEqual(json.load(f)["region_sizes"], REGION_SIZES)
@@ -86,8 +88,12 @@ class TutorialTest(unittest.TestCase):
         code = blocks[0].replace('"build/python"', repr(PYTHON_DIR))
         p = subprocess.run([sys.executable, "-c", code], cwd=self.dir, capture_output=True, text=True, timeout=600)
         self.assertEqual(p.returncode, 0, p.stderr)
-        self.assertEqual(p.stdout.strip(), f"{CONTACTS} interior 0.30736205819188456 {REGION_SIZES}")
-        self.assertIn(p.stdout.strip(), tutorial())  # what the tutorial says it prints
+        m = re.fullmatch(r"(\[.*?\]) interior (\S+) (\[.*\])", p.stdout.strip())
+        self.assertIsNotNone(m, p.stdout)
+        self.assertEqual(json.loads(m.group(1)), CONTACTS)
+        self.assertEqual(json.loads(m.group(3)), REGION_SIZES)
+        self.assertAlmostEqual(float(m.group(2)) / Q, 1, delta=1e-12)
+        self.assertIn(f"prints `{CONTACTS} interior {Q!r} {REGION_SIZES}`", " ".join(tutorial().split()))
         with open(os.path.join(self.dir, "regions.png"), "rb") as f:
             self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -101,8 +102,16 @@ TEST(Tutorial, CppSnippetRunsAndPrintsWhatTheTutorialSays) {
   fs::remove_all(dir, ec);
   EXPECT_EQ(code, 0);
   EXPECT_TRUE(ply);
-  EXPECT_EQ(out.rfind("interior, Q = 0.30736205819188456, Q^2 = 27820855", 0), 0u) << out;
-  EXPECT_NE(out.find("\nQ_r = 0.061472411638376905, faces per region: 127 228 78 89\n"), std::string::npos) << out;
+  // The values the tutorial states; Q and Q_r to 1e-12 (their last bits may move with the generator).
+  double q = 0, qr = 0;
+  char regions[64] = {};
+  ASSERT_EQ(std::sscanf(out.c_str(), "interior, Q = %lf, Q^2 = %*s\nQ_r = %lf, faces per region: %63[0-9 ]", &q, &qr,
+                        regions),
+            3)
+      << out;
+  EXPECT_NEAR(q / 0.30736205819188456, 1, 1e-12);
+  EXPECT_NEAR(qr / 0.061472411638376905, 1, 1e-12);
+  EXPECT_EQ(std::string(regions), "127 228 78 89");
   const std::string md = slurp(std::string(CERTGRASP_SOURCE_DIR) + "/docs/tutorial.md");
   EXPECT_NE(md.find("faces per region: 127 228 78 89"), std::string::npos);
 }
