@@ -414,6 +414,17 @@ TEST(Closure, FilteredEqualsExactOnMeshGrasps) {
   ::testing::Test::RecordProperty("hull_fallbacks", static_cast<int>(stats.hull_fallbacks));
 }
 
+// Soft-finger cones make qhull's triangulation put some ridges in four simplices (zero-volume
+// ones among them); the certificate accepts such a ridge when its orientations cancel.
+TEST(Closure, FilteredCertifiesSoftFingerHullsFromDouble) {
+  const GraspObject object = GraspObject::from_mesh(read_mesh(std::string(CERTGRASP_SOURCE_DIR) + "/data/box.off"));
+  const auto w = primitive_wrenches(object.contacts<Exact>({2140, 2212, 2408, 2646}),
+                                    ContactModel::sfe(rat(1, 2), rat(1, 5), 4, 2), object.torque_frame<Exact>());
+  FilterStats stats;
+  expect_filtered_equals_exact(w.wrenches, stats);
+  EXPECT_EQ(stats.hull_fallbacks, 0u) << stats.hull_fallback_reason;
+}
+
 TEST(Closure, FloatAgreesWithExactOnClearCutSets) {
   int compared = 0, interior = 0;
   for (std::uint32_t seed = 50; seed < 66; ++seed) {

@@ -7,9 +7,9 @@
 //  1. every simplex lies on an exact hyperplane through input points (fraction-free integers),
 //     and every input wrench is on or below that hyperplane (a supporting hyperplane, facing
 //     out of the hull);
-//  2. the simplices form an oriented cycle: each 5-vertex ridge lies in exactly two simplices,
-//     which induce opposite orientations on it (the orientation of a zero-volume simplex is
-//     propagated over the ridges, the others are fixed by geometry);
+//  2. the simplices form an oriented cycle: the induced orientations on every 5-vertex ridge sum
+//     to zero (a ridge of two simplices: opposite ones); the orientation of a simplex of non-zero
+//     volume is fixed by geometry, that of a zero-volume one propagated over two-simplex ridges;
 //  3. every simplex of non-zero volume is oriented with its outward normal.
 // By 1 the simplices map into the boundary of CH(W), a 5-sphere; by 2 that map has a degree,
 // the number of simplices covering a generic boundary point counted with orientation; by 3 every
@@ -386,19 +386,27 @@ private:
       return false;
     }
     std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.ridge < b.ridge; });
-    // adjacent[s]: (t, rel) for each ridge shared with t, where the cycle needs eps_t = rel eps_s.
+    // adjacent[s]: (t, rel) for each ridge shared only with t, where the cycle needs
+    // eps_t = rel eps_s. A ridge in 4, 6, ... simplices (qhull's zero-volume simplices can
+    // produce them) only needs the signed sum of its induced orientations to vanish; it is
+    // checked once every orientation is known.
     std::vector<std::vector<std::pair<int, int>>> adjacent(simplices_.size());
+    std::vector<std::pair<std::size_t, std::size_t>> crowded;
     for (std::size_t i = 0; i < entries.size();) {
       std::size_t j = i;
       while (j < entries.size() && entries[j].ridge == entries[i].ridge) ++j;
-      if (j - i != 2) {
-        reason = "a ridge of qhull's triangulation lies in " + std::to_string(j - i) + " simplices, not 2";
+      if ((j - i) % 2 != 0) {
+        reason = "a ridge of qhull's triangulation lies in " + std::to_string(j - i) + " simplices";
         return false;
       }
-      // Opposite induced orientations: parity_a eps_a = -parity_b eps_b.
-      const int rel = -entries[i].parity * entries[i + 1].parity;
-      adjacent[entries[i].simplex].push_back({entries[i + 1].simplex, rel});
-      adjacent[entries[i + 1].simplex].push_back({entries[i].simplex, rel});
+      if (j - i == 2) {
+        // Opposite induced orientations: parity_a eps_a = -parity_b eps_b.
+        const int rel = -entries[i].parity * entries[i + 1].parity;
+        adjacent[entries[i].simplex].push_back({entries[i + 1].simplex, rel});
+        adjacent[entries[i + 1].simplex].push_back({entries[i].simplex, rel});
+      } else {
+        crowded.push_back({i, j});
+      }
       i = j;
     }
     std::vector<int> eps(simplices_.size(), 0);
@@ -420,6 +428,19 @@ private:
           reason = "qhull's triangulation is not an oriented cycle";
           return false;
         }
+      }
+    }
+    for (int e : eps)
+      if (e == 0) {
+        reason = "a zero-volume simplex could not be oriented";
+        return false;
+      }
+    for (auto [i, j] : crowded) {
+      int sum = 0;
+      for (std::size_t k = i; k < j; ++k) sum += entries[k].parity * eps[entries[k].simplex];
+      if (sum != 0) {
+        reason = "qhull's triangulation is not a cycle at a ridge of " + std::to_string(j - i) + " simplices";
+        return false;
       }
     }
     return true;
