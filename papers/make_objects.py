@@ -5,6 +5,7 @@
 
 parallelepiped.off  box 20 x 15 x 10 (mesh units), grid-triangulated, exactly 3422 triangles
                     (paper Fig. 3 and 4; the paper gives only the triangle count).
+parallelepiped_x0.5.off, parallelepiped_x0.2.off   the same mesh scaled (10 x 7.5 x 5, 4 x 3 x 2).
 workpiece.off       a machined block in the spirit of the Zhu & Wang (2003) workpiece: a base
                     plate with a raised block at one end and a through slot, exactly 3946
                     triangles (paper Fig. 8).
@@ -185,6 +186,12 @@ def main():
         V, F, comment = fn()
         write_off(f"{out}/{name}.off", V, F, comment)
         print(f"{name}.off: {len(V)} vertices, {len(F)} triangles ({comment})")
+        if name == "parallelepiped":
+            # The same mesh scaled (same face indices), for the size dependence of Fig. 4.
+            for s in (0.5, 0.2):
+                write_off(f"{out}/{name}_x{s:g}.off", V * s, F, f"{comment}, scaled by {s:g}")
+                d = (V.max(0) - V.min(0)) * s
+                print(f"{name}_x{s:g}.off: the same mesh scaled by {s:g} ({d[0]:g} x {d[1]:g} x {d[2]:g})")
 
 
 if __name__ == "__main__":

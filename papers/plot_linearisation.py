@@ -57,6 +57,7 @@ def main():
     icr = rows(f"{d}/icr_sizes.csv")
     objects = [r["object"] for r in grasps]
     markers = dict(zip(objects, "osD^v<>"))
+    colours = {o: f"C{i}" for i, o in enumerate(objects)}
     md = []
     P = md.append
 
@@ -72,7 +73,7 @@ def main():
                 y = [fnum(r["rel_gap"]) for r in rs]
                 if not m:
                     continue
-                ax.loglog(m, y, linestyle=style, marker=markers[o], mfc="none" if arith == "float" else None,
+                ax.loglog(m, y, linestyle=style, marker=markers[o], color=colours[o], mfc="none" if arith == "float" else None,
                           ms=4 if arith == "float" else 6, label=f"{o} ({arith})")
                 if arith == "float":
                     sel = [(a, b) for a, b in zip(m, y) if a >= 8]
@@ -100,7 +101,7 @@ def main():
                 if sub:
                     x = [int(r[key]) for r in sub]
                     y = [fnum(r["rel_gap"]) for r in sub]
-                    ax.loglog(x, y, linestyle=style, marker=markers[o], mfc="none" if arith == "float" else None,
+                    ax.loglog(x, y, linestyle=style, marker=markers[o], color=colours[o], mfc="none" if arith == "float" else None,
                               ms=4 if arith == "float" else 6, label=f"{o} ({arith})")
                     if arith == "float":
                         sel = [(p, q) for p, q in zip(x, y) if (p >= 6 if key == "m_or_J" else True)]
@@ -123,7 +124,7 @@ def main():
             rs = [r for r in dis if r["object"] == o and r["model"] == model]
             m = [int(r["m"]) for r in rs]
             y = [int(r["undecided"]) / max(1, int(r["samples"]) - int(r["float_failures"])) for r in rs]
-            ax.plot(m, y, linestyle=style, marker=markers[o], ms=4, label=f"{o} {model}")
+            ax.plot(m, y, linestyle=style, marker=markers[o], color=colours[o], ms=4, label=f"{o} {model}")
     ax.set_xscale("log")
     ax.set_xlabel("cone edges m")
     ax.set_ylabel("fraction of random grasps undecided")
@@ -140,9 +141,9 @@ def main():
             rs = [r for r in icr if r["object"] == o and r["linearisation"] == lin and r["arith"] == "float"
                   and r["status"] == "ok"]
             m = [int(r["m"]) for r in rs]
-            axes[0].plot(m, [int(r["faces_total"]) for r in rs], linestyle=style, marker=markers[o], ms=4,
+            axes[0].plot(m, [int(r["faces_total"]) for r in rs], linestyle=style, marker=markers[o], color=colours[o], ms=4,
                          label=f"{o} {lin}")
-            axes[1].plot(m, [fnum(r["area_total"]) for r in rs], linestyle=style, marker=markers[o], ms=4,
+            axes[1].plot(m, [fnum(r["area_total"]) for r in rs], linestyle=style, marker=markers[o], color=colours[o], ms=4,
                          label=f"{o} {lin}")
     axes[0].set_ylabel("faces in the 4 regions")
     axes[1].set_ylabel("area of the 4 regions (mesh units^2)")
@@ -175,10 +176,49 @@ def main():
             qi, qo = fnum(r["q_inner"]), fnum(r["q_outer"])
             st = "" if r["status_inner"] == "interior" else f" ({r['status_inner']})"
             k = r["m_or_J"] if keyname == "m" else f"{r['m_or_J']}, {r['K']}"
-            t.append(f"| {r['object']} | {k} | {r['primitives_per_contact']} | {r['arith']} | {g(qi, 6)}{st} | "
+            ar = r["arith"] + (f" (joggled {g(fnum(r['joggle']), 1)})" if fnum(r.get("joggle", "0")) > 0 else "")
+            t.append(f"| {r['object']} | {k} | {r['primitives_per_contact']} | {ar} | {g(qi, 6)}{st} | "
                      f"{g(qo, 6)} | {g(fnum(r['rel_gap']), 3)} | {r['facets_inner']}/{r['facets_outer']} | "
                      f"{g(fnum(r['seconds_inner']), 2)}/{g(fnum(r['seconds_outer']), 2)} |")
         return "\n".join(t)
+
+    def pick(data, o, model, m, K=None):
+        c = [r for r in data if r["object"] == o and (model is None or r["model"] == model) and int(r["m_or_J"]) == m
+             and (K is None or int(r["K"]) == K) and r["status_inner"] == "interior" and r["status_outer"] == "interior"]
+        c.sort(key=lambda r: r["arith"] != "exact")
+        return c[0] if c else None
+
+    sm = [3, 4, 6, 8, 12, 16, 24, 32, 48, 64]
+    t = ["| object | model | " + " | ".join(f"m={m}" for m in sm) + " |", "|---|---|" + "---|" * len(sm)]
+    for o in objects:
+        for model in ("hard", "sfl"):
+            cells = []
+            for m in sm:
+                r = pick(gap, o, model, m)
+                cells.append("-" if r is None else g(fnum(r["rel_gap"]), 3) + ("" if r["arith"] == "exact" else "f"))
+            t.append(f"| {o} | {model} | " + " | ".join(cells) + " |")
+    t.append("| reference | 1 - cos(pi/m) | " + " | ".join(g(1 - math.cos(math.pi / m), 3) for m in sm) + " |")
+    tables["GAP_SUMMARY"] = "\n".join(t)
+    t = ["| object | model | " + " | ".join(f"m={m}" for m in (4, 8, 16, 64)) + " |", "|---|---|---|---|---|---|"]
+    for o in objects:
+        for model in ("hard", "sfl"):
+            cells = []
+            for m in (4, 8, 16, 64):
+                r = pick(gap, o, model, m)
+                cells.append("-" if r is None else f"{g(fnum(r['q_inner']), 5)} / {g(fnum(r['q_outer']), 5)}")
+            t.append(f"| {o} | {model} | " + " | ".join(cells) + " |")
+    tables["Q_SUMMARY"] = "\n".join(t)
+    sj = [3, 4, 6, 8, 12, 16, 24, 32]
+    t = ["| object | K | " + " | ".join(f"J={j}" for j in sj) + " |", "|---|---|" + "---|" * len(sj)]
+    for o in objects:
+        for K in (1, 2, 3, 4, 6, 8):
+            cells = []
+            for j in sj:
+                r = pick(sfe, o, None, j, K)
+                cells.append("-" if r is None else g(fnum(r["rel_gap"]), 3) + ("" if r["arith"] == "exact" else "f"))
+            if any(c != "-" for c in cells):
+                t.append(f"| {o} | {K} | " + " | ".join(cells) + " |")
+    tables["SFE_SUMMARY"] = "\n".join(t)
 
     tables["GAP_HARD"] = gap_table(gap, "hard", "m")
     tables["GAP_SFL"] = gap_table(gap, "sfl", "m")
@@ -246,6 +286,33 @@ def main():
         t.append(f"| {k[0]} | {k[1]} | {g(fnum(ri['q_r']), 4)} | {k[2]} | {fi} | {ai} | {fo} | {ao} | {g(ratio, 4)} | "
                  f"{g(fnum(ri['seconds']), 2)}/{g(fnum(ro['seconds']), 2)} |")
     tables["ICR"] = "\n".join(t)
+
+    # summary numbers quoted in the prose
+    hs = [v for (o, mdl), v in fits.items() if v == v]
+    tables["SLOPE_RANGE"] = f"{g(min(hs), 3)} to {g(max(hs), 3)}" if hs else "-"
+    js = [v for (o, k), v in sfits.items() if k == "m_or_J" and v == v]
+    ks = [v for (o, k), v in sfits.items() if k == "K" and v == v]
+    tables["SFE_J_SLOPE_RANGE"] = f"{g(min(js), 3)} to {g(max(js), 3)}" if js else "-"
+    tables["SFE_K_SLOPE_RANGE"] = f"{g(min(ks), 3)} to {g(max(ks), 3)}" if ks else "-"
+
+    def frac(m):
+        rs = [r for r in dis if int(r["m"]) == m]
+        und = sum(int(r["undecided"]) for r in rs)
+        n = sum(int(r["samples"]) - int(r["float_failures"]) for r in rs)
+        return f"{und} of {n}" if n else "-"
+
+    tables["UND_FIRST"] = f"m = {ms[0]}: {frac(ms[0])}" if ms else "-"
+    tables["UND_LAST"] = f"m = {ms[-1]}: {frac(ms[-1])}" if ms else "-"
+    conf = sum(int(r["undecided_exact_confirmed"]) for r in dis)
+    chk = sum(int(r["undecided_exact_checked"]) for r in dis)
+    tables["UND_EXACT"] = f"{conf} of {chk}"
+    ratios = {}
+    for k in keys:
+        ri = [r for r in icr if (r["object"], r["m"], r["arith"]) == k and r["linearisation"] == "inner" and r["status"] == "ok"]
+        ro = [r for r in icr if (r["object"], r["m"], r["arith"]) == k and r["linearisation"] == "outer" and r["status"] == "ok"]
+        if ri and ro and fnum(ri[0]["area_total"]) > 0 and k[2] == "float":
+            ratios.setdefault(int(k[1]), []).append(fnum(ro[0]["area_total"]) / fnum(ri[0]["area_total"]))
+    tables["ICR_RATIOS"] = "; ".join(f"m = {m}: {g(min(v), 3)} to {g(max(v), 3)}" for m, v in sorted(ratios.items()))
 
     for k, v in tables.items():
         text = text.replace("{{" + k + "}}", v)

@@ -64,6 +64,14 @@ def region_stats(regions, area):
     return faces, ar
 
 
+def trivial(faces):
+    """True when every region is at most its starting face: nothing to compare."""
+    return all(n <= 1 for n in faces)
+
+
+NT = "not testable (regions are the starting faces only)"
+
+
 def fmt_regions(faces, ar):
     return " / ".join(f"{n} ({g(a, 3)})" for n, a in zip(faces, ar))
 
@@ -100,7 +108,7 @@ def main():
         smaller = all(x <= y for x, y in zip(fm, fn)) and sum(fm) < sum(fn)
         T[f"FIG3_{R}_RATIO"] = g(sum(am) / sum(an), 3) if sum(an) else "-"
         verdicts.append((f"Fig. 3 ({rule} rule): the lower friction coefficient gives smaller regions",
-                         "holds" if smaller else "does not hold",
+                         NT if trivial(fn) else ("holds" if smaller else "does not hold"),
                          f"minimal/nominal area {T[f'FIG3_{R}_RATIO']}; every minimal region inside its nominal one: {'yes' if sub else 'no'}"))
         for which, kind in (("nominal_regions", "nominal"), ("regions", "minimal")):
             render(box, os.path.join(work, f"fig3_{rule}.json"), which, f"{out}/fig3_{kind}_{rule}.png",
@@ -123,8 +131,21 @@ def main():
         T[f"FIG4_{R}_PER"] = ", ".join(g(100 * p, 3) + "%" for p in per)
         sup = all(set(b) <= set(a) for a, b in zip(rs["regions"], rh["regions"]))
         verdicts.append((f"Fig. 4 ({rule} rule): soft-finger (SFL) regions are larger than hard-finger regions",
-                         "holds" if mean_area > 0 and all(a >= b for a, b in zip(fs, fh)) else ("partly" if mean_area > 0 else "does not hold"),
+                         NT if trivial(fs) and trivial(fh) else
+                         ("holds" if mean_area > 0 and all(a >= b for a, b in zip(fs, fh)) else ("partly" if mean_area > 0 else "does not hold")),
                          f"mean per-region area increase {T[f'FIG4_{R}_AREA']}% (faces {T[f'FIG4_{R}_FACES']}%), paper 42%; every hard region inside the SFL one: {'yes' if sup else 'no'}"))
+        rows = ["| box | Q_s SFL / hard | SFL faces per region | hard faces per region | mean area increase | mean faces increase |",
+                "|---|---|---|---|---|---|"]
+        for sc, name in ((1, "20 x 15 x 10"), (0.5, "10 x 7.5 x 5"), (0.2, "4 x 3 x 2")):
+            suffix = "" if sc == 1 else f"_x{sc:g}"
+            a_s, a_h = load(work, f"fig4_sfl{suffix}_{rule}.json"), load(work, f"fig4_hard{suffix}_{rule}.json")
+            f_s, ar_s = region_stats(a_s["regions"], abox * sc * sc)
+            f_h, ar_h = region_stats(a_h["regions"], abox * sc * sc)
+            pa = [x / y - 1 for x, y in zip(ar_s, ar_h) if y > 0]
+            pf = [x / y - 1 for x, y in zip(f_s, f_h) if y > 0]
+            rows.append(f"| {name} | {g(a_s['q_s'], 5)} / {g(a_h['q_s'], 5)} | {' / '.join(map(str, f_s))} | "
+                        f"{' / '.join(map(str, f_h))} | {g(100 * float(np.mean(pa)), 3)} % | {g(100 * float(np.mean(pf)), 3)} % |")
+        T[f"FIG4_{R}_SIZES"] = "\n".join(rows)
         render(box, os.path.join(work, f"fig4_sfl_{rule}.json"), "regions", f"{out}/fig4_sfl_{rule}.png",
                f"Fig. 4 SFL ({rule} rule), mu = 0.3, mu_l = 0.5, Q_r = 0.03")
         render(box, os.path.join(work, f"fig4_hard_{rule}.json"), "regions", f"{out}/fig4_hard_{rule}.png",
@@ -151,11 +172,12 @@ def main():
         ok1 = sum(f1) <= sum(f0) and all(x <= y for x, y in zip(f1, f0))
         ok2 = sum(f2) <= sum(f1) and all(x <= y for x, y in zip(f2, f1))
         verdicts.append((f"Fig. 8 ({rule} rule): normal-direction uncertainty shrinks the regions",
-                         "holds" if ok1 and sum(f1) < sum(f0) else ("no change" if ok1 else "does not hold"),
+                         NT if trivial(f0) else ("holds" if ok1 and sum(f1) < sum(f0) else ("no change" if ok1 else "does not hold")),
                          f"total faces {sum(f0)} -> {sum(f1)}"))
         verdicts.append((f"Fig. 8 ({rule} rule): adding position uncertainty shrinks them further",
-                         "holds" if ok2 and sum(f2) < sum(f1) else ("no change" if ok2 else "does not hold"),
-                         f"total faces {sum(f1)} -> {sum(f2)}" + ("; empty regions: " + "; ".join(x for x in rb.get("empty_reasons", []) if x) if rb.get("empty") else "")))
+                         (NT + "; with dp the regions are empty") if trivial(f1) else
+                         ("holds" if ok2 and sum(f2) < sum(f1) else ("no change" if ok2 else "does not hold")),
+                         f"total faces {sum(f1)} -> {sum(f2)}" + ("; empty regions: " + "; ".join(sorted({x for x in rb.get("empty_reasons", []) if x})) if rb.get("empty") else "")))
         for res, which, kind in ((f"fig8_normal_{rule}.json", "nominal_regions", "nominal"),
                                  (f"fig8_normal_{rule}.json", "regions", "minimal_normal"),
                                  (f"fig8_both_{rule}.json", "regions", "minimal_normal_position")):

@@ -10,6 +10,7 @@ BUILD=${BUILD:-build-l}
 TEST_DATA=${TEST_DATA:-build/test-data}
 OUT=papers/linearisation
 [ -f "$TEST_DATA/elephant.off" ] || scripts/fetch_test_data.sh
+[ -f "$BUILD/CMakeCache.txt" ] || cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build "$BUILD" --target linearisation
 mkdir -p "$OUT"
 "$BUILD/benchmarks/linearisation" --data data --test-data "$TEST_DATA" --out "$OUT" "$@" 2> "$OUT/run.log"

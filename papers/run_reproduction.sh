@@ -12,6 +12,7 @@ WORK=${WORK:-$BUILD/reproduction}
 OUT=papers/reproduction
 CG="$BUILD/certgrasp"
 PY=/usr/bin/python3
+[ -f "$BUILD/CMakeCache.txt" ] || cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build "$BUILD" --target certgrasp_cli
 mkdir -p "$WORK" "$OUT"
 $PY papers/make_objects.py "$WORK" > "$WORK/objects.txt"
@@ -34,6 +35,13 @@ for rule in paper primitive; do
       --rule $rule --out "$WORK/fig4_sfl_$rule.json" -q
   "$CG" icr --mesh "$BOX" --contacts "$GB" --model hard --mu 0.3 --edges 8 --qr 0.03 \
       --rule $rule --out "$WORK/fig4_hard_$rule.json" -q
+  # Fig. 4 on the same mesh scaled by 0.5 and 0.2 (same start faces): size dependence.
+  for sc in 0.5 0.2; do
+    "$CG" icr --mesh "$WORK/parallelepiped_x$sc.off" --contacts "$GB" --model sfl --mu 0.3 --mu-torsion 0.5 \
+        --edges 8 --qr 0.03 --rule $rule --out "$WORK/fig4_sfl_x${sc}_$rule.json" -q
+    "$CG" icr --mesh "$WORK/parallelepiped_x$sc.off" --contacts "$GB" --model hard --mu 0.3 \
+        --edges 8 --qr 0.03 --rule $rule --out "$WORK/fig4_hard_x${sc}_$rule.json" -q
+  done
   # Fig. 8: mu = 0.3, m = 8, Q_r = 0.05, theta = 3 deg; then theta = 3 deg and dp = 0.5.
   "$CG" icr --mesh "$PART" --contacts "$GP" --mu 0.3 --edges 8 --qr 0.05 --normal-uncertainty 3 \
       --rule $rule --out "$WORK/fig8_normal_$rule.json" -q

@@ -3,6 +3,7 @@
 // run_linearisation.sh turns them into plots and papers/linearisation.md.
 //
 //   linearisation --data data --test-data build/test-data --out DIR [--exact-max-prims 26]
+//                 [--float-max-prims 250]
 //                 [--samples 100] [--parts grasps,gap,sfe,disagree,icr] [--quick]
 //
 // Every quality is computed from the library API (primitive_wrenches, convex_hull,
@@ -67,21 +68,44 @@ struct QResult {
   double seconds = 0;
   std::size_t facets = 0;
   bool ok = true;
+  double joggle = 0;  // float only: relative perturbation needed after qhull failures (0: none)
 };
 
+// Float: when qhull fails (it does on some large SFL/SFE sets: many primitives on one circle
+// about a common centre), retry with every coordinate moved by a seeded random relative
+// perturbation of at most 1e-10, 1e-9, 1e-8 (far below the gaps measured); the row records it.
 template <class T>
 QResult quality(const Object& o, const std::vector<int>& grasp, const ContactModel& model) {
   QResult r;
   const auto t0 = Clock::now();
-  try {
-    const auto w = primitive_wrenches<T>(o.obj->contacts<T>(grasp), model, o.obj->torque_frame<T>());
-    const auto c = evaluate_closure(convex_hull<T>(w.wrenches));
-    r.status = to_string(c.status);
-    r.q = c.quality;
-    r.facets = c.num_facets;
-  } catch (const HullError& e) {
-    r.status = "hull_error";
-    r.ok = false;
+  const auto w = primitive_wrenches<T>(o.obj->contacts<T>(grasp), model, o.obj->torque_frame<T>());
+  const int attempts = is_exact_v<T> ? 1 : 4;
+  for (int attempt = 0; attempt < attempts; ++attempt) {
+    try {
+      std::vector<Wrench<T>> pts = w.wrenches;
+      double eps = 0;
+      if constexpr (!is_exact_v<T>) {
+        if (attempt > 0) {
+          eps = std::pow(10.0, -11 + attempt);
+          std::mt19937_64 rng(static_cast<std::uint64_t>(attempt));
+          std::uniform_real_distribution<double> u(-1.0, 1.0);
+          for (auto& p : pts)
+            for (auto& x : p) x += eps * u(rng) * std::max(1.0, std::abs(x));
+        }
+      }
+      const auto c = evaluate_closure(convex_hull<T>(pts));
+      r.status = to_string(c.status);
+      r.q = c.quality;
+      r.facets = c.num_facets;
+      r.ok = true;
+      r.joggle = eps;
+      break;
+    } catch (const HullError& e) {
+      r.status = "hull_error";
+      r.ok = false;
+      std::cerr << "hull error (" << o.name << ", " << to_string(model.type()) << ' ' << model.edges()
+                << '/' << model.latitudes() << ", attempt " << attempt << "): " << e.what() << '\n';
+    }
   }
   r.seconds = seconds_since(t0);
   return r;
@@ -90,6 +114,7 @@ QResult quality(const Object& o, const std::vector<int>& grasp, const ContactMod
 struct Options {
   std::string data = "data", test_data = "build/test-data", out = "linearisation-out";
   int exact_max_prims = 26;
+  int float_max_prims = 250;
   int samples = 100;
   std::string parts = "grasps,gap,sfe,disagree,icr";
   bool quick = false;
@@ -153,7 +178,7 @@ void write_gap_row(std::ofstream& csv, const Object& o, const std::string& type,
       << in.primitives_per_contact() << ',' << arith << ',' << qi.status << ',' << qo.status << ','
       << format_double(qi.q) << ',' << format_double(qo.q) << ',' << format_double(gap) << ','
       << qi.facets << ',' << qo.facets << ',' << format_double(qi.seconds) << ','
-      << format_double(qo.seconds) << '\n';
+      << format_double(qo.seconds) << ',' << format_double(std::max(qi.joggle, qo.joggle)) << '\n';
   csv.flush();
 }
 
@@ -161,7 +186,7 @@ void run_point(std::ofstream& csv, const Options& opt, const Object& o, const st
                int m, int K) {
   const ContactModel in = make_model(type, o.mu_t, m, K, Linearisation::inner);
   const ContactModel out = make_model(type, o.mu_t, m, K, Linearisation::outer);
-  {
+  if (in.primitives_per_contact() <= opt.float_max_prims) {
     const auto qi = quality<Float>(o, o.grasp, in);
     const auto qo = quality<Float>(o, o.grasp, out);
     write_gap_row(csv, o, type, m, K, "float", in, qi, qo);
@@ -175,7 +200,7 @@ void run_point(std::ofstream& csv, const Options& opt, const Object& o, const st
 
 const char* kGapHeader =
     "object,kind,model,m_or_J,K,primitives_per_contact,arith,status_inner,status_outer,q_inner,"
-    "q_outer,rel_gap,facets_inner,facets_outer,seconds_inner,seconds_outer\n";
+    "q_outer,rel_gap,facets_inner,facets_outer,seconds_inner,seconds_outer,joggle\n";
 
 void part_gap(const Options& opt, const std::vector<Object>& objs) {
   std::ofstream csv(opt.out + "/gap_hard_sfl.csv");
@@ -210,13 +235,15 @@ void part_sfe(const Options& opt, const std::vector<Object>& objs) {
 }
 
 // Random 4-contact grasps (uniform over faces); inner vs outer status per m, float; every
-// disagreement with <= exact_max_prims primitives is re-checked exactly.
+// disagreement with <= 10 primitives per contact is re-checked exactly.
 void part_disagree(const Options& opt, const std::vector<Object>& objs) {
   std::ofstream csv(opt.out + "/disagreement.csv");
   csv << "object,model,m,samples,fc_inner,fc_outer,undecided,undecided_exact_checked,"
-         "undecided_exact_confirmed,float_failures,seconds\n";
-  std::vector<int> ms = {3, 4, 6, 8, 12, 16, 32, 64};
+         "undecided_exact_confirmed,float_failures,joggled,seconds\n";
+  // m <= 16: one float hull at m = 64 takes seconds here, times 100 grasps x 20 cases.
+  std::vector<int> ms = {3, 4, 5, 6, 8, 10, 12, 16};
   if (opt.quick) ms = {3, 8};
+  const int recheck_max = std::min(opt.exact_max_prims, 10);  // exact re-checks up to m = 8 (hard)
   for (const auto& o : objs) {
     std::mt19937_64 rng(12345);
     std::vector<std::vector<int>> grasps;
@@ -234,7 +261,7 @@ void part_disagree(const Options& opt, const std::vector<Object>& objs) {
         const auto t0 = Clock::now();
         const ContactModel in = make_model(type, o.mu_t, m, 0, Linearisation::inner);
         const ContactModel out = make_model(type, o.mu_t, m, 0, Linearisation::outer);
-        int fci = 0, fco = 0, und = 0, checked = 0, confirmed = 0, failures = 0;
+        int fci = 0, fco = 0, und = 0, checked = 0, confirmed = 0, failures = 0, joggled = 0;
         for (const auto& g : grasps) {
           QResult qi, qo;
           try {
@@ -245,12 +272,13 @@ void part_disagree(const Options& opt, const std::vector<Object>& objs) {
             continue;
           }
           if (!qi.ok || !qo.ok) { ++failures; continue; }
+          joggled += (qi.joggle > 0 || qo.joggle > 0);
           const bool a = qi.status == "interior", b = qo.status == "interior";
           fci += a;
           fco += b;
           if (a != b) {
             ++und;
-            if (in.primitives_per_contact() <= opt.exact_max_prims) {
+            if (in.primitives_per_contact() <= recheck_max) {
               ++checked;
               const auto ei = quality<Exact>(o, g, in);
               const auto eo = quality<Exact>(o, g, out);
@@ -260,7 +288,7 @@ void part_disagree(const Options& opt, const std::vector<Object>& objs) {
         }
         csv << o.name << ',' << type << ',' << m << ',' << grasps.size() << ',' << fci << ','
             << fco << ',' << und << ',' << checked << ',' << confirmed << ',' << failures << ','
-            << format_double(seconds_since(t0)) << '\n';
+            << joggled << ',' << format_double(seconds_since(t0)) << '\n';
         csv.flush();
         std::cerr << "disagree " << o.name << ' ' << type << " m=" << m << " undecided " << und
                   << '\n';
@@ -335,12 +363,13 @@ int main(int argc, char** argv) {
     else if (a == "--test-data") opt.test_data = next();
     else if (a == "--out") opt.out = next();
     else if (a == "--exact-max-prims") opt.exact_max_prims = std::stoi(next());
+    else if (a == "--float-max-prims") opt.float_max_prims = std::stoi(next());
     else if (a == "--samples") opt.samples = std::stoi(next());
     else if (a == "--parts") opt.parts = next();
     else if (a == "--quick") opt.quick = true;
     else {
       std::cerr << "usage: linearisation [--data DIR] [--test-data DIR] [--out DIR] "
-                   "[--exact-max-prims N] [--samples S] [--parts grasps,gap,sfe,disagree,icr] "
+                   "[--exact-max-prims N] [--float-max-prims N] [--samples S] [--parts grasps,gap,sfe,disagree,icr] "
                    "[--quick]\n";
       return a == "--help" ? 0 : 1;
     }
