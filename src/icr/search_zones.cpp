@@ -51,6 +51,7 @@ SearchZones<T> search_zones(const ConvexHull<T>& hull, const WrenchSet<T>& w, co
       Exact t = zf.threshold;
       mpq_div_2exp(t.get_mpq_t(), t.get_mpq_t(), static_cast<unsigned long>(2 * bits));
       const double td = t.get_d();
+      zf.filter_threshold = td;
       zf.filter_root_threshold = std::sqrt(td);
       // A threshold near the bottom of the double range has lost its relative precision.
       zf.filter_usable = ok && std::isfinite(td) && (sgn(t) == 0 || td >= 0x1p-900);
@@ -129,7 +130,7 @@ bool in_zone_halfspace(const SearchZones<T>& z, int facet, const Wrench<T>& x, Z
   const ZoneFacet<T>& f = z.facets[facet];
   if (counters) ++counters->tests;
   if constexpr (is_exact_v<T>) {
-    if (!z.robust()) {
+    if (!z.robust() && z.use_filters) {
       const std::array<double, 6> xd = to_filter(x);
       if (finite_filter_input(xd)) {
         const int decided = filter_zone_test(f, xd);

@@ -208,6 +208,50 @@ TEST(IcrRegionGrowing, GrowRegionKeepStartAndRange) {
   EXPECT_THROW(grow_region(box(), m, prim, 0, static_cast<int>(box().num_points()), true), InputError);
 }
 
+// The filters of the filtered mode (interval primitives, Kleene logic, semi-static zone tests)
+// give the regions of the all-rational path, on every model, both linearisations and both rules.
+// At alpha = 1 a start point whose wrench lies on the closest facet sits exactly on that zone's
+// threshold: there the intervals cannot decide and the exact path must take over.
+TEST(IcrRegionGrowing, FilteredAndExactGrowTheSameRegions) {
+  const std::vector<ContactModel> models = {hard4(), sfl4(), ContactModel::hard(rat(3, 10), 5, Linearisation::outer),
+                                            ContactModel::sfe(rat(1, 2), rat(1, 5), 3, 2)};
+  std::size_t tested = 0, exact_points = 0, exact_at_alpha_one = 0;
+  for (const GraspObject* object : {&box(), &ellipsoid()}) {
+    const std::vector<int>& start = start_of(*object);
+    for (const ContactModel& m : models) {
+      const WrenchSet<Exact> w = primitive_wrenches(object->contacts<Exact>(start), m, object->torque_frame<Exact>());
+      const ConvexHull<Exact> hull = convex_hull(w.wrenches);
+      const ClosureResult<Exact> c = evaluate_closure(hull);
+      if (!c.force_closure()) continue;
+      for (InclusionRule rule : {InclusionRule::primitive, InclusionRule::paper}) {
+        for (const Exact& alpha2 : {rat(1, 4), Exact(1)}) {
+          SearchZones<Exact> exact = search_zones(hull, w, c.quality_squared * alpha2, rule);
+          SearchZones<Exact> filtered = exact;
+          filtered.use_filters = true;
+          const bool keep_start = alpha2 != 1;  // at alpha = 1 only the start points are tested
+          for (int i = 0; i < static_cast<int>(start.size()); ++i) {
+            GrowthStats se, sf;
+            const auto re = grow_region(*object, m, exact, i, start[i], keep_start, &se);
+            const auto rf = grow_region(*object, m, filtered, i, start[i], keep_start, &sf);
+            EXPECT_EQ(rf, re) << to_string(rule) << " contact " << i;
+            EXPECT_EQ(se.points_exact, 0u);
+            EXPECT_EQ(se.zone_tests.exact_fallbacks, 0u);
+            tested += sf.points_tested;
+            exact_points += sf.points_exact;
+            if (!keep_start) exact_at_alpha_one += sf.points_exact;
+          }
+          if (!keep_start) break;
+        }
+      }
+    }
+  }
+  EXPECT_GT(tested, 0u);
+  EXPECT_LT(exact_points * 20, tested) << "the intervals should settle most points";
+  EXPECT_GT(exact_at_alpha_one, 0u) << "points exactly on a threshold must reach the exact path";
+  ::testing::Test::RecordProperty("points_tested", static_cast<int>(tested));
+  ::testing::Test::RecordProperty("points_left_to_exact", static_cast<int>(exact_points));
+}
+
 TEST(IcrRegionGrowing, PointWrenchesAreTheGraspGenerator) {
   // point_wrenches(p) must be exactly the wrenches primitive_wrenches gives a grasp at p.
   for (const ContactModel& m : {hard4(), sfl4(), ContactModel::sfe(rat(1, 2), rat(1, 5), 4, 2)}) {

@@ -14,7 +14,8 @@ namespace certgrasp {
 struct GrowthStats {
   std::size_t points_tested = 0;
   std::size_t points_skipped = 0;  ///< zero-normal (degenerate) points never join
-  ZoneTestCounters zone_tests;     ///< exact mode: zone tests and those the double filter left to rationals
+  ZoneTestCounters zone_tests;     ///< exact mode: zone tests and those the double filters left to rationals
+  std::size_t points_exact = 0;    ///< exact mode: points the interval filter left to the exact path
 };
 
 /// The primitive wrenches of the object's point `index` under `model` (primitives x 6).

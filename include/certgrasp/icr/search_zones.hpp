@@ -42,6 +42,7 @@ struct ZoneFacet {
   /// two 2^-e so that |a_i| <= 1, rounded to double, and sqrt(Q_r^2 |a|^2 2^-2e) rounded.
   std::array<double, 6> filter_normal{};
   double filter_root_threshold = 0;
+  double filter_threshold = 0;  ///< Q_r^2 |a|^2 2^-2e truncated to double (an enclosure's lower end)
   bool filter_usable = false;
 };
 
@@ -54,6 +55,9 @@ struct SearchZones {
   /// Position uncertainty: the robust test uses c = (dp / rho)^2 (exact) or dp / rho (float).
   T position_term = T(0);
   bool robust() const { return sign_of(position_term) != 0; }
+  /// Exact mode only: the double and interval filters answer first (Arithmetic::filtered);
+  /// false decides every zone test in rationals (Arithmetic::exact). The same regions.
+  bool use_filters = false;
 };
 
 /// Builds the zones from the hull of the starting grasp's wrenches `w`.
