@@ -287,12 +287,44 @@ def main():
                  f"{g(fnum(ri['seconds']), 2)}/{g(fnum(ro['seconds']), 2)} |")
     tables["ICR"] = "\n".join(t)
 
+    # exact vs float agreement
+    worst, npairs = 0.0, 0
+    for data in (gap, sfe):
+        ex = {(r["object"], r["model"], r["m_or_J"], r["K"]): r for r in data if r["arith"] == "exact"}
+        for r in data:
+            k = (r["object"], r["model"], r["m_or_J"], r["K"])
+            if r["arith"] == "float" and k in ex and fnum(r.get("joggle", "0")) == 0:
+                for c in ("q_inner", "q_outer"):
+                    a, b = fnum(r[c]), fnum(ex[k][c])
+                    if b > 0:
+                        worst = max(worst, abs(a - b) / b)
+                        npairs += 1
+    tables["EXACT_FLOAT_AGREE"] = f"the largest relative difference over {npairs} pairs is {g(worst, 2)}"
+    same, diff = 0, 0
+    exr = {(r["object"], r["m"], r["linearisation"]): r for r in icr if r["arith"] == "exact"}
+    for r in icr:
+        k = (r["object"], r["m"], r["linearisation"])
+        if r["arith"] == "float" and k in exr:
+            if r["faces_per_region"] == exr[k]["faces_per_region"]:
+                same += 1
+            else:
+                diff += 1
+    tables["ICR_AGREE"] = f"{same} of {same + diff} exact/float pairs have identical region sizes"
+
     # summary numbers quoted in the prose
     hs = [v for (o, mdl), v in fits.items() if v == v]
     tables["SLOPE_RANGE"] = f"{g(min(hs), 3)} to {g(max(hs), 3)}" if hs else "-"
     js = [v for (o, k), v in sfits.items() if k == "m_or_J" and v == v]
     ks = [v for (o, k), v in sfits.items() if k == "K" and v == v]
     tables["SFE_J_SLOPE_RANGE"] = f"{g(min(js), 3)} to {g(max(js), 3)}" if js else "-"
+    diag = []
+    for r in sfe:
+        if r["object"] == objects[0] and r["arith"] == "float" and int(r["m_or_J"]) == 4 * int(r["K"]) \
+                and r["status_inner"] == "interior" and r["status_outer"] == "interior":
+            diag.append((int(r["m_or_J"]), fnum(r["rel_gap"])))
+    diag.sort()
+    tables["SFE_DIAG"] = (f"{objects[0]}, J = 4K, points " + ", ".join(f"(J={j}: {g(y, 3)})" for j, y in diag) +
+                          f": slope in J {g(slope([j for j, _ in diag], [y for _, y in diag]), 3)}") if len(diag) >= 2 else "-"
     tables["SFE_K_SLOPE_RANGE"] = f"{g(min(ks), 3)} to {g(max(ks), 3)}" if ks else "-"
 
     def frac(m):
@@ -306,6 +338,14 @@ def main():
     conf = sum(int(r["undecided_exact_confirmed"]) for r in dis)
     chk = sum(int(r["undecided_exact_checked"]) for r in dis)
     tables["UND_EXACT"] = f"{conf} of {chk}"
+    if conf == chk:
+        tables["UND_EXACT_SENTENCE"] = (f"Every undecided grasp that was re-checked exactly ({chk}) is undecided in exact "
+                                        "arithmetic too, so these are disagreements of the two linearisations, not float noise.")
+    else:
+        tables["UND_EXACT_SENTENCE"] = (f"Of the {chk} undecided grasps re-checked exactly, {conf} are undecided in exact "
+                                        f"arithmetic too; the other {chk - conf} are float artefacts (in exact arithmetic "
+                                        "inner and outer agree; the float status of a grasp with the origin very near a "
+                                        "facet is not reliable), so the float counts slightly overstate the disagreement.")
     ratios = {}
     for k in keys:
         ri = [r for r in icr if (r["object"], r["m"], r["arith"]) == k and r["linearisation"] == "inner" and r["status"] == "ok"]
