@@ -190,7 +190,8 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
     j["zone_position_uncertainty_over_rho"] = to_string(Exact(cert.dp / object.rho()));
   }
   j["timings"] = {{"setup_seconds", setup}, {"total_seconds", total},
-                  {"hull_seconds", cert.seconds_hull}, {"growing_seconds", cert.seconds_growing}};
+                  {"hull_seconds", cert.seconds_hull}, {"zones_seconds", cert.seconds_zones},
+                  {"growing_seconds", cert.seconds_growing}};
   std::vector<std::string> notes = object.notes();
   if (arith == Arithmetic::filtered) {
     // Decisions the double filters proved, and those left to rationals: hull certificates,

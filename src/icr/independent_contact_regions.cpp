@@ -87,6 +87,8 @@ RegionSet<T> region_set(const GraspObject& object, const IcrSettings& s, const C
   t0 = Clock::now();
   rs.zones = search_zones(hull, w, qr_squared, s.rule, Exact(dp / object.rho()));
   rs.zones->use_filters = s.arithmetic == Arithmetic::filtered;
+  rs.seconds_zones = since(t0);
+  t0 = Clock::now();
   const bool keep_start = sgn(dp) == 0;
   for (std::size_t i = 0; i < n; ++i) {
     rs.regions[i] = grow_region(object, model, *rs.zones, static_cast<int>(i), s.contacts[i], keep_start,

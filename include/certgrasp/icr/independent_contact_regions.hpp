@@ -39,7 +39,9 @@ struct RegionSet {
   std::vector<std::string> empty_reasons; ///< per contact, empty unless the region is empty
   std::optional<SearchZones<T>> zones;    ///< absent when the start grasp fails under this mu
   std::vector<GrowthStats> stats;
-  double seconds_hull = 0, seconds_growing = 0;
+  double seconds_hull = 0;     ///< wrenches, hull and closure of the start grasp
+  double seconds_zones = 0;    ///< search zones F(i) and their thresholds
+  double seconds_growing = 0;  ///< region growing (the n breadth-first searches)
   bool empty() const;
 };
 
