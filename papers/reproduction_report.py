@@ -58,6 +58,38 @@ class Renderer:
                         "--set", which, "--title", title], check=True)
 
 
+def paper_rule_diagnosis(cg, work, mesh, result_name, model_args):
+    """For each contact i: |F(i)| and the largest number of zone half-spaces H_k, k in F(i), that
+    one primitive wrench of the STARTING point satisfies (exact, Fractions). The paper's rule
+    needs all of them for some wrench."""
+    from fractions import Fraction as Fr
+    r = load(work, result_name)
+    dump = os.path.join(work, result_name + ".wrenches.txt")
+    subprocess.run([cg, "quality", "--mesh", mesh, "--contacts", ",".join(map(str, r["contacts"])), *model_args,
+                    "--dump-wrenches", dump], check=True, capture_output=True)
+    ws = []
+    with open(dump) as f:
+        for line in f:
+            t = line.split()
+            ws.append((int(t[0]), [Fr(x) for x in t[1:7]]))
+    out = []
+    for i, z in enumerate(r["zones"]):
+        thr = Fr(z["threshold_squared"])
+        F = [[Fr(x) for x in fc["normal"]] for fc in z["facets"]]
+        best = 0
+        for c, w in ws:
+            if c != i:
+                continue
+            n = 0
+            for a in F:
+                d = sum(x * y for x, y in zip(a, w))
+                if d > 0 and d * d > thr * sum(x * x for x in a):
+                    n += 1
+            best = max(best, n)
+        out.append((len(F), best))
+    return out
+
+
 def region_stats(regions, area):
     faces = [len(r) for r in regions]
     ar = [float(sum(area[f] for f in r)) for r in regions]
@@ -184,6 +216,11 @@ def main():
             render(part, os.path.join(work, res), which, f"{out}/fig8_{kind}_{rule}.png",
                    f"Fig. 8 {kind.replace('_', ' ')} ({rule} rule)")
 
+    diag = paper_rule_diagnosis(cg, work, box, "fig4_hard_paper.json", ["--mu", "0.3", "--edges", "8"])
+    diag_s = paper_rule_diagnosis(cg, work, box, "fig4_sfl_paper.json",
+                                  ["--model", "sfl", "--mu", "0.3", "--mu-torsion", "0.5", "--edges", "8"])
+    T["PAPER_DIAG"] = ("hard finger: " + ", ".join(f"{b} of {n}" for n, b in diag) +
+                       "; SFL: " + ", ".join(f"{b} of {n}" for n, b in diag_s))
     T["VERDICTS"] = "\n".join(["| claim | verdict | evidence |", "|---|---|---|"] +
                               [f"| {a} | {b} | {c} |" for a, b, c in verdicts])
     T["RENDERER"] = render.name
