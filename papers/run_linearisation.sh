@@ -1,17 +1,19 @@
 #!/bin/sh
 # Regenerates papers/linearisation.md, its CSV files and plots (issue 6, deliverable 1).
-#   papers/run_linearisation.sh            (from the repository root; about 20-30 min on one core)
+#   papers/run_linearisation.sh            (from the repository root; about an hour on a shared 2-core machine)
 # Needs: the build in build-l (or BUILD=dir), the real meshes in build/test-data
 # (scripts/fetch_test_data.sh), Debian's /usr/bin/python3 with python3-matplotlib.
-# Extra arguments go to the C++ program (e.g. --quick for a smoke run).
+# Extra arguments go to the C++ program (e.g. --quick for a smoke run, with OUT=dir MD=file
+# so that the committed results are not overwritten).
 set -eu
 cd "$(dirname "$0")/.."
 BUILD=${BUILD:-build-l}
 TEST_DATA=${TEST_DATA:-build/test-data}
-OUT=papers/linearisation
-[ -f "$TEST_DATA/elephant.off" ] || scripts/fetch_test_data.sh
+OUT=${OUT:-papers/linearisation}
+MD=${MD:-papers/linearisation.md}
+[ -f "$TEST_DATA/elephant.off" ] || scripts/fetch_test_data.sh "$TEST_DATA"
 [ -f "$BUILD/CMakeCache.txt" ] || cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build "$BUILD" --target linearisation
 mkdir -p "$OUT"
 "$BUILD/benchmarks/linearisation" --data data --test-data "$TEST_DATA" --out "$OUT" "$@" 2> "$OUT/run.log"
-/usr/bin/python3 papers/plot_linearisation.py "$OUT" papers/linearisation.md
+/usr/bin/python3 papers/plot_linearisation.py "$OUT" "$MD"
