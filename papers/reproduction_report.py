@@ -224,6 +224,8 @@ def main():
     T["VERDICTS"] = "\n".join(["| claim | verdict | evidence |", "|---|---|---|"] +
                               [f"| {a} | {b} | {c} |" for a, b, c in verdicts])
     T["RENDERER"] = render.name
+    f25 = os.path.join(work, "fig2_fig5.txt")
+    T["FIG25"] = open(f25).read().strip().split("gives ", 1)[-1] if os.path.exists(f25) else "-"
     t3 = load(work, "fig3_paper.json")["timings"]
     T["TIME_FIG3"] = g(t3["total_seconds"], 3)
     text = open(os.path.join(HERE, "reproduction_text.md")).read()

@@ -49,4 +49,6 @@ for rule in paper primitive; do
       --position-uncertainty 0.5 --rule $rule --out "$WORK/fig8_both_$rule.json" -q
 done
 
+# Fig. 2 and 5 in 2D (plain geometry, optional in the issue).
+$PY papers/fig2_fig5_2d.py "$OUT" > "$WORK/fig2_fig5.txt"
 $PY papers/reproduction_report.py "$WORK" "$OUT" papers/reproduction.md "$CG"
