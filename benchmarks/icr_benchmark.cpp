@@ -95,6 +95,7 @@ void grow(benchmark::State& state, Arithmetic mode) {
   const Scene& sc = scene(static_cast<int>(state.range(0)));
   IcrSettings s{model(), sc.start, Exact(1, 2), {}, InclusionRule::primitive, {}};
   s.arithmetic = mode;
+  s.threads = static_cast<int>(state.range(1));
   std::size_t tested = 0, zone_tests = 0, exact_points = 0, zone_exact = 0, region_points = 0;
   for (auto _ : state) {
     const IcrResult<T> r = independent_contact_regions<T>(*sc.object, s);
@@ -130,7 +131,12 @@ int max_level() {
 
 }  // namespace
 
-BENCHMARK(BM_GrowFiltered)->DenseRange(1, max_level())->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_GrowFloat)->DenseRange(1, max_level())->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_GrowExact)->DenseRange(1, 2)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+// Arguments: subdivision level, threads growing the regions.
+BENCHMARK(BM_GrowFiltered)
+    ->ArgsProduct({benchmark::CreateDenseRange(1, max_level(), 1), {1, 2}})
+    ->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GrowFloat)
+    ->ArgsProduct({benchmark::CreateDenseRange(1, max_level(), 1), {1, 2}})
+    ->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GrowExact)->ArgsProduct({{1, 2}, {1}})->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

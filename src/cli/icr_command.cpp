@@ -28,6 +28,7 @@ struct IcrOptions {
   std::string fingers = "4";
   std::string seed = "1";
   std::string restarts = "8";
+  std::string threads = "0";
   bool quiet = false;
 };
 
@@ -108,6 +109,7 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
   s.uncertainty.dp = parse_rational(o.dp, "position-uncertainty");
   s.uncertainty.validate();
   s.arithmetic = arith;
+  s.threads = parse_int(o.threads, "threads", 0, 1024);
   const GraspObject object = o.model.object();
   Json synthesis;
   if (auto_contacts) {
@@ -276,6 +278,8 @@ void register_icr(CLI::App& app, int& result) {
   sub->add_option("--arith", opts->arith, "arithmetic: filtered (exact answers, double filter in front), exact or float")->capture_default_str();
   sub->add_option("--out", opts->out, "RESULT.json ('-' for stdout)")->required();
   sub->add_option("--ply", opts->ply, "write the mesh with the regions coloured (PLY)");
+  sub->add_option("--threads", opts->threads, "threads growing the regions side by side (0: all cores)")
+      ->capture_default_str();
   sub->add_flag("--quiet,-q", opts->quiet, "no summary on stderr");
   sub->callback([opts, &result]() { result = run(*opts); });
 }

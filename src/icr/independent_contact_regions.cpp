@@ -1,7 +1,11 @@
 #include "certgrasp/icr/independent_contact_regions.hpp"
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
+#include <thread>
 
 #include "certgrasp/errors.hpp"
 
@@ -90,9 +94,29 @@ RegionSet<T> region_set(const GraspObject& object, const IcrSettings& s, const C
   rs.seconds_zones = since(t0);
   t0 = Clock::now();
   const bool keep_start = sgn(dp) == 0;
+  // The n regions are independent: grown on up to `threads` threads, each writing its own slot.
+  const std::size_t workers =
+      std::min<std::size_t>(n, s.threads > 0 ? static_cast<std::size_t>(s.threads)
+                                             : std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::exception_ptr> errors(n);
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i = next++; i < n; i = next++) {
+      try {
+        rs.regions[i] = grow_region(object, model, *rs.zones, static_cast<int>(i), s.contacts[i], keep_start,
+                                    &rs.stats[i]);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < workers; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
   for (std::size_t i = 0; i < n; ++i) {
-    rs.regions[i] = grow_region(object, model, *rs.zones, static_cast<int>(i), s.contacts[i], keep_start,
-                                &rs.stats[i]);
     if (rs.regions[i].empty())
       rs.empty_reasons[i] = "the starting contact fails the robust zone test under position uncertainty dp = " +
                             format_double(to_double(dp));

@@ -58,29 +58,24 @@ struct IntervalZones {
     const TorqueFrame<Exact> frame = object.torque_frame<Exact>();
     for (int i = 0; i < 3; ++i) center[i] = enclose(frame.center[i]);
     inv_rho = enclose(Exact(1) / frame.rho);
+    // Facet data scaled by 2^-bits (|a_i| <= 1) and truncated or rounded to double: the exact
+    // scaled value lies within one ulp, so [prev, next] encloses it.
+    auto around = [](double d) { return Interval(std::nextafter(d, -HUGE_VAL), std::nextafter(d, HUGE_VAL)); };
     for (int k : cz.facets) {
       const ZoneFacet<Exact>& f = zones.facets[k];
-      std::array<Interval, 6> a;
-      if (f.filter_usable) {
-        // The semi-static filter's data, truncated to double: the exact value is within an ulp.
-        for (int i = 0; i < 6; ++i)
-          a[i] = Interval(std::nextafter(f.filter_normal[i], -HUGE_VAL), std::nextafter(f.filter_normal[i], HUGE_VAL));
-        normals.push_back(a);
-        thresholds.push_back(Interval(f.filter_threshold, std::nextafter(f.filter_threshold, HUGE_VAL)));
-        continue;
-      }
       long bits = 0;
       for (const auto& x : f.normal)
         bits = std::max<long>(bits, static_cast<long>(mpz_sizeinbase(x.get_num_mpz_t(), 2)));
+      std::array<Interval, 6> a;
       for (int i = 0; i < 6; ++i) {
-        Exact scaled = f.normal[i];
-        mpq_div_2exp(scaled.get_mpq_t(), scaled.get_mpq_t(), static_cast<unsigned long>(bits));
-        a[i] = enclose(scaled);
+        long e = 0;
+        const double m = mpz_get_d_2exp(&e, f.normal[i].get_num_mpz_t());
+        a[i] = around(std::ldexp(m, static_cast<int>(std::max<long>(e - bits, -2000))));
       }
       Exact t = f.threshold;
       mpq_div_2exp(t.get_mpq_t(), t.get_mpq_t(), static_cast<unsigned long>(2 * bits));
       normals.push_back(a);
-      thresholds.push_back(enclose(t));
+      thresholds.push_back(around(t.get_d()));
     }
   }
   bool inner;

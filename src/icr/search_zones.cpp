@@ -51,7 +51,6 @@ SearchZones<T> search_zones(const ConvexHull<T>& hull, const WrenchSet<T>& w, co
       Exact t = zf.threshold;
       mpq_div_2exp(t.get_mpq_t(), t.get_mpq_t(), static_cast<unsigned long>(2 * bits));
       const double td = t.get_d();
-      zf.filter_threshold = td;
       zf.filter_root_threshold = std::sqrt(td);
       // A threshold near the bottom of the double range has lost its relative precision.
       zf.filter_usable = ok && std::isfinite(td) && (sgn(t) == 0 || td >= 0x1p-900);

@@ -25,6 +25,8 @@ struct IcrSettings {
   /// Exact results (T = Exact): the hull engine, Arithmetic::filtered (default) or ::exact; the
   /// regions are the same. Ignored for T = Float.
   Arithmetic arithmetic = Arithmetic::filtered;
+  /// Threads growing the n regions side by side: 0 = the hardware's, 1 = serial. Same result.
+  int threads = 0;
 };
 
 /// One family of regions (nominal, minimal or maximal) with everything needed to re-check it.

@@ -42,7 +42,6 @@ struct ZoneFacet {
   /// two 2^-e so that |a_i| <= 1, rounded to double, and sqrt(Q_r^2 |a|^2 2^-2e) rounded.
   std::array<double, 6> filter_normal{};
   double filter_root_threshold = 0;
-  double filter_threshold = 0;  ///< Q_r^2 |a|^2 2^-2e truncated to double (an enclosure's lower end)
   bool filter_usable = false;
 };
 
