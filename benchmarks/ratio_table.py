@@ -2,8 +2,10 @@
 """Reads Google Benchmark JSON (--benchmark_format=json) and prints a Markdown table of CPU
 times with ratios against a baseline benchmark family, matched by argument.
 
-usage: ratio_table.py RESULTS.json BASELINE_PREFIX
+usage: ratio_table.py RESULTS.json BASELINE_PREFIX [cpu|real]
   e.g. ratio_table.py q.json BM_QualityFloat
+The third argument picks the time column: cpu (default) or real, which is the manual time of
+benchmarks that use UseManualTime (icr_benchmark: the region growing alone).
 """
 import json
 import sys
@@ -11,6 +13,7 @@ import sys
 
 def main():
     path, baseline = sys.argv[1], sys.argv[2]
+    column = (sys.argv[3] if len(sys.argv) > 3 else "cpu") + "_time"
     data = json.load(open(path))
     rows = {}
     for b in data["benchmarks"]:
@@ -21,12 +24,12 @@ def main():
     ctx = data["context"]
     print(f"Machine: {ctx.get('num_cpus')} x {ctx.get('mhz_per_cpu')} MHz, host {ctx.get('host_name')}, "
           f"{ctx.get('date')}\n")
-    print("| arg | " + " | ".join(f"{f} (ms CPU)" for f in families) + " | " +
+    print("| arg | " + " | ".join(f"{f} (ms {'CPU' if column == 'cpu_time' else 'real'})" for f in families) + " | " +
           " | ".join(f"{f} / {baseline}" for f in families if f != baseline) + " | facets |")
     print("|" + "---|" * (2 * len(families) + 1))
     for arg in sorted(rows, key=lambda a: int(a) if a.isdigit() else a):
         r = rows[arg]
-        ms = {f: r[f]["cpu_time"] * {"ns": 1e-6, "us": 1e-3, "ms": 1, "s": 1e3}[r[f]["time_unit"]]
+        ms = {f: r[f][column] * {"ns": 1e-6, "us": 1e-3, "ms": 1, "s": 1e3}[r[f]["time_unit"]]
               for f in r}
         base = ms.get(baseline)
         cells = [f"{ms[f]:.2f}" if f in ms else "-" for f in families]
