@@ -20,7 +20,8 @@ BOX="$WORK/parallelepiped.off"
 PART="$WORK/workpiece.off"
 contacts() { $PY -c "import json,sys; print(','.join(map(str, json.load(open(sys.argv[1]))['grasps'][0]['contacts'])))" "$1"; }
 
-# Starting grasps: synthesized (hard finger, m = 8, seed 1), then fixed for all runs of a figure.
+# Starting grasps: synthesized (hard finger, m = 8, seed 1), then fixed for all runs of a figure;
+# cached in $WORK (delete grasp_*.json to search again).
 [ -f "$WORK/grasp_box.json" ] || "$CG" grasp --mesh "$BOX" --fingers 4 --mu 0.2 --edges 8 --restarts 8 --json -q > "$WORK/grasp_box.json"
 [ -f "$WORK/grasp_part.json" ] || "$CG" grasp --mesh "$PART" --fingers 4 --mu 0.3 --edges 8 --restarts 8 --json -q > "$WORK/grasp_part.json"
 GB=$(contacts "$WORK/grasp_box.json")
@@ -28,24 +29,24 @@ GP=$(contacts "$WORK/grasp_part.json")
 
 for rule in paper primitive; do
   # Fig. 3: mu_nom = 0.2, kappa = 2 (mu_min = 0.1), m = 8, Q_r = 0.05.
-  "$CG" icr --mesh "$BOX" --contacts "$GB" --mu 0.2 --edges 8 --qr 0.05 --kappa 2 --rule $rule \
+  "$CG" icr --arith exact --mesh "$BOX" --contacts "$GB" --mu 0.2 --edges 8 --qr 0.05 --kappa 2 --rule $rule \
       --out "$WORK/fig3_$rule.json" -q
   # Fig. 4: mu = 0.3, Q_r = 0.03, SFL with mu_l = 0.5 vs hard, same start grasp.
-  "$CG" icr --mesh "$BOX" --contacts "$GB" --model sfl --mu 0.3 --mu-torsion 0.5 --edges 8 --qr 0.03 \
+  "$CG" icr --arith exact --mesh "$BOX" --contacts "$GB" --model sfl --mu 0.3 --mu-torsion 0.5 --edges 8 --qr 0.03 \
       --rule $rule --out "$WORK/fig4_sfl_$rule.json" -q
-  "$CG" icr --mesh "$BOX" --contacts "$GB" --model hard --mu 0.3 --edges 8 --qr 0.03 \
+  "$CG" icr --arith exact --mesh "$BOX" --contacts "$GB" --model hard --mu 0.3 --edges 8 --qr 0.03 \
       --rule $rule --out "$WORK/fig4_hard_$rule.json" -q
   # Fig. 4 on the same mesh scaled by 0.5 and 0.2 (same start faces): size dependence.
   for sc in 0.5 0.2; do
-    "$CG" icr --mesh "$WORK/parallelepiped_x$sc.off" --contacts "$GB" --model sfl --mu 0.3 --mu-torsion 0.5 \
+    "$CG" icr --arith exact --mesh "$WORK/parallelepiped_x$sc.off" --contacts "$GB" --model sfl --mu 0.3 --mu-torsion 0.5 \
         --edges 8 --qr 0.03 --rule $rule --out "$WORK/fig4_sfl_x${sc}_$rule.json" -q
-    "$CG" icr --mesh "$WORK/parallelepiped_x$sc.off" --contacts "$GB" --model hard --mu 0.3 \
+    "$CG" icr --arith exact --mesh "$WORK/parallelepiped_x$sc.off" --contacts "$GB" --model hard --mu 0.3 \
         --edges 8 --qr 0.03 --rule $rule --out "$WORK/fig4_hard_x${sc}_$rule.json" -q
   done
   # Fig. 8: mu = 0.3, m = 8, Q_r = 0.05, theta = 3 deg; then theta = 3 deg and dp = 0.5.
-  "$CG" icr --mesh "$PART" --contacts "$GP" --mu 0.3 --edges 8 --qr 0.05 --normal-uncertainty 3 \
+  "$CG" icr --arith exact --mesh "$PART" --contacts "$GP" --mu 0.3 --edges 8 --qr 0.05 --normal-uncertainty 3 \
       --rule $rule --out "$WORK/fig8_normal_$rule.json" -q
-  "$CG" icr --mesh "$PART" --contacts "$GP" --mu 0.3 --edges 8 --qr 0.05 --normal-uncertainty 3 \
+  "$CG" icr --arith exact --mesh "$PART" --contacts "$GP" --mu 0.3 --edges 8 --qr 0.05 --normal-uncertainty 3 \
       --position-uncertainty 0.5 --rule $rule --out "$WORK/fig8_both_$rule.json" -q
 done
 
