@@ -53,11 +53,11 @@ struct DoublePoints {
       bool ok = true;
       for (int i = 0; i < 6; ++i) {
         coords[p][i] = to_double(points[p][i]);
-        ok = ok && std::abs(coords[p][i]) <= 0x1p900;
-        const int c = cmp(Exact(coords[p][i]), points[p][i]);  // coords is finite when ok
+        ok = ok && std::abs(coords[p][i]) <= 0x1p900;  // false for an infinite rounding
+        if (!ok) continue;
+        const int c = cmp(Exact(coords[p][i]), points[p][i]);
         lo[p][i] = c <= 0 ? coords[p][i] : std::nextafter(coords[p][i], -HUGE_VAL);
         hi[p][i] = c >= 0 ? coords[p][i] : std::nextafter(coords[p][i], HUGE_VAL);
-        if (!ok) break;
       }
       usable[p] = ok;
     }

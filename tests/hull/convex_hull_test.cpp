@@ -827,5 +827,20 @@ TEST(FilteredHull, OriginOnTheBoundaryAndShiftedPolytopes) {
   expect_filtered_equals_exact(shifted(hypercube(), t));
 }
 
+TEST(FilteredHull, WrenchesNearAndBeyondTheDoubleRange) {
+  for (int e10 : {-300, 300, 400}) {
+    SCOPED_TRACE("10^" + std::to_string(e10));
+    Exact scale = 1;
+    for (int k = 0; k < std::abs(e10); ++k) scale *= 10;
+    if (e10 < 0) scale = 1 / scale;
+    Points pts = hypercube();
+    for (auto& p : pts)
+      for (auto& x : p) x *= scale;
+    Wrench<Exact> t = zero6();
+    t[2] = scale / 3;
+    expect_filtered_equals_exact(shifted(pts, t));
+  }
+}
+
 }  // namespace
 }  // namespace certgrasp
