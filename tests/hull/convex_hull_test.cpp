@@ -842,5 +842,27 @@ TEST(FilteredHull, WrenchesNearAndBeyondTheDoubleRange) {
   }
 }
 
+// A thousand small sets with coordinates in {-1, 0, 1}: exact coplanarities, duplicates, rank
+// deficiency and the origin on facets everywhere, the filter's hardest ground.
+TEST(FilteredHull, AThousandSmallCoincidentSets) {
+  std::mt19937 g(2026);
+  FilterStats total;
+  for (int k = 0; k < 1000; ++k) {
+    Points pts;
+    const int n = pick(g, 7, 11);
+    for (int j = 0; j < n; ++j) {
+      Wrench<Exact> w;
+      for (auto& x : w) x = pick(g, -1, 1);
+      pts.push_back(w);
+    }
+    SCOPED_TRACE("set " + std::to_string(k));
+    total += expect_filtered_equals_exact(pts);
+    if (::testing::Test::HasFailure()) break;
+  }
+  ::testing::Test::RecordProperty("hull_fallbacks", static_cast<int>(total.hull_fallbacks));
+  EXPECT_GT(total.hull_fallbacks, 0u);      // rank-deficient sets among them
+  EXPECT_LT(total.hull_fallbacks, 1000u);   // and certified ones
+}
+
 }  // namespace
 }  // namespace certgrasp
