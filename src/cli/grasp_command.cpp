@@ -134,6 +134,7 @@ int run(const GraspOptions& o) {
   out["evaluations"] = r.evaluations;
   out["exact_evaluations"] = r.exact_evaluations;
   out["arithmetic"] = to_string(s.certification);
+  if (s.certification == Arithmetic::filtered) out["exact_fallbacks"] = r.filter.exact_fallbacks;
   if (s.certification == Arithmetic::filtered)
     out["filter"] = {{"filtered_decisions", r.filter.filtered},
                      {"exact_fallbacks", r.filter.exact_fallbacks},

@@ -125,7 +125,10 @@ int run(const QualityOptions& o) {
     FilterStats stats;
     auto r = evaluate_closure(certified_convex_hull(exact_w.wrenches, arith, &stats), arith, &stats);
     out.update(closure_json(r));
-    if (arith == Arithmetic::filtered) out["filter"] = filter_json(stats);
+    if (arith == Arithmetic::filtered) {
+      out["filter"] = filter_json(stats);
+      out["exact_fallbacks"] = stats.exact_fallbacks;
+    }
     status = r.status, status_rank = r.rank, quality = r.quality, q2 = to_string(r.quality_squared);
   } else {
     auto r = evaluate_closure(convex_hull(float_w.wrenches));

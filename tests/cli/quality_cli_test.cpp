@@ -207,6 +207,7 @@ TEST_F(QualityCli, CrossPolytopeJson) {
   EXPECT_EQ(j["facets"], 64);
   EXPECT_EQ(j["arithmetic"], "filtered");  // the default
   ASSERT_TRUE(j.contains("filter"));
+  EXPECT_EQ(j["exact_fallbacks"], j["filter"]["exact_fallbacks"]);
   for (const char* key : {"filtered_decisions", "exact_fallbacks", "hull_fallbacks"})
     EXPECT_TRUE(j["filter"].contains(key)) << key;
   EXPECT_TRUE(is_nearest_sqrt(j["quality"].get<double>(), rat(1, 6))) << j["quality"];
