@@ -53,7 +53,7 @@ run_tsan() {
   phase "tsan: build" cmake --build build-tsan --parallel "$jobs" --target certgrasp_tests
   phase "tsan: test data" scripts/fetch_test_data.sh build-tsan/test-data
   export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}
-  local filter='*Concurrent*:*Thread*:Degenerate*'
+  local filter='*Concurrent*:*Thread*:Degenerate*:IcrRegionGrowing.*'
   phase "tsan: threaded tests" build-tsan/tests/certgrasp_tests --gtest_filter="$filter" "$@"
 }
 
