@@ -55,6 +55,24 @@ inline GraspObject load_object(const std::string& path, const ObjectOptions& opt
   return GraspObject::from_mesh(read_mesh(path), options);
 }
 
+/// The test objects, each loaded once per test process.
+inline const GraspObject& box() {
+  static const GraspObject o = load_object(data_file("box.off"));
+  return o;
+}
+inline const GraspObject& cylinder() {
+  static const GraspObject o = load_object(data_file("cylinder.off"));
+  return o;
+}
+inline const GraspObject& ellipsoid() {
+  static const GraspObject o = load_object(data_file("ellipsoid.off"));
+  return o;
+}
+inline const GraspObject& fandisk() {
+  static const GraspObject o = load_object(real_mesh("fandisk.off"));
+  return o;
+}
+
 /// The exact closure result of the grasp made of `contacts` (explicit contacts, e.g. perturbed).
 inline ClosureResult<Exact> exact_closure(const std::vector<Contact<Exact>>& contacts,
                                           const ContactModel& model, const TorqueFrame<Exact>& frame) {

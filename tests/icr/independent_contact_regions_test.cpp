@@ -28,22 +28,6 @@ namespace {
 
 using namespace icr_test;
 
-const GraspObject& box() {
-  static const GraspObject o = load_object(data_file("box.off"));
-  return o;
-}
-const GraspObject& cylinder() {
-  static const GraspObject o = load_object(data_file("cylinder.off"));
-  return o;
-}
-const GraspObject& ellipsoid() {
-  static const GraspObject o = load_object(data_file("ellipsoid.off"));
-  return o;
-}
-const GraspObject& fandisk() {
-  static const GraspObject o = load_object(real_mesh("fandisk.off"));
-  return o;
-}
 const GraspObject& elephant() {
   ObjectOptions opt;
   opt.rho_auto = true;

@@ -27,23 +27,6 @@ using namespace icr_test;
 
 const std::vector<int> kBoxStart{2140, 2212, 2408, 2646};
 
-const GraspObject& box() {
-  static const GraspObject o = load_object(data_file("box.off"));
-  return o;
-}
-const GraspObject& cylinder() {
-  static const GraspObject o = load_object(data_file("cylinder.off"));
-  return o;
-}
-const GraspObject& ellipsoid() {
-  static const GraspObject o = load_object(data_file("ellipsoid.off"));
-  return o;
-}
-const GraspObject& fandisk() {
-  static const GraspObject o = load_object(real_mesh("fandisk.off"));
-  return o;
-}
-
 ContactModel hard4() { return ContactModel::hard(rat(1, 2), 4); }
 ContactModel sfl4() { return ContactModel::sfl(rat(1, 2), rat(1, 5), 4); }
 

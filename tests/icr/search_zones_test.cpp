@@ -27,15 +27,6 @@ using namespace icr_test;
 
 const std::vector<int> kBoxStart{2140, 2212, 2408, 2646};
 
-const GraspObject& box() {
-  static const GraspObject o = load_object(data_file("box.off"));
-  return o;
-}
-const GraspObject& fandisk() {
-  static const GraspObject o = load_object(real_mesh("fandisk.off"));
-  return o;
-}
-
 struct StartHull {
   WrenchSet<Exact> w;
   ConvexHull<Exact> hull;
