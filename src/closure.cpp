@@ -63,8 +63,11 @@ double sqrt_nearest(const Exact& q) {
   return std::ldexp(d, static_cast<int>(k));  // exact: the result is a normal double
 }
 
+namespace {
+
+/// Rank, facet count and status of the origin (the signs of the offsets); Q is left to the caller.
 template <class T>
-ClosureResult<T> evaluate_closure(const ConvexHull<T>& hull) {
+ClosureResult<T> closure_status(const ConvexHull<T>& hull) {
   ClosureResult<T> r;
   r.rank = hull.affine_rank;
   r.num_facets = hull.facets.size();
@@ -74,18 +77,23 @@ ClosureResult<T> evaluate_closure(const ConvexHull<T>& hull) {
   }
   bool on_boundary = false;
   for (const auto& f : hull.facets) {
-    int s = sign_of(f.offset);
+    const int s = sign_of(f.offset);
     if (s < 0) {
       r.status = ClosureStatus::outside;
       return r;
     }
-    if (s == 0) on_boundary = true;
+    on_boundary |= s == 0;
   }
-  if (on_boundary) {
-    r.status = ClosureStatus::boundary;
-    return r;
-  }
-  r.status = ClosureStatus::interior;
+  r.status = on_boundary ? ClosureStatus::boundary : ClosureStatus::interior;
+  return r;
+}
+
+}  // namespace
+
+template <class T>
+ClosureResult<T> evaluate_closure(const ConvexHull<T>& hull) {
+  ClosureResult<T> r = closure_status(hull);
+  if (!r.force_closure()) return r;
   for (std::size_t k = 0; k < hull.facets.size(); ++k) {
     const auto& f = hull.facets[k];
     T q2 = f.offset * f.offset / dot6(f.normal, f.normal);
@@ -136,24 +144,8 @@ ClosureResult<Exact> evaluate_closure(const ConvexHull<Exact>& hull, Arithmetic 
   if (mode != Arithmetic::filtered) return evaluate_closure(hull);
   FilterStats local;
   FilterStats& st = stats ? *stats : local;
-  ClosureResult<Exact> r;
-  r.rank = hull.affine_rank;
-  r.num_facets = hull.facets.size();
-  if (hull.affine_rank < 6) return r;
-  bool on_boundary = false;
-  for (const auto& f : hull.facets) {
-    const int s = sgn(f.offset);  // an integer: its sign costs nothing
-    if (s < 0) {
-      r.status = ClosureStatus::outside;
-      return r;
-    }
-    on_boundary |= s == 0;
-  }
-  if (on_boundary) {
-    r.status = ClosureStatus::boundary;
-    return r;
-  }
-  r.status = ClosureStatus::interior;
+  ClosureResult<Exact> r = closure_status(hull);  // signs of integer offsets: nothing to filter
+  if (!r.force_closure()) return r;
   // A facet whose double value exceeds the smallest reliable one by more than both error
   // bounds cannot be the minimum; every other facet (ties included) is compared exactly, in
   // index order, so the first facet reaching the minimum is the one the exact path reports.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "certgrasp/contact/contact_model.hpp"
+#include "certgrasp/filter_stats.hpp"
 #include "certgrasp/grasp_object.hpp"
 
 namespace certgrasp::cli {
@@ -56,6 +57,8 @@ Vec3<Exact> parse_point(const std::string& text, const std::string& field);
 
 Json exact_json(const Exact& q);
 Json vec3_json(const Vec3<Exact>& v);
+/// The counts of the filtered mode (design.md section 5) and the reason of a hull rebuild.
+Json filter_json(const FilterStats& s);
 
 /// Writes JSON to `path` atomically (or to stdout when path is "-").
 void write_json(const std::string& path, const Json& j);

@@ -134,12 +134,10 @@ int run(const GraspOptions& o) {
   out["evaluations"] = r.evaluations;
   out["exact_evaluations"] = r.exact_evaluations;
   out["arithmetic"] = to_string(s.certification);
-  if (s.certification == Arithmetic::filtered) out["exact_fallbacks"] = r.filter.exact_fallbacks;
-  if (s.certification == Arithmetic::filtered)
-    out["filter"] = {{"filtered_decisions", r.filter.filtered},
-                     {"exact_fallbacks", r.filter.exact_fallbacks},
-                     {"hulls", r.filter.hulls},
-                     {"hull_fallbacks", r.filter.hull_fallbacks}};
+  if (s.certification == Arithmetic::filtered) {
+    out["exact_fallbacks"] = r.filter.exact_fallbacks;
+    out["filter"] = filter_json(r.filter);
+  }
   out["hull_failures"] = r.hull_failures;
   out["restarts_done"] = r.restarts_done;
   out["local_optima"] = r.local_optima;

@@ -203,12 +203,9 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
       if (!rs) continue;
       for (const auto& st : rs->stats) zone_tests += st.zone_tests.tests, zone_exact += st.zone_tests.exact_fallbacks;
     }
-    j["filter"] = {{"hull_and_closure_filtered_decisions", r.filter.filtered},
-                   {"hull_and_closure_exact_fallbacks", r.filter.exact_fallbacks},
-                   {"hulls", r.filter.hulls},
-                   {"hull_fallbacks", r.filter.hull_fallbacks},
-                   {"zone_tests", zone_tests},
-                   {"zone_exact_fallbacks", zone_exact}};
+    j["filter"] = filter_json(r.filter);  // hulls and closures
+    j["filter"]["zone_tests"] = zone_tests;
+    j["filter"]["zone_exact_fallbacks"] = zone_exact;
     j["exact_fallbacks"] = r.filter.exact_fallbacks + zone_exact;
   }
   if (cert.certified && arith == Arithmetic::floating)

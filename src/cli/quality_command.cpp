@@ -28,15 +28,6 @@ struct QualityOptions {
   bool cross = false;
 };
 
-Json filter_json(const FilterStats& s) {
-  Json j;
-  j["filtered_decisions"] = s.filtered;
-  j["exact_fallbacks"] = s.exact_fallbacks;
-  j["hull_fallbacks"] = s.hull_fallbacks;
-  if (!s.hull_fallback_reason.empty()) j["hull_fallback_reason"] = s.hull_fallback_reason;
-  return j;
-}
-
 template <class T>
 Json closure_json(const ClosureResult<T>& r) {
   Json j;

@@ -141,7 +141,7 @@ std::optional<std::vector<std::array<Interval, 6>>> interval_wrenches(const IVec
   return out;
 }
 
-enum class Tri : unsigned char { unknown, yes, no };
+enum class Tri : unsigned char { unknown, yes, no, untested };
 
 /// The zone test a.w > 0 and (a.w)^2 > Q_r^2 |a|^2 on enclosures.
 Tri interval_zone_test(const std::array<Interval, 6>& a, const Interval& threshold, const std::array<Interval, 6>& w) {
@@ -158,16 +158,14 @@ Tri interval_zone_test(const std::array<Interval, 6>& a, const Interval& thresho
 /// CGAL::Protect_FPU_rounding.
 Tri interval_passes_rule(const IntervalZones& z, const std::vector<std::array<Interval, 6>>& w, ZoneTestCounters& counters) {
   const std::size_t nf = z.cz.facets.size();
-  std::vector<Tri> decided(w.size() * nf, Tri::unknown);
-  std::vector<unsigned char> done(w.size() * nf, 0);
+  std::vector<Tri> decided(w.size() * nf, Tri::untested);
   auto test = [&](std::size_t j, std::size_t lf) {
-    const std::size_t at = j * nf + lf;
-    if (!done[at]) {
+    Tri& d = decided[j * nf + lf];
+    if (d == Tri::untested) {
       ++counters.tests;
-      decided[at] = interval_zone_test(z.normals[lf], z.thresholds[lf], w[j]);
-      done[at] = 1;
+      d = interval_zone_test(z.normals[lf], z.thresholds[lf], w[j]);
     }
-    return decided[at];
+    return d;
   };
   // AND over the local facets `zone` for wrench j.
   auto all_in = [&](std::size_t j, auto&& facets) {
