@@ -1,7 +1,7 @@
-// Exact 6D convex hull: CGAL's dD triangulation (Epeck_d, exact predicates) supplies the
-// combinatorics; the facet hyperplanes are recomputed here from the input wrenches by
-// fraction-free integer elimination, merged, oriented, and every input point is re-checked
-// against every facet, so the output is certified by construction.
+// Exact 6D convex hull: CGAL's dD triangulation (Epeck_d, exact predicates) proposes the boundary
+// simplices; the completeness certificate (internal/boundary_certificate.hpp) recomputes the facet
+// hyperplanes from the input wrenches in integers, checks that they support every wrench, that the
+// simplices form an outward-oriented cycle, and so proves that the facet list is complete.
 #ifndef CGAL_USE_GMPXX
 #define CGAL_USE_GMPXX 1
 #endif
@@ -14,6 +14,7 @@
 
 #include "certgrasp/errors.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
+#include "certgrasp/internal/boundary_certificate.hpp"
 #include "certgrasp/internal/integer_hyperplane.hpp"
 
 namespace certgrasp {
@@ -46,8 +47,6 @@ ConvexHull<Exact> convex_hull<Exact>(const std::vector<Wrench<Exact>>& points) {
   hull.affine_rank = internal::exact_affine_rank(points);
   if (hull.affine_rank < 6) return hull;
 
-  const internal::IntegerPoints ipts(points);
-
   Triangulation tri(6);
   Triangulation::Full_cell_handle hint;
   for (int i = 0; i < static_cast<int>(points.size()); ++i) {
@@ -58,61 +57,28 @@ ConvexHull<Exact> convex_hull<Exact>(const std::vector<Wrench<Exact>>& points) {
   }
   CERTGRASP_ASSERT(tri.current_dimension() == 6, "CGAL and the exact rank disagree on dimension");
 
-  // facets_of[v]: indices of facets already found that contain input point v.
-  std::vector<std::vector<int>> facets_of(points.size());
-  std::vector<std::vector<char>> on_facet_mask;
-  std::array<int, 6> simplex;
+  // The boundary simplices: the finite vertices of every infinite full cell. CGAL's answer is
+  // not taken on trust: the completeness certificate (supporting hyperplanes, oriented cycle,
+  // outward orientation; design.md section 3) proves it, deciding every sign in integers.
+  std::vector<internal::ProposedSimplex> simplices;
   for (auto c = tri.full_cells_begin(); c != tri.full_cells_end(); ++c) {
     if (!tri.is_infinite(c)) continue;
+    internal::ProposedSimplex s;
     int k = 0;
     for (int j = 0; j <= 6; ++j) {
       auto v = c->vertex(j);
-      if (!tri.is_infinite(v)) simplex[k++] = v->data();
+      if (!tri.is_infinite(v)) {
+        CERTGRASP_ASSERT(k < 6, "an infinite full cell must have 6 finite vertices");
+        s.vertices[k++] = v->data();
+      }
     }
     CERTGRASP_ASSERT(k == 6, "an infinite full cell must have 6 finite vertices");
-
-    bool known = false;
-    for (int f : facets_of[simplex[0]]) {
-      const auto& mask = on_facet_mask[f];
-      if (std::all_of(simplex.begin() + 1, simplex.end(), [&](int p) { return mask[p] != 0; })) {
-        known = true;
-        break;
-      }
-    }
-    if (known) continue;
-
-    internal::IntegerHyperplane h = internal::hyperplane_through(ipts, simplex);
-    // Orient outwards and certify: every input point on or below the hyperplane.
-    std::vector<int> signs(points.size());
-    bool any_above = false, any_below = false;
-    for (std::size_t p = 0; p < points.size(); ++p) {
-      signs[p] = internal::side(ipts, p, h);
-      any_above |= signs[p] > 0;
-      any_below |= signs[p] < 0;
-    }
-    CERTGRASP_ASSERT(!(any_above && any_below), "a hull facet separates input points");
-    CERTGRASP_ASSERT(any_above || any_below, "a facet hyperplane contains every point");
-    if (any_above) {
-      h.negate();
-      for (int& s : signs) s = -s;
-    }
-    const int fi = static_cast<int>(hull.facets.size());
-    HullFacet<Exact> facet;
-    std::vector<char> mask(points.size(), 0);
-    for (std::size_t p = 0; p < points.size(); ++p) {
-      if (signs[p] == 0) {
-        mask[p] = 1;
-        facet.on_facet.push_back(static_cast<int>(p));
-        facets_of[p].push_back(fi);
-      }
-    }
-    for (int i = 0; i < 6; ++i) facet.normal[i] = Exact(h.normal[i]);
-    facet.offset = Exact(h.offset);
-    hull.facets.push_back(std::move(facet));
-    on_facet_mask.push_back(std::move(mask));
+    simplices.push_back(s);
   }
-  CERTGRASP_ASSERT(hull.facets.size() >= 7, "a 6D polytope has at least 7 facets");
-  sort_facets(hull);
+  std::string reason;
+  FilterStats unused;
+  if (!internal::certify_boundary(points, simplices, false, hull, reason, unused))
+    throw InternalError("exact hull: CGAL's boundary failed the completeness certificate: " + reason);
   return hull;
 }
 

@@ -1,0 +1,430 @@
+// The completeness certificate of a 6D convex hull (proof in
+// include/certgrasp/internal/boundary_certificate.hpp and design.md section 3).
+//
+// Every sign in step 1 is first evaluated in double with a proven error bound and only decided in
+// integers when the bound does not settle it (always the case for wrenches exactly on a facet);
+// the orientations are first evaluated in interval arithmetic. Without filters every sign is
+// decided in integers.
+#include "certgrasp/internal/boundary_certificate.hpp"
+
+#include <CGAL/Interval_nt.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "certgrasp/errors.hpp"
+#include "certgrasp/internal/integer_hyperplane.hpp"
+
+namespace certgrasp::internal {
+
+namespace {
+
+
+constexpr double kUnit = 0x1p-53;  // unit roundoff of double
+
+using Interval = CGAL::Interval_nt<false>;  // needs upward rounding: CGAL::Protect_FPU_rounding
+
+/// The wrenches rounded to nearest, whether each one is safe for the side filter, and a
+/// certified enclosure [round_down, round_up] of every coordinate.
+struct DoublePoints {
+  explicit DoublePoints(const std::vector<Wrench<Exact>>& points)
+      : coords(points.size()), usable(points.size()), lo(points.size()), hi(points.size()) {
+    for (std::size_t p = 0; p < points.size(); ++p) {
+      bool ok = true;
+      for (int i = 0; i < 6; ++i) {
+        coords[p][i] = to_double(points[p][i]);
+        ok = ok && std::abs(coords[p][i]) <= 0x1p900;  // false for an infinite rounding
+        if (!ok) continue;
+        const int c = cmp(Exact(coords[p][i]), points[p][i]);
+        lo[p][i] = c <= 0 ? coords[p][i] : std::nextafter(coords[p][i], -HUGE_VAL);
+        hi[p][i] = c >= 0 ? coords[p][i] : std::nextafter(coords[p][i], HUGE_VAL);
+      }
+      usable[p] = ok;
+    }
+  }
+  std::vector<std::array<double, 6>> coords;
+  std::vector<char> usable;
+  std::vector<std::array<double, 6>> lo, hi;
+};
+
+/// Sign of the determinant of an interval matrix by Gaussian elimination with the pivot of
+/// largest lower magnitude; 2 when some pivot interval contains zero (the sign is not proven).
+/// The caller holds CGAL::Protect_FPU_rounding.
+int interval_determinant_sign(std::array<std::array<Interval, 6>, 6>& m) {
+  int sign = 1;
+  for (int k = 0; k < 6; ++k) {
+    int best = -1;
+    double best_mag = 0;
+    for (int r = k; r < 6; ++r) {
+      const double mag = m[r][k].inf() > 0 ? m[r][k].inf() : (m[r][k].sup() < 0 ? -m[r][k].sup() : 0.0);
+      if (mag > best_mag) best = r, best_mag = mag;
+    }
+    if (best < 0) return 2;
+    if (best != k) {
+      std::swap(m[k], m[best]);
+      sign = -sign;
+    }
+    if (m[k][k].sup() < 0) sign = -sign;
+    for (int i = k + 1; i < 6; ++i) {
+      const Interval f = m[i][k] / m[k][k];
+      for (int j = k + 1; j < 6; ++j) m[i][j] -= f * m[k][j];
+    }
+  }
+  return sign;
+}
+
+/// An exact hyperplane a.x = b scaled by 2^-E (E = the bit length of the largest normal entry) and
+/// truncated to double: |a_i| < 1 and each entry within 2 ulps of the scaled exact value.
+struct ScaledPlane {
+  explicit ScaledPlane(const IntegerHyperplane& h) {
+    long bits = 0;
+    for (const auto& a : h.normal) bits = std::max<long>(bits, static_cast<long>(mpz_sizeinbase(a.get_mpz_t(), 2)));
+    const long obits = static_cast<long>(mpz_sizeinbase(h.offset.get_mpz_t(), 2));
+    usable = obits - bits < 800;
+    for (int i = 0; i < 6; ++i) a[i] = scaled(h.normal[i], bits);
+    b = usable ? scaled(h.offset, bits) : 0.0;
+  }
+  static double scaled(const mpz_class& v, long bits) {
+    long e = 0;
+    const double m = mpz_get_d_2exp(&e, v.get_mpz_t());  // v = m 2^e, 0.5 <= |m| < 1, truncated
+    return std::ldexp(m, static_cast<int>(e - bits));
+  }
+  std::array<double, 6> a{};
+  double b = 0;
+  bool usable = false;
+};
+
+/// Sign of a.w - b for wrench p: the double value when its error bound proves the sign, else
+/// the exact integer test. Bound: inputs within 2 ulps (plane) and 1/2 ulp (wrench), a 7-term
+/// dot product (gamma_7), all below 16 u of the sum of magnitudes, plus an absolute term for
+/// scaled entries that underflowed.
+int filtered_side(const IntegerPoints& ipts, const DoublePoints& dpts, std::size_t p, const IntegerHyperplane& h,
+                  const ScaledPlane& s, bool use_filters, FilterStats& stats) {
+  if (!use_filters) return internal::side(ipts, p, h);
+  if (s.usable && dpts.usable[p]) {
+    const auto& w = dpts.coords[p];
+    double value = -s.b, magnitude = std::abs(s.b), coords = 1;
+    for (int i = 0; i < 6; ++i) {
+      value += s.a[i] * w[i];
+      magnitude += std::abs(s.a[i] * w[i]);
+      coords += std::abs(w[i]);
+    }
+    const double bound = 16 * kUnit * magnitude + 0x1p-1000 * coords;
+    if (value > bound || value < -bound) {
+      ++stats.filtered;
+      return value > 0 ? 1 : -1;
+    }
+  }
+  ++stats.exact_fallbacks;
+  return internal::side(ipts, p, h);
+}
+
+/// One proposed simplex: point indices ascending, its group, and the facet it is certified on.
+struct Simplex {
+  std::array<int, 6> v;
+  long group = 0;
+  int facet = -1;
+  int orientation = 0;  ///< +1 / -1 relative to the outward normal; 0 unknown (zero volume)
+  bool degenerate = false;
+};
+
+struct CertifiedFacet {
+  IntegerHyperplane plane;  ///< outward, lowest terms
+  int normal_index = 0;     ///< an index k with plane.normal[k] != 0
+  std::vector<char> on;     ///< on[p]: wrench p lies on the hyperplane
+};
+
+class Certifier {
+public:
+  Certifier(const std::vector<Wrench<Exact>>& points, const std::vector<ProposedSimplex>& proposed,
+            bool use_filters, FilterStats& stats)
+      : points_(points), ipts_(points), dpts_(points), use_filters_(use_filters), stats_(stats) {
+    for (const ProposedSimplex& p : proposed) {
+      Simplex s;
+      s.v = p.vertices;
+      s.group = p.group;
+      std::sort(s.v.begin(), s.v.end());
+      simplices_.push_back(s);
+    }
+  }
+
+  /// True with the certified hull, or false with the reason the certificate failed.
+  bool run(ConvexHull<Exact>& hull, std::string& reason) {
+    if (simplices_.empty()) {
+      reason = "no boundary simplices";
+      return false;
+    }
+    for (const Simplex& s : simplices_)
+      for (int i = 0; i < 6; ++i)
+        if (s.v[i] < 0 || static_cast<std::size_t>(s.v[i]) >= points_.size() || (i > 0 && s.v[i] == s.v[i - 1])) {
+          reason = "a proposed simplex does not have six distinct input points";
+          return false;
+        }
+    if (!certify_planes(reason)) return false;
+    if (!certify_cycle(reason)) return false;
+    hull.num_points = points_.size();
+    hull.affine_rank = 6;  // a simplex of non-zero volume exists (checked in certify_cycle)
+    for (const CertifiedFacet& f : facets_) {
+      HullFacet<Exact> out;
+      for (int i = 0; i < 6; ++i) out.normal[i] = Exact(f.plane.normal[i]);
+      out.offset = Exact(f.plane.offset);
+      for (std::size_t p = 0; p < points_.size(); ++p)
+        if (f.on[p]) out.on_facet.push_back(static_cast<int>(p));
+      hull.facets.push_back(std::move(out));
+    }
+    if (hull.facets.size() < 7) {
+      reason = "fewer than 7 certified facets";
+      return false;
+    }
+    sort_facets(hull);
+    return true;
+  }
+
+private:
+  /// Step 1: an exact supporting hyperplane for every simplex, shared by the simplices of one
+  /// qhull group when they lie on it; the orientation of every simplex with non-zero volume.
+  bool certify_planes(std::string& reason) {
+    std::map<long, std::vector<int>> groups;
+    for (int s = 0; s < static_cast<int>(simplices_.size()); ++s) groups[simplices_[s].group].push_back(s);
+    for (auto& [key, members] : groups) {
+      std::vector<int> pending = members;
+      while (!pending.empty()) {
+        int facet = -1;
+        std::vector<int> rest;
+        for (int s : pending) {
+          if (facet < 0) {
+            IntegerHyperplane h;
+            if (!internal::hyperplane_if_independent(ipts_, simplices_[s].v, h)) {
+              rest.push_back(s);
+              continue;
+            }
+            facet = add_facet(h, reason);
+            if (facet < 0) return false;
+          }
+          if (!place(s, facet)) rest.push_back(s);
+        }
+        if (facet < 0) {
+          // Every remaining simplex has zero volume: each must lie on a facet found elsewhere.
+          for (int s : rest)
+            if (!place_on_any(s)) {
+              reason = "a zero-volume simplex lies on no certified facet";
+              return false;
+            }
+          break;
+        }
+        pending.swap(rest);
+      }
+    }
+    return true;
+  }
+
+  /// Orients h outwards, checks it supports the wrenches, and returns its facet index (an
+  /// existing one when the hyperplane is already known); -1 with `reason` when it separates.
+  int add_facet(IntegerHyperplane h, std::string& reason) {
+    const ScaledPlane scaled(h);
+    std::vector<int> signs(points_.size());
+    bool above = false, below = false;
+    for (std::size_t p = 0; p < points_.size(); ++p) {
+      signs[p] = filtered_side(ipts_, dpts_, p, h, scaled, use_filters_, stats_);
+      above |= signs[p] > 0;
+      below |= signs[p] < 0;
+    }
+    if (above && below) {
+      reason = "a hyperplane of the proposed boundary separates the wrenches";
+      return -1;
+    }
+    if (!above && !below) {
+      reason = "all wrenches lie on one hyperplane";
+      return -1;
+    }
+    if (above) h.negate();
+    auto key = plane_key(h);
+    auto it = index_.find(key);
+    if (it != index_.end()) return it->second;
+    CertifiedFacet f;
+    f.plane = std::move(h);
+    while (f.plane.normal[f.normal_index] == 0) ++f.normal_index;
+    f.on.resize(points_.size());
+    for (std::size_t p = 0; p < points_.size(); ++p) f.on[p] = signs[p] == 0;
+    facets_.push_back(std::move(f));
+    const int index = static_cast<int>(facets_.size()) - 1;
+    index_.emplace(std::move(key), index);
+    return index;
+  }
+
+  static std::array<mpz_class, 7> plane_key(const IntegerHyperplane& h) {
+    std::array<mpz_class, 7> k;
+    for (int i = 0; i < 6; ++i) k[i] = h.normal[i];
+    k[6] = h.offset;
+    return k;
+  }
+
+  /// Puts simplex s on facet f if its six vertices lie on it, and fixes its orientation: the
+  /// cofactor normal of s is c_s times the facet normal; one cofactor gives the sign of c_s.
+  bool place(int s, int f) {
+    Simplex& simplex = simplices_[s];
+    const CertifiedFacet& facet = facets_[f];
+    for (int p : simplex.v)
+      if (!facet.on[p]) return false;
+    simplex.facet = f;
+    const int k = facet.normal_index;
+    const int c = cofactor_sign(simplex.v, k);
+    simplex.degenerate = c == 0;
+    simplex.orientation = c * sgn(facet.plane.normal[k]);
+    return true;
+  }
+
+  bool place_on_any(int s) {
+    for (int f = 0; f < static_cast<int>(facets_.size()); ++f)
+      if (place(s, f)) return true;
+    return false;
+  }
+
+  /// Sign of entry k of the cofactor normal of the ordered points (see hyperplane_if_independent):
+  /// (-1)^k times the determinant of the 6x7 rows (W_i, -d_i) without column k, whose sign is
+  /// that of the rows (w_i, -1) (d_i > 0): first in intervals, then, if unproven, in integers.
+  int cofactor_sign(const std::array<int, 6>& v, int k) {
+    if (use_filters_) {
+      CGAL::Protect_FPU_rounding<true> upward;
+      std::array<std::array<Interval, 6>, 6> box;
+      bool ok = true;
+      for (int r = 0; r < 6 && ok; ++r) {
+        ok = dpts_.usable[v[r]] != 0;
+        int c = 0;
+        for (int col = 0; col < 6; ++col)
+          if (col != k) box[r][c++] = Interval(dpts_.lo[v[r]][col], dpts_.hi[v[r]][col]);
+        box[r][5] = Interval(-1);
+      }
+      const int s = ok ? interval_determinant_sign(box) : 2;
+      if (s != 2) {
+        ++stats_.filtered;
+        return k % 2 ? -s : s;
+      }
+    }
+    if (use_filters_) ++stats_.exact_fallbacks;
+    std::array<std::array<mpz_class, 6>, 6> m;
+    for (int r = 0; r < 6; ++r) {
+      int c = 0;
+      for (int col = 0; col < 7; ++col) {
+        if (col == k) continue;
+        m[r][c++] = col < 6 ? ipts_.coords[v[r]][col] : mpz_class(-ipts_.denominators[v[r]]);
+      }
+    }
+    const int s = internal::determinant_sign(m);
+    return k % 2 ? -s : s;
+  }
+
+  /// Steps 2 and 3: ridges in pairs with opposite induced orientations. A simplex with non-zero
+  /// volume takes its geometric orientation (cofactor normal outwards: +1), so that every one of
+  /// them counts +1 in the degree; the zero-volume ones take what the ridges impose.
+  bool certify_cycle(std::string& reason) {
+    struct Entry {
+      std::array<int, 5> ridge;
+      int simplex;
+      int parity;  // (-1)^i for the vertex left out
+    };
+    std::vector<Entry> entries;
+    entries.reserve(simplices_.size() * 6);
+    bool any_volume = false;
+    for (int s = 0; s < static_cast<int>(simplices_.size()); ++s) {
+      any_volume |= !simplices_[s].degenerate;
+      for (int i = 0; i < 6; ++i) {
+        Entry e;
+        int k = 0;
+        for (int j = 0; j < 6; ++j)
+          if (j != i) e.ridge[k++] = simplices_[s].v[j];
+        e.simplex = s;
+        e.parity = i % 2 ? -1 : 1;
+        entries.push_back(e);
+      }
+    }
+    if (!any_volume) {
+      reason = "every simplex has zero volume";
+      return false;
+    }
+    std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.ridge < b.ridge; });
+    // adjacent[s]: (t, rel) for each ridge shared only with t, where the cycle needs
+    // eps_t = rel eps_s. A ridge in 4, 6, ... simplices (qhull's zero-volume simplices can
+    // produce them) only needs the signed sum of its induced orientations to vanish; it is
+    // checked once every orientation is known.
+    std::vector<std::vector<std::pair<int, int>>> adjacent(simplices_.size());
+    std::vector<std::pair<std::size_t, std::size_t>> crowded;
+    for (std::size_t i = 0; i < entries.size();) {
+      std::size_t j = i;
+      while (j < entries.size() && entries[j].ridge == entries[i].ridge) ++j;
+      if ((j - i) % 2 != 0) {
+        reason = "a ridge of the proposed boundary lies in " + std::to_string(j - i) + " simplices";
+        return false;
+      }
+      if (j - i == 2) {
+        // Opposite induced orientations: parity_a eps_a = -parity_b eps_b.
+        const int rel = -entries[i].parity * entries[i + 1].parity;
+        adjacent[entries[i].simplex].push_back({entries[i + 1].simplex, rel});
+        adjacent[entries[i + 1].simplex].push_back({entries[i].simplex, rel});
+      } else {
+        crowded.push_back({i, j});
+      }
+      i = j;
+    }
+    std::vector<int> eps(simplices_.size(), 0);
+    std::vector<int> queue;
+    for (int s = 0; s < static_cast<int>(simplices_.size()); ++s)
+      if (!simplices_[s].degenerate) {
+        eps[s] = simplices_[s].orientation;
+        queue.push_back(s);
+      }
+    while (!queue.empty()) {
+      const int s = queue.back();
+      queue.pop_back();
+      for (auto [t, rel] : adjacent[s]) {
+        const int want = rel * eps[s];
+        if (eps[t] == 0) {
+          eps[t] = want;
+          queue.push_back(t);
+        } else if (eps[t] != want) {
+          reason = "the proposed boundary is not an oriented cycle";
+          return false;
+        }
+      }
+    }
+    for (int e : eps)
+      if (e == 0) {
+        reason = "a zero-volume simplex could not be oriented";
+        return false;
+      }
+    for (auto [i, j] : crowded) {
+      int sum = 0;
+      for (std::size_t k = i; k < j; ++k) sum += entries[k].parity * eps[entries[k].simplex];
+      if (sum != 0) {
+        reason = "the proposed boundary is not a cycle at a ridge of " + std::to_string(j - i) + " simplices";
+        return false;
+      }
+    }
+    return true;
+  }
+
+  const std::vector<Wrench<Exact>>& points_;
+  IntegerPoints ipts_;
+  DoublePoints dpts_;
+  bool use_filters_;
+  FilterStats& stats_;
+  std::vector<Simplex> simplices_;
+  std::vector<CertifiedFacet> facets_;
+  std::map<std::array<mpz_class, 7>, int> index_;
+};
+
+}  // namespace
+
+bool certify_boundary(const std::vector<Wrench<Exact>>& points, const std::vector<ProposedSimplex>& simplices,
+                      bool use_filters, ConvexHull<Exact>& hull, std::string& reason, FilterStats& stats) {
+  hull = ConvexHull<Exact>{};
+  Certifier certifier(points, simplices, use_filters, stats);
+  if (certifier.run(hull, reason)) return true;
+  hull = ConvexHull<Exact>{};
+  return false;
+}
+
+}  // namespace certgrasp::internal
