@@ -34,6 +34,7 @@
 #include "certgrasp/mesh/mesh.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
 #include "certgrasp/mesh/point_cloud.hpp"
+#include "certgrasp/quality/grasp_quality.hpp"
 #include "certgrasp/synthesis/grasp_search.hpp"
 #include "certgrasp/wrench.hpp"
 
@@ -283,6 +284,12 @@ struct Quality {
   std::size_t facets = 0;
   std::size_t wrenches = 0;
   py::object mu_effective = py::none();  // Fraction (grasps) or None
+  std::string certifies = "nothing";     // what is proven about the true grasp
+  std::string linearisation;             // grasps: inner, outer or sandwich
+  py::object quality_lower = py::none(), quality_upper = py::none();                  // sandwich
+  py::object quality_lower_squared = py::none(), quality_upper_squared = py::none();  // sandwich
+  py::object force_scale = py::none();   // grasps under uncertainty: the minimal model's scale
+  bool torsion_dropped = false;
 };
 
 template <class T>
@@ -301,13 +308,49 @@ Quality make_quality(const cg::ClosureResult<T>& r, std::size_t wrenches) {
 }
 
 Quality wrench_set_quality(const Wrenches& w) {
+  Quality q;
+  cg::ClosureStatus status;
   if (cg::is_certified(w.arith)) {
     auto r = without_gil(
         [&] { return cg::evaluate_closure(cg::certified_convex_hull(w.exact.wrenches, w.arith), w.arith); });
-    return make_quality(r, w.size());
+    q = make_quality(r, w.size());
+    status = r.status;
+  } else {
+    auto r = without_gil([&] { return cg::evaluate_closure(cg::convex_hull(w.floating.wrenches)); });
+    q = make_quality(r, w.size());
+    status = r.status;
   }
-  auto r = without_gil([&] { return cg::evaluate_closure(cg::convex_hull(w.floating.wrenches)); });
-  return make_quality(r, w.size());
+  q.arithmetic = cg::to_string(w.arith);
+  q.certifies = cg::to_string(cg::certifies_wrench_set(status, w.arith));
+  return q;
+}
+
+/// The library's grasp_quality as a Quality: the inner side (the outer one for 'outer'), with
+/// the sandwich bracket. force_closure is True only when proven (float: the inner double answer).
+Quality grasp_quality_object(const cg::GraspObject& object, const std::vector<int>& contacts,
+                             const cg::GraspQualitySettings& settings) {
+  const cg::GraspQuality g = without_gil([&] { return cg::grasp_quality(object, contacts, settings); });
+  const cg::QualitySide& main = g.inner ? *g.inner : *g.outer;
+  const bool exact = cg::is_certified(g.arithmetic);
+  Quality q = exact ? make_quality(main.exact, main.exact_wrenches.size())
+                    : make_quality(main.floating, main.float_wrenches.size());
+  q.arithmetic = cg::to_string(g.arithmetic);
+  q.certifies = cg::to_string(g.certifies);
+  q.linearisation = cg::to_string(g.linearisation);
+  q.force_closure = exact ? g.certifies == cg::Certifies::force_closure
+                          : g.inner && main.status() == cg::ClosureStatus::interior;
+  q.mu_effective = exact ? fraction(main.generator.mu_effective) : fraction(main.model.mu());
+  if (g.linearisation == cg::QualityLinearisation::sandwich) {
+    q.quality_lower = py::float_(g.quality_lower);
+    q.quality_upper = py::float_(g.quality_upper);
+    q.quality_lower_squared = optional_fraction(g.quality_lower_squared);
+    q.quality_upper_squared = optional_fraction(g.quality_upper_squared);
+  }
+  if (settings.uncertainty.friction_changes()) {
+    q.force_scale = fraction(main.model.force_scale());
+    q.torsion_dropped = main.model.torsion_dropped();
+  }
+  return q;
 }
 
 Wrenches grasp_wrench_set(const cg::GraspObject& object, const std::vector<int>& contacts,
@@ -331,6 +374,9 @@ Wrenches grasp_wrench_set(const cg::GraspObject& object, const std::vector<int>&
 struct RegionFamily {
   std::string kind;
   bool certified = false;
+  std::string not_certified_reason;
+  py::object force_scale = py::none();
+  bool torsion_dropped = false;
   py::object mu = py::none(), dp = py::none();
   Quality start;
   py::list regions;
@@ -372,6 +418,9 @@ RegionFamily make_family(const cg::RegionSet<T>& rs, std::size_t start_wrenches)
   RegionFamily f;
   f.kind = rs.kind;
   f.certified = rs.certified;
+  f.not_certified_reason = rs.not_certified_reason;
+  f.force_scale = fraction(rs.force_scale);
+  f.torsion_dropped = rs.torsion_dropped;
   f.mu = fraction(rs.mu);
   f.dp = fraction(rs.dp);
   f.start = make_quality(rs.start, start_wrenches);
@@ -809,11 +858,23 @@ PYBIND11_MODULE(certgrasp, m) {
       .def_readonly("facets", &Quality::facets, "number of hull facets")
       .def_readonly("wrenches", &Quality::wrenches, "number of wrenches")
       .def_readonly("mu_effective", &Quality::mu_effective, "grasps: the friction radius actually used (Fraction)")
+      .def_readonly("certifies", &Quality::certifies,
+                    "what is proven about the true grasp: 'force_closure', 'not_force_closure' or 'nothing'")
+      .def_readonly("linearisation", &Quality::linearisation, "grasps: 'inner', 'outer' or 'sandwich'")
+      .def_readonly("quality_lower", &Quality::quality_lower, "sandwich: Q_inner <= Q_true (float), else None")
+      .def_readonly("quality_upper", &Quality::quality_upper, "sandwich: Q_true <= Q_outer (float), else None")
+      .def_readonly("quality_lower_squared", &Quality::quality_lower_squared, "sandwich: Q_inner^2 (Fraction)")
+      .def_readonly("quality_upper_squared", &Quality::quality_upper_squared, "sandwich: Q_outer^2 (Fraction)")
+      .def_readonly("force_scale", &Quality::force_scale,
+                    "under uncertainty: the scale s of the certified minimal primitives (Fraction)")
+      .def_readonly("torsion_dropped", &Quality::torsion_dropped,
+                    "under normal uncertainty, soft fingers: only the force primitives were used")
       .def("__bool__", [](const Quality& q) { return q.force_closure; })
       .def("__repr__", [](const Quality& q) {
         return repr_fields("Quality", std::vector<std::pair<std::string, py::object>>{
                                           {"status", py::str(q.status)},
                                           {"force_closure", py::bool_(q.force_closure)},
+                                          {"certifies", py::str(q.certifies)},
                                           {"rank", py::int_(q.rank)},
                                           {"quality", py::float_(q.quality)},
                                           {"quality_squared", q.quality_squared},
@@ -823,14 +884,22 @@ PYBIND11_MODULE(certgrasp, m) {
   m.def(
       "grasp_quality",
       [](const cg::GraspObject& object, const std::vector<int>& contacts, const cg::ContactModel& model,
-         const std::string& arith) {
-        const Wrenches w = grasp_wrench_set(object, contacts, model, cg::parse_arithmetic(arith));
-        Quality q = wrench_set_quality(w);
-        q.mu_effective = optional_fraction(w.mu_effective);
-        return q;
+         const std::string& arith, const std::string& linearisation, py::object kappa, py::object normal_uncertainty) {
+        cg::GraspQualitySettings settings{model,
+                                          linearisation.empty()
+                                              ? cg::parse_quality_linearisation(cg::to_string(model.linearisation()))
+                                              : cg::parse_quality_linearisation(linearisation),
+                                          {},
+                                          cg::parse_arithmetic(arith)};
+        settings.uncertainty.kappa = to_exact(kappa, "kappa");
+        settings.uncertainty.theta_degrees = to_exact(normal_uncertainty, "normal_uncertainty");
+        return grasp_quality_object(object, contacts, settings);
       },
       py::arg("object"), py::arg("contacts"), py::arg("model"), py::arg("arith") = "filtered",
-      "Status and quality of the grasp with contacts at point indices `contacts` ('exact' or 'float').");
+      py::arg("linearisation") = "", py::arg("kappa") = 1, py::arg("normal_uncertainty") = 0,
+      "Status and quality of the grasp with contacts at point indices `contacts` ('filtered', 'exact' or "
+      "'float'). linearisation: '' (the model's), 'inner', 'outer' or 'sandwich'; kappa and normal_uncertainty "
+      "(degrees) use the certified minimal model. `certifies` says what is proven about the true grasp.");
   m.def(
       "wrench_quality",
       [](py::object wrenches, const std::string& arith) {
@@ -875,6 +944,10 @@ PYBIND11_MODULE(certgrasp, m) {
   py::class_<RegionFamily>(m, "RegionSet", "One family of regions (nominal, minimal or maximal).")
       .def_readonly("kind", &RegionFamily::kind)
       .def_readonly("certified", &RegionFamily::certified)
+      .def_readonly("not_certified_reason", &RegionFamily::not_certified_reason, "why not, '' when certified")
+      .def_readonly("force_scale", &RegionFamily::force_scale, "normal uncertainty: scale of the primitives (Fraction)")
+      .def_readonly("torsion_dropped", &RegionFamily::torsion_dropped,
+                    "normal uncertainty, soft fingers: the force primitives only")
       .def_readonly("mu", &RegionFamily::mu, "friction coefficient used (Fraction)")
       .def_readonly("dp", &RegionFamily::dp, "position uncertainty used in the zone tests (Fraction)")
       .def_readonly("start", &RegionFamily::start, "the starting grasp under this mu")

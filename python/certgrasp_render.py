@@ -456,7 +456,9 @@ def default_title(result, region_set="certified"):
     if "q_s" in result:
         parts.append(f"Q_s = {result['q_s']:.4g}, Q_r = {result['q_r']:.4g}")
     kind = result.get("regions_kind", "") if region_set == "certified" else region_set
-    return f"certgrasp icr ({kind} regions): " + ", ".join(parts)
+    proven = region_set == "certified" and result.get("certified", True)
+    label = f"{kind} regions" + ("" if proven else ", NOT certified")
+    return f"certgrasp icr ({label}): " + ", ".join(parts)
 
 
 def default_labels(contacts, regions, kind):

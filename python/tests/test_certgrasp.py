@@ -117,6 +117,46 @@ class WrenchQualityTest(unittest.TestCase):
 
 
 class GraspTest(unittest.TestCase):
+    def test_what_a_result_certifies_matches_cli(self):
+        # Outer interior with 4 edges proves nothing; the sandwich with 32 edges proves the
+        # grasp is NOT force closure (its outer hull misses the origin).
+        grasp = [59, 1151, 1022]
+        coarse = certgrasp.grasp_quality(Box.obj(), grasp, certgrasp.hard_finger(mu="1/5", edges=4),
+                                         linearisation="outer")
+        self.assertEqual(coarse.status, "interior")
+        self.assertEqual(coarse.certifies, "nothing")
+        self.assertFalse(coarse.force_closure)
+        fine = certgrasp.grasp_quality(Box.obj(), grasp, certgrasp.hard_finger(mu="1/5", edges=32),
+                                       linearisation="sandwich")
+        self.assertEqual(fine.certifies, "not_force_closure")
+        self.assertEqual(fine.quality_upper_squared, 0)
+        cli = json.loads(run_cli("quality", "--mesh", BOX, "--contacts", ",".join(map(str, grasp)),
+                                 "--mu", "1/5", "--edges", "32", "--linearisation", "sandwich", "--json"))
+        self.assertEqual(cli["certifies"], fine.certifies)
+        self.assertIs(cli["force_closure"], False)
+        self.assertEqual(Fraction(cli["quality_lower_squared"]), fine.quality_lower_squared)
+        good = certgrasp.grasp_quality(Box.obj(), GRASP, certgrasp.hard_finger(mu="1/2", edges=8),
+                                       linearisation="sandwich")
+        self.assertEqual(good.certifies, "force_closure")
+        self.assertLessEqual(good.quality_lower_squared, good.quality_upper_squared)
+        self.assertEqual(good.arithmetic, "filtered")
+        self.assertEqual(certgrasp.grasp_quality(Box.obj(), GRASP, certgrasp.hard_finger(mu="1/2"),
+                                                 arith="float").certifies, "nothing")
+
+    def test_normal_uncertainty_uses_the_scaled_minimal_model(self):
+        model = certgrasp.hard_finger(mu="1/2", edges=8)
+        q = certgrasp.grasp_quality(Box.obj(), GRASP, model, normal_uncertainty=10)
+        self.assertEqual(q.certifies, "force_closure")
+        self.assertLess(q.force_scale, 1)
+        self.assertAlmostEqual(1 / float(q.force_scale), 1.0365, places=4)
+        cli = json.loads(run_cli("quality", "--mesh", BOX, "--contacts", ",".join(map(str, GRASP)),
+                                 "--mu", "1/2", "--normal-uncertainty", "10", "--json"))
+        self.assertEqual(Fraction(cli["quality_squared"]), q.quality_squared)
+        self.assertEqual(Fraction(cli["uncertainty"]["force_scale"]), q.force_scale)
+        soft = certgrasp.grasp_quality(Box.obj(), GRASP, certgrasp.soft_finger_linear(mu="1/2", mu_torsion="1/10", edges=6),
+                                       normal_uncertainty=3)
+        self.assertTrue(soft.torsion_dropped)
+
     def test_box_grasp_matches_cli_exactly(self):
         model = certgrasp.hard_finger(mu="1/2", edges=8)
         q = certgrasp.grasp_quality(Box.obj(), GRASP, model)

@@ -26,7 +26,9 @@ void ModelOptions::add_to(CLI::App& app, bool object_required) {
   app.add_option("--mu-torsion", mu_torsion, "torsional coefficient: mu_l (sfl) or mu_e (sfe)");
   app.add_option("--J", J, "SFE: points per latitude")->capture_default_str();
   app.add_option("--K", K, "SFE: latitudes per hemisphere")->capture_default_str();
-  app.add_option("--linearisation", linearisation, "inner (inscribed) or outer (circumscribed)")
+  app.add_option("--linearisation", linearisation,
+                 "inner (inscribed: certifies force closure), outer (circumscribed: certifies only its absence)"
+                 " or, for quality, sandwich (both)")
       ->capture_default_str();
   app.add_option("--rho", rho, "torque scale (length unit of the mesh) or 'auto'")->capture_default_str();
   app.add_option("--center", center, "reference point x,y,z (default: exact solid centroid)");
@@ -58,11 +60,13 @@ Vec3<Exact> parse_point(const std::string& text, const std::string& field) {
   return {parse_rational(parts[0], field), parse_rational(parts[1], field), parse_rational(parts[2], field)};
 }
 
-ContactModel ModelOptions::contact_model() const {
+ContactModel ModelOptions::contact_model(bool allow_sandwich) const {
   if (mu.empty()) throw InputError("mu", "", "the friction coefficient --mu is required");
   const Exact m = parse_rational(mu, "mu");
   const ContactType type = parse_contact_type(model);
-  const Linearisation lin = parse_linearisation(linearisation);
+  // "sandwich" (quality only) builds both linearisations from the inner model.
+  const Linearisation lin = allow_sandwich && linearisation == "sandwich" ? Linearisation::inner
+                                                                          : parse_linearisation(linearisation);
   auto torsion = [&]() {
     if (mu_torsion.empty())
       throw InputError("mu-torsion", "", "soft-finger models need --mu-torsion");

@@ -46,7 +46,8 @@ struct ModelOptions {
   void add_to(CLI::App& app, bool object_required);
   bool has_object() const { return !mesh.empty() || !cloud.empty(); }
   std::string object_path() const { return mesh.empty() ? cloud : mesh; }
-  ContactModel contact_model() const;
+  /// The model; `allow_sandwich` accepts --linearisation sandwich (quality) as the inner model.
+  ContactModel contact_model(bool allow_sandwich = false) const;
   GraspObject object() const;
   Json to_json() const;
 };

@@ -74,8 +74,12 @@ Json region_set_json(const RegionSet<T>& rs) {
   Json j;
   j["kind"] = rs.kind;
   j["certified"] = rs.certified;
+  if (!rs.certified) j["not_certified_reason"] = rs.not_certified_reason;
   j["mu"] = to_string(rs.mu);
   j["mu_double"] = to_double(rs.mu);
+  j["force_scale"] = to_string(rs.force_scale);
+  j["force_scale_double"] = to_double(rs.force_scale);
+  j["torsion_dropped"] = rs.torsion_dropped;
   j["position_uncertainty"] = to_string(rs.dp);
   j["start_status"] = to_string(rs.start.status);
   j["start_quality"] = rs.start.quality;
@@ -169,6 +173,8 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
   }
   const RegionSet<T>& cert = r.certified();
   j["regions_kind"] = cert.kind;
+  j["certified"] = cert.certified;
+  if (!cert.certified) j["not_certified_reason"] = cert.not_certified_reason;
   j["regions"] = cert.regions;
   j["region_sizes"] = sizes(cert.regions);
   if (r.minimal) {
@@ -208,8 +214,13 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
     j["filter"]["zone_exact_fallbacks"] = zone_exact;
     j["exact_fallbacks"] = r.filter.exact_fallbacks + zone_exact;
   }
-  if (cert.certified && arith == Arithmetic::floating)
-    notes.push_back("float arithmetic: zone tests decided in double, regions are not certified");
+  if (!cert.certified) notes.push_back("the " + cert.kind + " regions are NOT certified: " + cert.not_certified_reason);
+  if (cert.torsion_dropped)
+    notes.push_back("soft finger under normal uncertainty: the minimal regions use the force primitives only (the "
+                    "torsion primitives act about the nominal normal, outside the soft set of a tilted one)");
+  if (sgn(cert.force_scale - 1) != 0)
+    notes.push_back("normal uncertainty: the minimal primitives are scaled by s = " +
+                    format_double(to_double(cert.force_scale)) + " so that f.n' <= 1 for every admissible normal");
   if (!notes.empty()) j["notes"] = notes;
 
   if (!o.ply.empty()) {
@@ -231,6 +242,7 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
     std::cerr << "certgrasp icr: Q_s = " << format_double(r.qs) << ", Q_r = " << format_double(r.qr) << ", "
               << cert.kind << " regions";
     for (auto n : sizes(cert.regions)) std::cerr << " " << n;
+    std::cerr << (cert.certified ? " (certified)" : " (NOT certified)");
     std::cerr << (cert.empty() ? " (EMPTY: " + cert.empty_reasons.front() + ")" : "") << "; "
               << std::fixed << std::setprecision(3) << total << " s\n";
   }

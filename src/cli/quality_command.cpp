@@ -5,12 +5,14 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "certgrasp/closure.hpp"
 #include "certgrasp/cross_check.hpp"
 #include "certgrasp/errors.hpp"
 #include "certgrasp/io/atomic_file.hpp"
 #include "certgrasp/io/wrench_file.hpp"
+#include "certgrasp/quality/grasp_quality.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 
@@ -24,6 +26,7 @@ struct QualityOptions {
   std::string contacts;
   std::string arith = "filtered";
   std::string dump;
+  std::string kappa = "1", theta = "0";
   bool json = false;
   bool cross = false;
 };
@@ -40,16 +43,76 @@ Json closure_json(const ClosureResult<T>& r) {
   return j;
 }
 
+/// The force_closure field: what is proven about the true grasp (design.md section 6), or, in
+/// float mode, the same rule applied to the double answer: true for an interior inner hull,
+/// false for a non-interior outer hull (or a wrench file that is not interior), null otherwise.
+Json force_closure_json(ClosureStatus status, std::optional<Linearisation> lin) {
+  const bool interior = status == ClosureStatus::interior;
+  if (!lin) return interior;
+  if (*lin == Linearisation::inner) return interior ? Json(true) : Json(nullptr);
+  return interior ? Json(nullptr) : Json(false);
+}
+
+Json side_json(const QualitySide& side, Linearisation lin) {
+  Json j = side.exact_wrenches.size() > 0 ? closure_json(side.exact) : closure_json(side.floating);
+  j["force_closure"] = force_closure_json(side.status(), lin);
+  j["wrenches"] = side.exact_wrenches.size() > 0 ? side.exact_wrenches.size() : side.float_wrenches.size();
+  if (side.exact_wrenches.size() > 0) {
+    j["mu_effective"] = to_string(side.generator.mu_effective);
+    j["mu_effective_double"] = to_double(side.generator.mu_effective);
+  }
+  return j;
+}
+
 std::string status_sentence(ClosureStatus s, int rank) {
   switch (s) {
-    case ClosureStatus::interior: return "force closure (origin strictly inside the wrench hull)";
-    case ClosureStatus::boundary: return "NOT force closure: the origin lies on the boundary of the wrench hull";
-    case ClosureStatus::outside: return "NOT force closure: the origin lies outside the wrench hull";
+    case ClosureStatus::interior: return "the origin lies strictly inside the wrench hull";
+    case ClosureStatus::boundary: return "the origin lies on the boundary of the wrench hull";
+    case ClosureStatus::outside: return "the origin lies outside the wrench hull";
     case ClosureStatus::degenerate:
-      return "NOT force closure: the wrenches span only an affine subspace of dimension " +
-             std::to_string(rank) + " < 6";
+      return "the wrenches span only an affine subspace of dimension " + std::to_string(rank) + " < 6";
   }
   return "";
+}
+
+ClosureStatus parse_status(const std::string& s) {
+  for (ClosureStatus c : {ClosureStatus::interior, ClosureStatus::boundary, ClosureStatus::outside})
+    if (to_string(c) == s) return c;
+  return ClosureStatus::degenerate;
+}
+
+/// What the result proves, in words.
+std::string certifies_sentence(Certifies c, Arithmetic arith, bool wrench_file, bool sandwich) {
+  if (!is_certified(arith))
+    return "nothing is certified (float arithmetic decides in double; use --arith filtered or exact)";
+  const std::string about = wrench_file ? "the given wrench set" : "the true (non-linearised) grasp";
+  switch (c) {
+    case Certifies::force_closure: return "certified: " + about + " is force closure";
+    case Certifies::not_force_closure: return "certified: " + about + " is NOT force closure";
+    case Certifies::nothing: break;
+  }
+  if (sandwich)
+    return "nothing is certified about the true grasp: the inner hull misses the origin and the outer one holds it "
+           "(more edges narrow the bracket)";
+  return "nothing is certified about the true grasp (an inner hull without the origin inside, or an outer hull "
+         "with it inside, proves nothing; try --linearisation sandwich or more edges)";
+}
+
+void write_dump(const std::string& path, Arithmetic arith, const WrenchSet<Exact>& exact_w,
+                const WrenchSet<Float>& float_w) {
+  write_file_atomically(path, [&](std::ostream& s) {
+    if (is_certified(arith)) {
+      write_wrenches(s, exact_w);
+    } else {
+      WrenchSet<Exact> as_exact;
+      for (std::size_t k = 0; k < float_w.size(); ++k) {
+        Wrench<Exact> w;
+        for (int i = 0; i < 6; ++i) w[i] = exact_from_double(float_w.wrenches[k][i]);
+        as_exact.add(w, float_w.contact_of[k]);
+      }
+      write_wrenches(s, as_exact);
+    }
+  });
 }
 
 int run(const QualityOptions& o) {
@@ -57,15 +120,24 @@ int run(const QualityOptions& o) {
   const bool from_mesh = o.model.has_object();
   if (from_mesh == !o.wrenches.empty())
     throw InputError("quality", "", "give exactly one of --wrenches FILE, --mesh FILE or --cloud FILE");
+  Uncertainty u;
+  u.kappa = parse_rational(o.kappa, "kappa");
+  u.theta_degrees = parse_rational(o.theta, "normal-uncertainty");
+  u.validate();
+  if (!from_mesh && u.friction_changes())
+    throw InputError("normal-uncertainty", o.theta, "uncertainty needs a grasp on an object (--mesh or --cloud)");
   Json out;
   out["arithmetic"] = to_string(arith);
-  WrenchSet<Exact> exact_w;
-  WrenchSet<Float> float_w;
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::string> notes;
+  std::optional<GraspQuality> g;
+  WrenchSet<Exact> exact_w;  // the wrenches decided (inner side of a sandwich), for dump and cross-check
+  WrenchSet<Float> float_w;
+  Certifies certified = Certifies::nothing;
   if (from_mesh) {
     if (o.contacts.empty()) throw InputError("contacts", "", "--mesh and --cloud need --contacts i,j,k");
-    const ContactModel model = o.model.contact_model();
+    GraspQualitySettings settings{o.model.contact_model(true), parse_quality_linearisation(o.model.linearisation),
+                                  u, arith};
     const GraspObject object = o.model.object();
     const std::vector<int> idx = parse_index_list(o.contacts, "contacts");
     out[o.model.mesh.empty() ? "cloud" : "mesh"] = o.model.object_path();
@@ -74,62 +146,88 @@ int run(const QualityOptions& o) {
     out["center"] = vec3_json(object.center());
     out["center_given"] = object.center_given();
     out["rho"] = to_string(object.rho());
-    GeneratorReport report;
-    if (is_certified(arith) || o.cross) {
-      exact_w = primitive_wrenches(object.contacts<Exact>(idx), model, object.torque_frame<Exact>(), &report);
-      out["mu_effective"] = to_string(report.mu_effective);
-      out["mu_effective_double"] = to_double(report.mu_effective);
+    g = grasp_quality(object, idx, settings);
+    certified = g->certifies;
+    out["linearisation"] = to_string(g->linearisation);
+    out["certifies"] = to_string(certified);
+    const QualitySide& main = g->inner ? *g->inner : *g->outer;
+    exact_w = main.exact_wrenches;
+    float_w = main.float_wrenches;
+    if (u.friction_changes()) {
+      Json uj;
+      uj["kappa"] = to_string(u.kappa);
+      uj["normal_uncertainty_degrees"] = to_string(u.theta_degrees);
+      uj["mu_min"] = to_string(main.model.mu());
+      uj["mu_min_double"] = to_double(main.model.mu());
+      uj["force_scale"] = to_string(main.model.force_scale());
+      uj["force_scale_double"] = to_double(main.model.force_scale());
+      uj["torsion_dropped"] = main.model.torsion_dropped();
+      out["uncertainty"] = uj;
+      notes.push_back("the primitives are the certified minimal model: mu_min = " +
+                      format_double(to_double(main.model.mu())) + ", every primitive scaled by s = " +
+                      format_double(to_double(main.model.force_scale())) +
+                      ", so the result holds for every true normal within the cone and every friction >= mu / kappa");
+      if (main.model.torsion_dropped())
+        notes.push_back("soft finger under normal uncertainty: the torsion primitives act about the nominal normal "
+                        "and are left out; only the force primitives (the cone edges) are used");
     }
-    if (arith == Arithmetic::floating) {
-      float_w = primitive_wrenches(object.contacts<Float>(idx), model, object.torque_frame<Float>());
-      if (!o.cross) out["mu_effective"] = to_string(model.mu());
+    if (g->linearisation == QualityLinearisation::sandwich) {
+      out["inner"] = side_json(*g->inner, Linearisation::inner);
+      out["outer"] = side_json(*g->outer, Linearisation::outer);
+      out["force_closure"] = certified == Certifies::force_closure       ? Json(true)
+                             : certified == Certifies::not_force_closure ? Json(false)
+                                                                         : Json(nullptr);
+      out["quality_lower"] = g->quality_lower;
+      out["quality_upper"] = g->quality_upper;
+      if (g->quality_lower_squared) {
+        out["quality_lower_squared"] = to_string(*g->quality_lower_squared);
+        out["quality_upper_squared"] = to_string(*g->quality_upper_squared);
+      }
+      out["wrenches"] = out["inner"]["wrenches"];
+    } else {
+      const Linearisation lin = g->inner ? Linearisation::inner : Linearisation::outer;
+      out.update(side_json(main, lin));
     }
-    out["primitives_per_contact"] = model.primitives_per_contact();
-    notes = object.notes();
+    out["primitives_per_contact"] = main.model.primitives_per_contact();
+    notes.insert(notes.begin(), object.notes().begin(), object.notes().end());
+    if (arith == Arithmetic::filtered) {
+      out["filter"] = filter_json(g->filter);
+      out["exact_fallbacks"] = g->filter.exact_fallbacks;
+    }
   } else {
     exact_w = read_wrench_file(o.wrenches);
     out["wrenches_file"] = o.wrenches;
     if (arith == Arithmetic::floating) float_w = convert_wrenches<Float>(exact_w);
-  }
-  out["wrenches"] = is_certified(arith) ? exact_w.size() : float_w.size();
-  if (!o.dump.empty()) {
-    write_file_atomically(o.dump, [&](std::ostream& s) {
-      if (is_certified(arith)) {
-        write_wrenches(s, exact_w);
-      } else {
-        WrenchSet<Exact> as_exact;
-        for (std::size_t k = 0; k < float_w.size(); ++k) {
-          Wrench<Exact> w;
-          for (int i = 0; i < 6; ++i) w[i] = exact_from_double(float_w.wrenches[k][i]);
-          as_exact.add(w, float_w.contact_of[k]);
-        }
-        write_wrenches(s, as_exact);
+    out["wrenches"] = is_certified(arith) ? exact_w.size() : float_w.size();
+    ClosureStatus status;
+    if (is_certified(arith)) {
+      FilterStats stats;
+      auto r = evaluate_closure(certified_convex_hull(exact_w.wrenches, arith, &stats), arith, &stats);
+      out.update(closure_json(r));
+      if (arith == Arithmetic::filtered) {
+        out["filter"] = filter_json(stats);
+        out["exact_fallbacks"] = stats.exact_fallbacks;
       }
-    });
-  }
-
-  int status_rank = 0;
-  ClosureStatus status;
-  double quality;
-  std::string q2;
-  if (is_certified(arith)) {
-    FilterStats stats;
-    auto r = evaluate_closure(certified_convex_hull(exact_w.wrenches, arith, &stats), arith, &stats);
-    out.update(closure_json(r));
-    if (arith == Arithmetic::filtered) {
-      out["filter"] = filter_json(stats);
-      out["exact_fallbacks"] = stats.exact_fallbacks;
+      status = r.status;
+    } else {
+      auto r = evaluate_closure(convex_hull(float_w.wrenches));
+      out.update(closure_json(r));
+      status = r.status;
     }
-    status = r.status, status_rank = r.rank, quality = r.quality, q2 = to_string(r.quality_squared);
-  } else {
-    auto r = evaluate_closure(convex_hull(float_w.wrenches));
-    out.update(closure_json(r));
-    status = r.status, status_rank = r.rank, quality = r.quality;
+    certified = certifies_wrench_set(status, arith);
+    out["certifies"] = to_string(certified);
+    out["force_closure"] = force_closure_json(status, std::nullopt);
   }
+  if (!o.dump.empty()) write_dump(o.dump, arith, exact_w, float_w);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out["seconds"] = seconds;
   if (o.cross) {
-    CrossCheck c = cross_check(exact_w.wrenches);
+    const WrenchSet<Exact> cw =
+        exact_w.size() > 0 ? exact_w
+                           : primitive_wrenches(o.model.object().contacts<Exact>(parse_index_list(o.contacts, "contacts")),
+                                                (g->inner ? *g->inner : *g->outer).model,
+                                                o.model.object().torque_frame<Exact>());
+    CrossCheck c = cross_check(cw.wrenches);
     Json cj;
     cj["agree"] = c.agree();
     cj["exact"] = closure_json(c.exact);
@@ -143,20 +241,37 @@ int run(const QualityOptions& o) {
     std::cout << out.dump(2) << '\n';
     return kOk;
   }
-  std::cout << "certgrasp quality (" << to_string(arith) << " arithmetic)\n";
+  std::cout << "certgrasp quality (" << to_string(arith) << " arithmetic";
+  if (g) std::cout << ", " << to_string(g->linearisation) << " linearisation";
+  std::cout << ")\n";
   if (from_mesh)
     std::cout << "  object: " << o.model.object_path() << ", contacts " << o.contacts << ", model "
               << o.model.model << ", mu " << o.model.mu << "\n";
-  std::cout << "  wrenches: " << out["wrenches"].get<std::size_t>() << ", hull facets: "
-            << out["facets"].get<std::size_t>() << ", affine rank: " << status_rank << "\n";
-  std::cout << "  status: " << to_string(status) << " -- " << status_sentence(status, status_rank) << "\n";
-  std::cout << "  quality Q = " << format_double(quality);
-  if (q2.size() > 80) {
-    std::cout << "   (Q^2 exact: a rational of " << q2.size() << " characters; --json prints it)";
-  } else if (!q2.empty()) {
-    std::cout << "   (Q^2 = " << q2 << ", exact)";
+  auto print_side = [&](const std::string& label, const Json& j) {
+    std::cout << "  " << label << "wrenches: " << j["wrenches"].get<std::size_t>() << ", hull facets: "
+              << j["facets"].get<std::size_t>() << ", affine rank: " << j["rank"].get<int>() << "\n";
+    std::cout << "  " << label << "status: " << j["status"].get<std::string>() << " -- "
+              << status_sentence(parse_status(j["status"].get<std::string>()), j["rank"].get<int>()) << "\n";
+    std::cout << "  " << label << "quality Q = " << format_double(j["quality"].get<double>());
+    if (j.contains("quality_squared")) {
+      const std::string q2 = j["quality_squared"].get<std::string>();
+      if (q2.size() > 80)
+        std::cout << "   (Q^2 exact: a rational of " << q2.size() << " characters; --json prints it)";
+      else
+        std::cout << "   (Q^2 = " << q2 << ", exact)";
+    }
+    std::cout << "\n";
+  };
+  if (g && g->linearisation == QualityLinearisation::sandwich) {
+    print_side("inner ", out["inner"]);
+    print_side("outer ", out["outer"]);
+    std::cout << "  true quality in [" << format_double(g->quality_lower) << ", " << format_double(g->quality_upper)
+              << "]" << (is_certified(arith) ? " (certified bracket)" : " (double estimates)") << "\n";
+  } else {
+    print_side("", out);
   }
-  std::cout << "\n";
+  std::cout << "  " << certifies_sentence(certified, arith, !from_mesh,
+                                                g && g->linearisation == QualityLinearisation::sandwich) << "\n";
   for (const auto& n : notes) std::cout << "  note: " << n << "\n";
   if (o.cross) {
     const auto& cj = out["cross_check"];
@@ -176,13 +291,20 @@ void register_quality(CLI::App& app, int& result) {
       "Examples:\n"
       "  certgrasp quality --wrenches data/cross_polytope.txt\n"
       "  certgrasp quality --mesh data/box.off --contacts 2140,2212,2408,2646 --model hard --mu 1/2 --json\n"
+      "  certgrasp quality --mesh data/box.off --contacts 59,1151,1022 --mu 1/5 --edges 4 --linearisation sandwich\n"
+      "  certgrasp quality --mesh data/box.off --contacts 2140,2212,2408,2646 --mu 1/2 --normal-uncertainty 10\n"
       "  certgrasp quality --mesh data/box.off --contacts 2140,2212,2408,2646 --model sfe --mu 0.3 \\\n"
       "      --mu-torsion 0.1 --J 8 --K 3 --rho auto --dump-wrenches w.txt");
   opts->model.add_to(*sub, false);
   sub->add_option("--wrenches", opts->wrenches, "wrench file: six numbers per line, '#' comments");
   sub->add_option("--contacts", opts->contacts, "contact point indices i,j,k,... (0-based)");
   sub->add_option("--arith", opts->arith, "arithmetic: filtered (exact answers, double filter in front), exact or float")->capture_default_str();
-  sub->add_option("--dump-wrenches", opts->dump, "write the primitive wrenches used (exact rationals)");
+  sub->add_option("--dump-wrenches", opts->dump,
+                  "write the primitive wrenches used (exact rationals; the inner ones of a sandwich)");
+  sub->add_option("--kappa", opts->kappa, "friction uncertainty: mu_min = mu / kappa (eq. 3)")->capture_default_str();
+  sub->add_option("--normal-uncertainty", opts->theta,
+                  "half-angle theta of the cone of true normals, degrees: certified minimal primitives")
+      ->capture_default_str();
   sub->add_flag("--json", opts->json, "print one JSON object");
   sub->add_flag("--cross-check", opts->cross, "also run exact and float side by side and report disagreements");
   sub->callback([opts, &result]() { result = run(*opts); });

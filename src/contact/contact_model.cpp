@@ -119,6 +119,35 @@ ContactModel ContactModel::with_mu(const Exact& mu) const {
   return m;
 }
 
+ContactModel ContactModel::with_linearisation(Linearisation lin) const {
+  if (lin == Linearisation::outer && force_scale_ != 1)
+    throw InputError("linearisation", to_string(lin), "a force-scaled (minimal) model has no outer linearisation");
+  ContactModel m = *this;
+  m.lin_ = lin;
+  m.build();
+  return m;
+}
+
+ContactModel ContactModel::with_force_scale(const Exact& s) const {
+  if (sgn(s) <= 0 || s > 1) throw InputError("force_scale", to_string(s), "must be in (0, 1]");
+  if (lin_ != Linearisation::inner)
+    throw InputError("linearisation", to_string(lin_), "a force scale applies to the inner linearisation only");
+  ContactModel m = *this;
+  m.force_scale_ = s;
+  return m;
+}
+
+ContactModel ContactModel::force_only() const {
+  if (type_ == ContactType::hard) return *this;
+  ContactModel m = *this;
+  m.type_ = ContactType::hard;
+  m.mu_t_ = 0;
+  m.latitudes_ = 0;
+  m.torsion_dropped_ = true;
+  m.build();
+  return m;
+}
+
 void ContactModel::build() {
   std::vector<std::array<Exact, 2>> ring;
   for (int j = 0; j < edges_; ++j) ring.push_back(circle_point(j, edges_));

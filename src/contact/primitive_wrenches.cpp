@@ -98,9 +98,17 @@ ContactPrimitives<Exact> contact_primitives<Exact>(const Vec3<Exact>& normal,
   ContactPrimitives<Exact> out;
   const Exact tangential = model.mu() * scale;
   const Exact torsional = model.mu_torsion() * scale * q;
+  // Normal uncertainty: every primitive shrunk by the model's force scale s <= 1, so that
+  // f.n' <= 1 for every admissible true normal n' (design.md section 7).
+  const Exact& shrink = model.force_scale();
+  CERTGRASP_ASSERT(sgn(shrink) > 0 && shrink <= 1 && (inner || shrink == 1), "force scale");
   for (const auto& sp : model.sphere_points()) {
     Vec3<Exact> f = n + tangential * (sp[0] * u1 + sp[1] * u2);
     Exact t = torsional * sp[2];
+    if (shrink != 1) {
+      f = shrink * f;
+      t *= shrink;
+    }
     if (inner) {
       CERTGRASP_ASSERT(primitive_inside_ideal_set(N, f, t, model),
                        "inner primitive outside the ideal contact set");
@@ -128,10 +136,11 @@ ContactPrimitives<Float> contact_primitives<Float>(const Vec3<Float>& N, const C
   const double scale = inner ? 1.0 : to_double(model.outer_scale());
   const double tangential = to_double(model.mu()) * scale;
   const double torsional = to_double(model.mu_torsion()) * scale * q;
+  const double shrink = to_double(model.force_scale());
   ContactPrimitives<Float> out;
   for (const auto& sp : model.sphere_points()) {
-    out.forces.push_back(n + tangential * (to_double(sp[0]) * u1 + to_double(sp[1]) * u2));
-    out.torsion.push_back(torsional * to_double(sp[2]));
+    out.forces.push_back(shrink * (n + tangential * (to_double(sp[0]) * u1 + to_double(sp[1]) * u2)));
+    out.torsion.push_back(shrink * torsional * to_double(sp[2]));
   }
   out.mu_scale = exact_from_double(scale);
   return out;

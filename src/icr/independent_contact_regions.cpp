@@ -60,13 +60,16 @@ ClosureResult<T> closure_of(const ConvexHull<T>& hull, Arithmetic mode, FilterSt
 // growth.
 template <class T>
 RegionSet<T> region_set(const GraspObject& object, const IcrSettings& s, const ContactModel& model,
-                        const std::string& kind, bool certified, const Exact& qr_squared,
-                        const Exact& dp, FilterStats& filter,
+                        const std::string& kind, const std::string& not_certified_reason,
+                        const Exact& qr_squared, const Exact& dp, FilterStats& filter,
                         std::optional<std::pair<ConvexHull<T>, WrenchSet<T>>> given = {}) {
   RegionSet<T> rs;
   rs.kind = kind;
-  rs.certified = certified;
+  rs.certified = not_certified_reason.empty();
+  rs.not_certified_reason = not_certified_reason;
   rs.mu = model.mu();
+  rs.force_scale = model.force_scale();
+  rs.torsion_dropped = model.torsion_dropped();
   rs.dp = dp;
   const std::size_t n = s.contacts.size();
   rs.regions.assign(n, {});
@@ -164,7 +167,20 @@ IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSet
   out.qr = sqrt_nearest(out.qr_squared);
 
   const auto& u = s.uncertainty;
-  out.nominal = region_set<T>(object, s, s.model, "nominal", !u.any(), out.qr_squared, Exact(0),
+  // What can be proven at all (design.md section 6): inner primitives in a certified mode.
+  std::string base_reason;
+  if constexpr (!is_exact_v<T>) {
+    base_reason = "float arithmetic decides in double: the regions are not certified";
+  } else {
+    if (s.model.linearisation() != Linearisation::inner)
+      base_reason = "the outer linearisation lies outside the true contact sets: its regions are upper estimates, "
+                    "not certified";
+  }
+  const std::string nominal_reason =
+      !base_reason.empty() ? base_reason
+      : u.any()            ? std::string("nominal regions ignore the declared uncertainty (the minimal ones are certified)")
+                           : std::string();
+  out.nominal = region_set<T>(object, s, s.model, "nominal", nominal_reason, out.qr_squared, Exact(0),
                               out.filter, std::move(nominal_hull));
   out.nominal.seconds_hull += nominal_hull_seconds;
   if (!u.any()) return out;
@@ -177,7 +193,8 @@ IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSet
   if (u.friction_changes() && !out.mu_min) {
     RegionSet<T> rs;
     rs.kind = "minimal";
-    rs.certified = true;
+    rs.certified = base_reason.empty();
+    rs.not_certified_reason = base_reason;
     rs.mu = 0;
     rs.dp = u.dp;
     rs.regions.assign(s.contacts.size(), {});
@@ -188,11 +205,16 @@ IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSet
     rs.stats.assign(s.contacts.size(), {});
     out.minimal = std::move(rs);
   } else {
-    const ContactModel m = u.friction_changes() ? s.model.with_mu(*out.mu_min) : s.model;
-    out.minimal = region_set<T>(object, s, m, "minimal", true, out.qr_squared, u.dp, out.filter);
+    // Inner: the certified minimal model (mu_min, and under theta the force scale and no torsion
+    // primitives); outer: mu_min only, an estimate like every outer result.
+    const ContactModel m = s.model.linearisation() == Linearisation::inner ? *minimal_model(s.model, u)
+                           : u.friction_changes()                          ? s.model.with_mu(*out.mu_min)
+                                                                           : s.model;
+    out.minimal = region_set<T>(object, s, m, "minimal", base_reason, out.qr_squared, u.dp, out.filter);
   }
   if (sgn(u.theta_degrees) > 0 && out.mu_max) {
-    out.maximal = region_set<T>(object, s, s.model.with_mu(*out.mu_max), "maximal", false, out.qr_squared,
+    out.maximal = region_set<T>(object, s, s.model.with_mu(*out.mu_max), "maximal",
+                                "maximal regions use mu_max, an optimistic bound: not certified", out.qr_squared,
                                 Exact(0), out.filter);
   }
   return out;

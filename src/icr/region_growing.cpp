@@ -54,6 +54,7 @@ struct IntervalZones {
     mu = enclose(model.mu());
     mu_t = enclose(model.mu_torsion());
     outer_scale = enclose(model.outer_scale());
+    shrink = enclose(model.force_scale());
     for (const auto& sp : model.sphere_points()) sphere.push_back({enclose(sp[0]), enclose(sp[1]), enclose(sp[2])});
     const TorqueFrame<Exact> frame = object.torque_frame<Exact>();
     for (int i = 0; i < 3; ++i) center[i] = enclose(frame.center[i]);
@@ -81,7 +82,7 @@ struct IntervalZones {
   bool inner;
   const ContactZones& cz;
   InclusionRule rule;
-  Interval mu, mu_t, outer_scale, inv_rho;
+  Interval mu, mu_t, outer_scale, shrink, inv_rho;
   std::vector<std::array<Interval, 3>> sphere;
   IVec3 center;
   std::vector<std::array<Interval, 6>> normals;  ///< facets of F(i), scaled by 2^-bits
@@ -129,9 +130,9 @@ std::optional<std::vector<std::array<Interval, 6>>> interval_wrenches(const IVec
   out.reserve(z.sphere.size());
   for (const auto& sp : z.sphere) {
     IVec3 f;
-    for (int i = 0; i < 3; ++i) f[i] = n[i] + tangential * (sp[0] * q1 * T1[i] + sp[1] * q2 * T2[i]);
+    for (int i = 0; i < 3; ++i) f[i] = z.shrink * (n[i] + tangential * (sp[0] * q1 * T1[i] + sp[1] * q2 * T2[i]));
     IVec3 tau = cross(r, f);
-    const Interval t = torsional * sp[2] * k;  // the generator stores t k, applied to the normal
+    const Interval t = z.shrink * torsional * sp[2] * k;  // the generator stores t k, applied to the normal
     if (!(sp[2].inf() == 0 && sp[2].sup() == 0))
       for (int i = 0; i < 3; ++i) tau[i] += t * normal[i];
     std::array<Interval, 6> w;

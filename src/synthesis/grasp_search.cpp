@@ -496,6 +496,9 @@ SynthesisResult Search::run() {
 SynthesisResult synthesize(const GraspObject& object, const SynthesisSettings& settings,
                            const SynthesisProgress& progress) {
   const SynthesisSettings& s = settings;
+  if (s.model.linearisation() != Linearisation::inner)
+    throw InputError("linearisation", to_string(s.model.linearisation()),
+                     "synthesis certifies force closure, which only the inner linearisation proves");
   if (s.fingers < 2)
     throw InputError("fingers", std::to_string(s.fingers), "at least 2 contacts are needed");
   if (s.restarts < 1) throw InputError("restarts", std::to_string(s.restarts), "must be >= 1");

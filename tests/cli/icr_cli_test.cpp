@@ -406,7 +406,13 @@ TEST_F(IcrCli, UncertaintyKeysAndRobustRecheck) {
   EXPECT_EQ(j.at("maximal_regions").size(), 4u);
   // The certified (minimal) regions are re-checked with mu_min and the robust test; the start is
   // tested too under dp > 0.
-  const Recheck rc = recheck(j, mesh, model_from(j.at("settings"), mu_min), false);
+  // The minimal primitives are scaled for the tilted normals (design.md section 7): the scale is
+  // the library's certified bound for mu_min and theta = 2 degrees.
+  const Exact scale = q(sets[1].at("force_scale"));
+  EXPECT_EQ(scale, normal_cone_force_scale(mu_min, Exact(2)));
+  EXPECT_LT(scale, 1);
+  EXPECT_EQ(sets[1].at("torsion_dropped"), false);
+  const Recheck rc = recheck(j, mesh, model_from(j.at("settings"), mu_min).with_force_scale(scale), false);
   EXPECT_GT(rc.region_points, 3);
   EXPECT_GT(rc.neighbours, 0);
 }

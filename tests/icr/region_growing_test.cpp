@@ -65,7 +65,14 @@ void check_maximal(const std::string& name, const GraspObject& object, const Icr
   const RegionSet<Exact>& cert = r.certified();
   ASSERT_TRUE(cert.zones.has_value()) << "the start must pass under this setting";
   const SearchZones<Exact>& z = *cert.zones;
-  const ContactModel model = s.model.with_mu(cert.mu);
+  // The certified model of these regions: mu_min, and under theta the force primitives scaled
+  // by the bound of design.md section 7 (recomputed here from mu_min and theta).
+  ContactModel model = s.model.with_mu(cert.mu);
+  if (sgn(s.uncertainty.theta_degrees) > 0 && cert.kind == "minimal") {
+    EXPECT_EQ(cert.force_scale, normal_cone_force_scale(cert.mu, s.uncertainty.theta_degrees));
+    EXPECT_EQ(cert.torsion_dropped, s.model.type() != ContactType::hard);
+    model = model.force_only().with_force_scale(cert.force_scale);
+  }
   const bool keep_start = sgn(cert.dp) == 0;
   const Exact c = cert.dp / object.rho();
   // The hull and the zones, rebuilt here.

@@ -60,6 +60,16 @@ public:
 
   /// Same model with another friction coefficient (used for mu_min / mu_max under uncertainty).
   ContactModel with_mu(const Exact& mu) const;
+  /// Same model with the other linearisation (the two halves of a sandwich).
+  ContactModel with_linearisation(Linearisation lin) const;
+  /// Inner model whose every primitive (force and torsion) is multiplied by the rational scale
+  /// 0 < s <= 1: the truncation f.n' <= 1 for tilted normals under normal uncertainty (design.md
+  /// section 7). Throws InputError for s outside (0, 1] or an outer model.
+  ContactModel with_force_scale(const Exact& s) const;
+  /// The force primitives only: a soft model (SFL, SFE) becomes the hard cone of its m (or J)
+  /// equator edges with the same mu, a subset of the soft set about ANY normal (zero torsion);
+  /// torsion_dropped() then records it. A hard model is returned unchanged.
+  ContactModel force_only() const;
 
   /// The model's primitives in normalised local coordinates (a, b, c) with a^2 + b^2 + c^2 = 1
   /// exactly: force n + mu (a t1 + b t2), torsion mu_t c about n. Rational points on the circle
@@ -69,6 +79,10 @@ public:
   /// Outer linearisation only: the rational growth factor Lambda (>= 1) applied to the
   /// tangential and torsional parts so that the hull contains the ideal set; proven exactly.
   const Exact& outer_scale() const { return outer_scale_; }
+  /// The scale s of with_force_scale (1 unless set).
+  const Exact& force_scale() const { return force_scale_; }
+  /// True when built by force_only() from a soft model.
+  bool torsion_dropped() const { return torsion_dropped_; }
 
 private:
   ContactModel() = default;
@@ -79,6 +93,8 @@ private:
   int edges_ = 0, latitudes_ = 0;
   std::vector<std::array<Exact, 3>> sphere_points_;
   Exact outer_scale_ = 1;
+  Exact force_scale_ = 1;
+  bool torsion_dropped_ = false;
 };
 
 }  // namespace certgrasp

@@ -10,7 +10,7 @@
 #include "certgrasp/closure.hpp"
 #include "certgrasp/icr/region_growing.hpp"
 #include "certgrasp/icr/search_zones.hpp"
-#include "certgrasp/icr/uncertainty.hpp"
+#include "certgrasp/contact/uncertainty.hpp"
 
 namespace certgrasp {
 
@@ -33,8 +33,15 @@ struct IcrSettings {
 template <class T>
 struct RegionSet {
   std::string kind;                 ///< "nominal", "minimal" or "maximal"
-  bool certified = false;           ///< minimal, and nominal without uncertainty
+  /// Proven (design.md section 6): inner linearisation, a certified arithmetic mode (T = Exact),
+  /// and the minimal regions, or the nominal ones without uncertainty.
+  bool certified = false;
+  std::string not_certified_reason; ///< why not, empty when certified
   Exact mu;                         ///< friction coefficient used
+  /// Normal uncertainty: the force scale s of the minimal primitives (1 otherwise), and whether
+  /// the torsion primitives of a soft model were left out (design.md section 7).
+  Exact force_scale = 1;
+  bool torsion_dropped = false;
   Exact dp = 0;                     ///< position uncertainty used in the zone tests
   ClosureResult<T> start;           ///< the starting grasp under this mu
   std::vector<std::vector<int>> regions;  ///< n lists of point indices, grasp order, start first
@@ -57,7 +64,8 @@ struct IcrResult {
   RegionSet<T> nominal;
   std::optional<RegionSet<T>> minimal;  ///< with any uncertainty
   std::optional<RegionSet<T>> maximal;  ///< with normal uncertainty (not certified)
-  /// The certified regions: minimal under uncertainty, nominal otherwise.
+  /// The regions meant to be certified: minimal under uncertainty, nominal otherwise. Whether
+  /// they are (inner linearisation, certified arithmetic) is their `certified` field.
   const RegionSet<T>& certified() const { return minimal ? *minimal : nominal; }
 };
 

@@ -1,4 +1,4 @@
-#include "certgrasp/icr/uncertainty.hpp"
+#include "certgrasp/contact/uncertainty.hpp"
 
 #include "certgrasp/errors.hpp"
 
@@ -78,6 +78,40 @@ std::optional<Exact> certified_mu_min(const Exact& mu, const Uncertainty& u) {
   const Exact r(round_down(m));
   if (sgn(r) <= 0) return std::nullopt;
   return r;
+}
+
+Exact normal_cone_force_scale(const Exact& mu_min, const Exact& theta_degrees) {
+  if (sgn(mu_min) <= 0) throw InputError("mu_min", to_string(mu_min), "must be > 0");
+  if (sgn(theta_degrees) == 0) return 1;
+  if (sgn(theta_degrees) < 0 || theta_degrees >= 90)
+    throw InputError("normal-uncertainty", to_string(theta_degrees), "must be in [0, 90) degrees");
+  // beta > theta is proven by mu_min > an upper bound of tan(theta); then
+  // cos(beta) / cos(beta - theta) = 1 / (cos theta + mu_min sin theta), and an upper bound U of
+  // the denominator (sin increasing, cos decreasing on [0, pi/2]) gives s = 1/U rounded down.
+  if (mu_min > tan_degrees_upper(theta_degrees)) {
+    const Exact x_lo = theta_degrees * pi_lo() / 180, x_hi = theta_degrees * pi_hi() / 180;
+    const Exact U = cos_bound(x_lo, true) + mu_min * sin_bound(x_hi, true);
+    const Exact s(round_down(Exact(1) / U));
+    CERTGRASP_ASSERT(sgn(s) > 0 && s * U <= 1, "normal-cone scale above its bound");
+    return s > 1 ? Exact(1) : s;
+  }
+  // Otherwise the bound is cos(beta) = 1 / sqrt(1 + mu_min^2).
+  const Exact s = inv_sqrt_down(1 + mu_min * mu_min);
+  CERTGRASP_ASSERT(sgn(s) > 0 && s * s * (1 + mu_min * mu_min) <= 1, "normal-cone scale above cos(beta)");
+  return s;
+}
+
+std::optional<ContactModel> minimal_model(const ContactModel& nominal, const Uncertainty& u) {
+  u.validate();
+  if (!u.friction_changes()) return nominal;
+  if (nominal.linearisation() != Linearisation::inner)
+    throw InputError("linearisation", to_string(nominal.linearisation()),
+                     "friction and normal uncertainty are certified with the inner linearisation only");
+  const std::optional<Exact> mu_min = certified_mu_min(nominal.mu(), u);
+  if (!mu_min) return std::nullopt;
+  ContactModel m = nominal.with_mu(*mu_min);
+  if (sgn(u.theta_degrees) == 0) return m;
+  return m.force_only().with_force_scale(normal_cone_force_scale(*mu_min, u.theta_degrees));
 }
 
 std::optional<Exact> mu_max_upper(const Exact& mu, const Uncertainty& u) {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "certgrasp/arithmetic.hpp"
+#include "certgrasp/contact/contact_model.hpp"
 
 namespace certgrasp {
 
@@ -36,5 +37,20 @@ std::optional<Exact> certified_mu_min(const Exact& mu, const Uncertainty& u);
 /// mu_max = tan(atan(mu) + theta) as a rational provably >= the real value (maximal regions are
 /// not certified; the bound only makes them no smaller); nullopt when atan(mu) + theta >= 90 deg.
 std::optional<Exact> mu_max_upper(const Exact& mu, const Uncertainty& u);
+
+/// The force scale of the minimal model under normal uncertainty theta (design.md section 7,
+/// proof P7): a rational s, 0 < s <= 1, with s <= cos(beta) / cos(max(beta - theta, 0)) where
+/// beta = atan(mu_min), proven exactly. Then a primitive f = h n_hat + t (h <= 1, |t| <= mu_min h)
+/// scaled by s satisfies s f.n' <= 1 for every unit n' within theta of n_hat. s = 1 for theta = 0.
+Exact normal_cone_force_scale(const Exact& mu_min, const Exact& theta_degrees);
+
+/// The certified model of minimal regions and of a single grasp's quality under uncertainty u
+/// (design.md section 7): the nominal (inner) model with mu_min, and under theta > 0 also the
+/// force scale of normal_cone_force_scale and, for SFL and SFE, the force primitives only
+/// (ContactModel::force_only). Its primitives lie in the true contact set, truncated at f.n' <= 1,
+/// of every normal n' within theta and every friction >= mu / kappa. nullopt when no friction is
+/// left (certified_mu_min is nullopt). Throws InputError for an outer model when u changes the
+/// friction.
+std::optional<ContactModel> minimal_model(const ContactModel& nominal, const Uncertainty& u);
 
 }  // namespace certgrasp

@@ -1,10 +1,10 @@
-// Tests of include/certgrasp/icr/uncertainty.hpp: the certified rational bounds of tan, mu_min and
+// Tests of include/certgrasp/contact/uncertainty.hpp: the certified rational bounds of tan, mu_min and
 // mu_max. References: long double (<cmath>) and a 600-bit evaluation written here with GMP's mpf
 // (pi by Machin's formula, atan and sin/cos by their series), whose error (~1e-170) is far below
 // the gaps being checked; exact identities (tan 45 = 1, tan^2 60 = 3, 3 tan^2 30 = 1) need no
 // reference at all.
 
-#include "certgrasp/icr/uncertainty.hpp"
+#include "certgrasp/contact/uncertainty.hpp"
 
 #include <gtest/gtest.h>
 

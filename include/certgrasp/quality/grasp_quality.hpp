@@ -1,0 +1,85 @@
+#pragma once
+/// @file
+/// What a quality result proves about the TRUE (non-linearised) contact model, and the quality of
+/// one grasp on an object by the inner, the outer or both linearisations (design.md section 6).
+///
+/// Q_inner <= Q_true <= Q_outer, Q_true the Ferrari-Canny quality of the ideal contact sets
+/// truncated at f.n <= 1 (proofs P6.1, P6.2). Inner force closure proves true force closure; outer
+/// not-force-closure proves its absence; nothing else is proven. The sandwich computes both.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "certgrasp/closure.hpp"
+#include "certgrasp/contact/uncertainty.hpp"
+#include "certgrasp/grasp_object.hpp"
+
+namespace certgrasp {
+
+/// The claim a result proves about the true grasp.
+enum class Certifies {
+  force_closure,      ///< inner linearisation, origin interior, certified arithmetic
+  not_force_closure,  ///< outer linearisation, origin not interior, certified arithmetic
+  nothing             ///< anything else (and every float result)
+};
+/// "force_closure", "not_force_closure" or "nothing".
+std::string to_string(Certifies c);
+
+/// What the status of CH(W) of primitives of linearisation `lin`, decided in `mode`, proves.
+Certifies certifies(ClosureStatus status, Linearisation lin, Arithmetic mode);
+/// What the status of CH(W) of a given wrench set proves about that set itself (a wrench file
+/// is its own contact model): both answers in a certified mode, nothing in float.
+Certifies certifies_wrench_set(ClosureStatus status, Arithmetic mode);
+
+/// Which linearisation(s) a quality computation uses.
+enum class QualityLinearisation { inner, outer, sandwich };
+std::string to_string(QualityLinearisation l);
+/// Parses "inner", "outer" or "sandwich"; throws InputError otherwise.
+QualityLinearisation parse_quality_linearisation(std::string_view text);
+
+/// Immutable input of grasp_quality.
+struct GraspQualitySettings {
+  /// The contact model; its own linearisation is replaced by `linearisation`.
+  ContactModel model;
+  QualityLinearisation linearisation = QualityLinearisation::inner;
+  /// Friction (kappa) and normal-direction (theta) uncertainty: the inner side then uses the
+  /// certified minimal model (minimal_model, design.md section 7). dp must be 0. Only with
+  /// linearisation inner.
+  Uncertainty uncertainty;
+  Arithmetic arithmetic = Arithmetic::filtered;
+};
+
+/// One linearisation of the grasp: the model used, its primitive wrenches W (primitives x 6, in
+/// the exact or the float member by the arithmetic) and the closure of CH(W).
+struct QualitySide {
+  ContactModel model;
+  GeneratorReport generator;     ///< certified modes: the generator's mu scale per contact
+  WrenchSet<Exact> exact_wrenches;
+  WrenchSet<Float> float_wrenches;
+  ClosureResult<Exact> exact;    ///< certified modes
+  ClosureResult<Float> floating; ///< float mode
+  ClosureStatus status() const;
+  double quality() const;
+};
+
+struct GraspQuality {
+  Arithmetic arithmetic = Arithmetic::filtered;
+  QualityLinearisation linearisation = QualityLinearisation::inner;
+  Certifies certifies = Certifies::nothing;
+  std::optional<QualitySide> inner, outer;
+  /// Sandwich: Q_inner <= Q_true <= Q_outer (0 for a side that is not force closure); the exact
+  /// squares in certified modes, the doubles correctly rounded (float mode: double estimates).
+  std::optional<Exact> quality_lower_squared, quality_upper_squared;
+  double quality_lower = 0, quality_upper = 0;
+  FilterStats filter;
+};
+
+/// The quality of the grasp `contacts` (point indices) on `object` (design.md sections 3, 6, 7).
+/// Throws InputError for bad indices, outer or sandwich with uncertainty, or dp > 0, and
+/// GeometryError when no friction is left under the uncertainty.
+GraspQuality grasp_quality(const GraspObject& object, const std::vector<int>& contacts,
+                           const GraspQualitySettings& settings);
+
+}  // namespace certgrasp

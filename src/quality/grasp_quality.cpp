@@ -1,0 +1,117 @@
+#include "certgrasp/quality/grasp_quality.hpp"
+
+#include "certgrasp/errors.hpp"
+
+namespace certgrasp {
+
+std::string to_string(Certifies c) {
+  switch (c) {
+    case Certifies::force_closure: return "force_closure";
+    case Certifies::not_force_closure: return "not_force_closure";
+    case Certifies::nothing: return "nothing";
+  }
+  return "?";
+}
+
+Certifies certifies(ClosureStatus status, Linearisation lin, Arithmetic mode) {
+  if (!is_certified(mode)) return Certifies::nothing;
+  const bool interior = status == ClosureStatus::interior;
+  // P6.1: CH(W_inner) lies in the true grasp wrench space; P6.2: the true one lies in
+  // CH(W_outer + origin), whose interior misses the origin unless CH(W_outer) holds it inside.
+  if (lin == Linearisation::inner) return interior ? Certifies::force_closure : Certifies::nothing;
+  return interior ? Certifies::nothing : Certifies::not_force_closure;
+}
+
+Certifies certifies_wrench_set(ClosureStatus status, Arithmetic mode) {
+  if (!is_certified(mode)) return Certifies::nothing;
+  return status == ClosureStatus::interior ? Certifies::force_closure : Certifies::not_force_closure;
+}
+
+std::string to_string(QualityLinearisation l) {
+  switch (l) {
+    case QualityLinearisation::inner: return "inner";
+    case QualityLinearisation::outer: return "outer";
+    case QualityLinearisation::sandwich: return "sandwich";
+  }
+  return "?";
+}
+
+QualityLinearisation parse_quality_linearisation(std::string_view text) {
+  if (text == "inner") return QualityLinearisation::inner;
+  if (text == "outer") return QualityLinearisation::outer;
+  if (text == "sandwich") return QualityLinearisation::sandwich;
+  throw InputError("linearisation", std::string(text), "expected 'inner', 'outer' or 'sandwich'");
+}
+
+ClosureStatus QualitySide::status() const {
+  return exact_wrenches.size() > 0 ? exact.status : floating.status;
+}
+
+double QualitySide::quality() const { return exact_wrenches.size() > 0 ? exact.quality : floating.quality; }
+
+namespace {
+
+QualitySide evaluate_side(const GraspObject& object, const std::vector<int>& contacts, const ContactModel& model,
+                          Arithmetic mode, FilterStats& stats) {
+  QualitySide side{model, {}, {}, {}, {}, {}};
+  if (is_certified(mode)) {
+    side.exact_wrenches =
+        primitive_wrenches(object.contacts<Exact>(contacts), model, object.torque_frame<Exact>(), &side.generator);
+    side.exact = evaluate_closure(certified_convex_hull(side.exact_wrenches.wrenches, mode, &stats), mode, &stats);
+  } else {
+    side.float_wrenches = primitive_wrenches(object.contacts<Float>(contacts), model, object.torque_frame<Float>());
+    side.floating = evaluate_closure(convex_hull(side.float_wrenches.wrenches));
+  }
+  return side;
+}
+
+}  // namespace
+
+GraspQuality grasp_quality(const GraspObject& object, const std::vector<int>& contacts,
+                           const GraspQualitySettings& s) {
+  s.uncertainty.validate();
+  if (sgn(s.uncertainty.dp) != 0)
+    throw InputError("position-uncertainty", to_string(s.uncertainty.dp),
+                     "a single grasp's quality takes friction and normal uncertainty only");
+  if (s.uncertainty.friction_changes() && s.linearisation != QualityLinearisation::inner)
+    throw InputError("linearisation", to_string(s.linearisation),
+                     "friction and normal uncertainty are certified with the inner linearisation only");
+  GraspQuality out;
+  out.arithmetic = s.arithmetic;
+  out.linearisation = s.linearisation;
+  const bool want_inner = s.linearisation != QualityLinearisation::outer;
+  const bool want_outer = s.linearisation != QualityLinearisation::inner;
+  if (want_inner) {
+    const std::optional<ContactModel> m = minimal_model(s.model.with_linearisation(Linearisation::inner), s.uncertainty);
+    if (!m)
+      throw GeometryError("the normal uncertainty of " + to_string(s.uncertainty.theta_degrees) +
+                          " degrees leaves no friction (theta >= atan(mu / kappa)): nothing is certified");
+    out.inner = evaluate_side(object, contacts, *m, s.arithmetic, out.filter);
+  }
+  if (want_outer)
+    out.outer = evaluate_side(object, contacts, s.model.with_linearisation(Linearisation::outer), s.arithmetic,
+                              out.filter);
+
+  // Whichever side decides (both cannot: that would contradict Q_inner <= Q_outer).
+  const Certifies by_inner =
+      out.inner ? certifies(out.inner->status(), Linearisation::inner, s.arithmetic) : Certifies::nothing;
+  const Certifies by_outer =
+      out.outer ? certifies(out.outer->status(), Linearisation::outer, s.arithmetic) : Certifies::nothing;
+  CERTGRASP_ASSERT(!(by_inner == Certifies::force_closure && by_outer == Certifies::not_force_closure),
+                   "inner force closure with outer not force closure: Q_inner <= Q_outer violated");
+  out.certifies = by_inner != Certifies::nothing ? by_inner : by_outer;
+
+  if (s.linearisation == QualityLinearisation::sandwich) {
+    if (is_certified(s.arithmetic)) {
+      out.quality_lower_squared = out.inner->exact.quality_squared;
+      out.quality_upper_squared = out.outer->exact.quality_squared;
+      CERTGRASP_ASSERT(*out.quality_lower_squared <= *out.quality_upper_squared,
+                       "sandwich: Q_inner > Q_outer");
+    }
+    out.quality_lower = out.inner->quality();
+    out.quality_upper = out.outer->quality();
+  }
+  return out;
+}
+
+}  // namespace certgrasp
