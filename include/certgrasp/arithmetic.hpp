@@ -1,6 +1,6 @@
 #pragma once
 // The closed set of arithmetic modes (design.md section 5) and exact rational parsing/printing
-// (design.md section 7).
+// (design.md section 8).
 //
 //   Exact = mpq_class  every decision in GMP rationals; the certified path, no tolerance.
 //   Float = double     the same algorithms in double; qhull-class speed, no certificate.
@@ -44,7 +44,7 @@ Exact exact_from_double(double x, const std::string& field = "number");
 double to_double(const Exact& q);
 inline double to_double(double x) { return x; }
 
-/// "p/q", or "p" when q = 1 (design.md section 7).
+/// "p/q", or "p" when q = 1 (design.md section 8).
 std::string to_string(const Exact& q);
 /// 17 significant digits, enough to round-trip any double.
 std::string format_double(double x);
