@@ -24,7 +24,7 @@ find_library(GMP_LIBRARY gmp REQUIRED)
 include(cmake/certgrasp-python.cmake)
 option(CERTGRASP_BUILD_PYTHON "Build the Python module certgrasp (python/)" ${CERTGRASP_PYBIND11_FOUND})
 
-# Sanitizer and fuzzing builds (issue 8): scripts/sanitize.sh, scripts/fuzz.sh, docs/robustness.md.
+# Sanitizer and fuzzing builds: scripts/sanitize.sh, scripts/fuzz.sh, docs/robustness.md.
 set(CERTGRASP_SANITIZE "" CACHE STRING "Build everything with -fsanitize=LIST, e.g. address,undefined or thread")
 option(CERTGRASP_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 if(CERTGRASP_SANITIZE)

@@ -6,6 +6,6 @@ foreach(src ${CERTGRASP_BENCH_SOURCES})
   target_link_libraries(${name} PRIVATE certgrasp benchmark::benchmark)
 endforeach()
 
-# Linearisation-error study for papers/linearisation.md (issue 6); a plain program, not a test.
+# Linearisation-error study for papers/linearisation.md; a plain program, not a test.
 add_executable(linearisation linearisation/linearisation.cpp)
 target_link_libraries(linearisation PRIVATE certgrasp)

@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 8). Added by the top-level CMakeLists.txt when CERTGRASP_FUZZ=ON and
+# libFuzzer targets. Added by the top-level CMakeLists.txt when CERTGRASP_FUZZ=ON and
 # the compiler is clang; scripts/fuzz.sh configures such a build (clang-14, ASan + UBSan) in
 # build-fuzz/ and runs the targets. The same target bodies (targets.hpp) run as a deterministic
 # smoke test in the default suite (tests/robustness/fuzz_smoke_test.cpp), with any compiler.

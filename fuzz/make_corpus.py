@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the seed corpus of the certgrasp fuzz targets into fuzz/corpus/<target>/ (issue 8).
+"""Writes the seed corpus of the certgrasp fuzz targets into fuzz/corpus/<target>/.
 
 Deterministic: running it again rewrites the same bytes. Seeds named ok-* must be accepted by
 their target (tests/robustness/fuzz_smoke_test.cpp checks this); the others (bad-*) are inputs

@@ -1,5 +1,5 @@
 #pragma once
-// The bodies of certgrasp's fuzz targets (issue 8), shared by the libFuzzer entry points
+// The bodies of certgrasp's fuzz targets, shared by the libFuzzer entry points
 // (fuzz/fuzz_entry.cpp, built with clang by fuzz/CMakeLists.txt) and the deterministic smoke
 // test of the default suite (tests/robustness/fuzz_smoke_test.cpp, built with any compiler).
 //

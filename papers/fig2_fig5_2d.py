@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""2D versions of the paper's Fig. 2 and 5 (optional in issue 6): friction cones of a discretized
+"""2D versions of the paper's Fig. 2 and 5: friction cones of a discretized
 ellipse in the 3D wrench space (f_x, f_y, tau), plain double geometry (certgrasp is 3D only).
 
   /usr/bin/python3 papers/fig2_fig5_2d.py OUT_DIR

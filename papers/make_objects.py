@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Objects for papers/reproduction.md (issue 6), written as OFF into the given directory.
+"""Objects for papers/reproduction.md, written as OFF into the given directory.
 
   /usr/bin/python3 papers/make_objects.py OUTDIR
 

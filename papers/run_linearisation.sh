@@ -1,5 +1,5 @@
 #!/bin/sh
-# Regenerates papers/linearisation.md, its CSV files and plots (issue 6, deliverable 1).
+# Regenerates papers/linearisation.md, its CSV files and plots.
 #   papers/run_linearisation.sh            (from the repository root; about an hour on a shared 2-core machine)
 # Needs: the build in build-l (or BUILD=dir), the real meshes in build/test-data
 # (scripts/fetch_test_data.sh), Debian's /usr/bin/python3 with python3-matplotlib.

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Regenerates papers/reproduction.md and its pictures (issue 6, deliverable 2).
+# Regenerates papers/reproduction.md and its pictures.
 #   papers/run_reproduction.sh          (from the repository root; about 10 min on one core)
 # Needs: the CLI built in build-l (or BUILD=dir), Debian's /usr/bin/python3 with numpy and
 # matplotlib. The big intermediate files (meshes, RESULT.json) go to $WORK (default

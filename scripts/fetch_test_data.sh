@@ -1,7 +1,7 @@
 #!/bin/sh
 # Extracts real meshes (made by others, shipped with CGAL's demos) for the test suite:
 #   elephant.off fandisk.off bunny00.off cube-shuffled.off elephant-with-holes.off
-#   tet-shuffled.off cube4-shuffled.off oblong-shuffled.off blobby-shuffled.off (issue 8)
+#   tet-shuffled.off cube4-shuffled.off oblong-shuffled.off blobby-shuffled.off
 # from Debian's libcgal-demo package into the directory $1 (default: build/test-data).
 #
 # Source: /usr/share/doc/libcgal-demo/data.tar.gz (members data/meshes/NAME). When that file is

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# libFuzzer runs of certgrasp's parsers (issue 8). Usage:
+# libFuzzer runs of certgrasp's parsers. Usage:
 #
 #   scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]
 #

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Sanitizer builds of certgrasp (issue 8). Usage:
+# Sanitizer builds of certgrasp. Usage:
 #
 #   scripts/sanitize.sh [asan|tsan|all] [extra ctest / gtest arguments]
 #

@@ -1,4 +1,4 @@
-// Linearisation-error study (design.md section 6, issue 6): inner vs outer linearisations of the
+// Linearisation-error study (design.md section 6): inner vs outer linearisations of the
 // hard-finger cone, SFL and SFE models on a set of grasps. Writes CSV files; papers/
 // run_linearisation.sh turns them into plots and papers/linearisation.md.
 //

@@ -161,7 +161,7 @@ std::string index_error(std::size_t face, long long index, std::size_t nv, bool 
 
 // Colours of a C-prefixed OFF record (tokens[first..]), as CGAL 5.5 will read them: it indexes a
 // 149-entry colour map with a single value (a negative one read out of bounds: a segfault found
-// by fuzzing, issue 8), casts three or four values to unsigned char (out of range: undefined),
+// by fuzzing), casts three or four values to unsigned char (out of range: undefined),
 // and once a record had colours reads three values for every later record. Returns the problem.
 std::string colour_problem(const std::vector<std::string_view>& tokens, std::size_t first, bool& seen) {
   const std::size_t n = tokens.size() > first ? tokens.size() - first : 0;
@@ -529,7 +529,7 @@ std::pair<unsigned long long, unsigned long long> count_text_records(const std::
 }
 
 // CGAL 5.5's PLY reader adds each header `property` to m_elements.back(): a property line before
-// any element line is undefined behaviour there (a segfault; found by fuzzing, issue 8).
+// any element line is undefined behaviour there (a segfault; found by fuzzing).
 void check_ply_header(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   bool element = false;
@@ -546,7 +546,7 @@ void check_ply_header(const std::string& path) {
 }
 
 // CGAL 5.5's PLY reader resizes a buffer to each list length it reads, before reading the items:
-// a 150-byte file declaring a list of 4e9 ints allocates 16 GB (found by fuzzing, issue 8).
+// a 150-byte file declaring a list of 4e9 ints allocates 16 GB (found by fuzzing).
 // Walks the records as CGAL will and refuses a list longer than the rest of the file can hold.
 // Anything else wrong is left to CGAL and the scanner (the walk just stops).
 void check_ply_lists(const std::string& path) {
@@ -650,7 +650,7 @@ void check_ply_lists(const std::string& path) {
 
 // Binary OFF (big-endian int32 counts, float32 coordinates): CGAL 5.5 resizes its arrays to the
 // header counts and each polygon to its vertex count as read; 150 bytes asked for 8 GB (found
-// by fuzzing, issue 8). Refuses counts the file cannot hold and, for plain "OFF BINARY" (whose
+// by fuzzing). Refuses counts the file cannot hold and, for plain "OFF BINARY" (whose
 // records can be walked), faces that are not triangles, before CGAL allocates.
 void check_binary_off(const std::string& path, const std::string& text) {
   // The header line: the first line with a token outside comments, "KEYWORD BINARY".
@@ -702,7 +702,7 @@ void check_binary_off(const std::string& path, const std::string& text) {
 }
 
 // Binary STL: CGAL 5.5 merges corners in a std::map<Point>; a NaN corner breaks its ordering and
-// was silently merged into another vertex (found by the hostile-mesh tests, issue 8). Checks the
+// was silently merged into another vertex (found by the hostile-mesh tests). Checks the
 // corners of a file whose size fits its facet count (an ASCII file would need 26 GB to fit).
 void check_binary_stl(const std::string& path, const std::string& text) {
   if (text.size() < 84) return;
@@ -754,7 +754,7 @@ Mesh read_mesh(const std::string& path) {
     check_ply_lists(path);
   }
   // CGAL resizes each ASCII polygon to its vertex count too (a face "2000000000 0 1 2" took
-  // 16 GB): the scanner checks every OFF record before CGAL reads it (issue 8).
+  // 16 GB): the scanner checks every OFF record before CGAL reads it.
   if (format == Format::off) {
     const std::string text = read_all(path);
     const Scan s = scan_off(text);

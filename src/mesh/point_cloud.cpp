@@ -408,7 +408,7 @@ std::vector<int> scan_ascii_ply(const std::string& path, std::string_view text, 
 
 // Binary PLY: CGAL 5.5 resizes a buffer to each list length it reads (also in the elements it
 // ignores) before reading the items; a 150-byte file declaring a face list of 2e9 ints took 8 GB
-// (found by fuzzing, issue 8). Walks the records and refuses a list the file cannot hold.
+// (found by fuzzing). Walks the records and refuses a list the file cannot hold.
 void check_binary_ply_lists(const std::string& path, std::string_view text, const PlyHeader& h) {
   auto size_of = [](const std::string& t) -> std::size_t {
     if (t == "char" || t == "int8" || t == "uchar" || t == "uint8") return 1;

@@ -1,8 +1,8 @@
 // Tests of the `certgrasp quality` command (src/cli/quality_command.cpp), run as a separate
-// process: the JSON contract of issue 2, exact Q^2 against the brute-force oracle
+// process: the JSON contract, exact Q^2 against the brute-force oracle
 // (tests/oracle/brute_force_hull.hpp) on random rational wrench files, --dump-wrenches checked
 // against design.md with normals and centroids computed here from the OFF file, and every bad
-// input of issue 2 (non-zero exit, one-line stderr message "certgrasp: error: ...").
+// input (non-zero exit, one-line stderr message "certgrasp: error: ...").
 //
 // All files (inputs, captured stdout/stderr, dumps) live in a fresh directory under /tmp; the
 // CLI runs with that directory as its working directory.

@@ -1,4 +1,4 @@
-// Concurrent use of the exact path (issue 8, ThreadSanitizer target; scripts/sanitize.sh tsan
+// Concurrent use of the exact path (ThreadSanitizer target; scripts/sanitize.sh tsan
 // runs every test named *Concurrent*). GraspObject is documented as immutable and safe to share
 // between threads; the exact hull (CGAL dD with Epeck_d, lazy exact numbers and their static
 // caches), the certified generator and the float hull (qhull, reentrant) must give every thread

@@ -1,4 +1,4 @@
-// Degenerate wrench-space geometry (issue 8, item 4): coplanar, collinear and coincident
+// Degenerate wrench-space geometry (item 4): coplanar, collinear and coincident
 // contacts, friction mu tiny (1e-30) and huge (1e30), m = 3 cone edges, torque scale rho tiny
 // (1e-30) and huge (1e30). Every answer must be exact, with the status argued from first
 // principles in the comment of each test, and cross-checked with the independent brute-force

@@ -1,4 +1,4 @@
-// One named test per finding of the fuzz targets (issue 8: "every crash found becomes a
+// One named test per finding of the fuzz targets ("every crash found becomes a
 // regression test"). The inputs are also kept in fuzz/corpus/regressions/<target>/, which
 // FuzzSmoke.RegressionCorpus replays through the fuzz target bodies. Findings that are not fixed
 // have DISABLED_ tests here stating the input, the expected and the observed behaviour.

@@ -1,4 +1,4 @@
-// Smoke run of every fuzz target in the default test suite (issue 8), with any compiler: the
+// Smoke run of every fuzz target in the default test suite, with any compiler: the
 // seed corpus (fuzz/corpus/<target>/) and a few thousand deterministic mutations of it (byte
 // and bit flips, truncations, insertions of format keywords and hostile numbers, deletions,
 // duplicated and swapped lines; std::mt19937_64 with a fixed seed) go through the same target

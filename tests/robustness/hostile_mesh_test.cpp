@@ -1,4 +1,4 @@
-// Hostile and broken meshes (issue 8, item 3), through the library (read_mesh, GraspObject,
+// Hostile and broken meshes (item 3), through the library (read_mesh, GraspObject,
 // solid_properties) and the CLI (`certgrasp quality --mesh ... --contacts ... --mu 1/2`, run as a
 // separate process). Each case either gets a correct answer, checked exactly (centroid, normals,
 // Q^2 against the clean cube), or a clear error: an exception of the documented type in the

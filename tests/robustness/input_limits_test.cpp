@@ -1,4 +1,4 @@
-// Input size limits (issue 8, item 5; include/certgrasp/io/input_limits.hpp): absurd inputs get
+// Input size limits (include/certgrasp/io/input_limits.hpp): absurd inputs get
 // a clear one-line error (FileError in the library, CLI exit 2) before the memory is allocated,
 // never an out-of-memory. Every file here is small or sparse: the counts are announced, not
 // written, except where the format has no counts (OBJ, a wrench file), which are written just

@@ -1,4 +1,4 @@
-// Nothing lost on an interrupt (issue 8, item 5): a long CLI run ended by SIGINT or SIGTERM
+// Nothing lost on an interrupt (item 5): a long CLI run ended by SIGINT or SIGTERM
 // exits with 128 + the signal number (130, 143; src/cli/interrupt.hpp), prints one line on
 // stderr, and leaves neither its outputs nor a temporary file (NAME.tmp-XXXXXX) behind.
 // The run: `certgrasp icr` on data/box.off with 256 cone edges per contact (1,024 wrenches; it

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Input size limits (issue 8): an input beyond them is refused with a clear one-line error
+/// Input size limits: an input beyond them is refused with a clear one-line error
 /// (FileError or InputError; CLI exit code 2) before memory is allocated for it, instead of
 /// running out of memory. The values are far above what an exact grasp analysis can use (its
 /// cost is in the hull), and far below what fits in memory: an object keeps exact rational

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Point clouds with normals as grasp objects (issue 3, "a cloud or a mesh of points"): reading
+/// Point clouds with normals as grasp objects (the paper's "a cloud or a mesh of points"): reading
 /// PLY / XYZ files, the contact points of a cloud with k-nearest-neighbour adjacency, and the
 /// cloud's reference point.
 ///
