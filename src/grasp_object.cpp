@@ -23,7 +23,7 @@ GraspObject GraspObject::from_mesh(Mesh mesh, const ObjectOptions& options) {
         std::to_string(g.topology_.boundary_edges) + " boundary, " +
         std::to_string(g.topology_.non_manifold_edges) + " non-manifold, " +
         std::to_string(g.topology_.inconsistent_edges) +
-        " inconsistently oriented edges): its solid centroid is undefined; give --center x,y,z");
+        " inconsistently oriented edges): its solid centroid is undefined; give the reference point c (the object option `center`)");
   } else {
     g.notes_.push_back("mesh is open or inconsistently oriented: normals follow the file's face "
                        "order and the reference point is the given centre");
@@ -56,7 +56,7 @@ GraspObject GraspObject::from_cloud(const PointCloud& cloud, const CloudOptions&
   } else {
     g.center_ = cloud_centroid(cloud);
     g.notes_.push_back("reference point: the exact mean of the cloud's points (a cloud has no centre "
-                       "of mass; give --center to choose another)");
+                       "of mass; the object option `center` chooses another)");
   }
   g.set_rho(options);
   return g;

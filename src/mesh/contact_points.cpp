@@ -130,7 +130,7 @@ ContactPointSet<T> contact_points(const Mesh& mesh, const MeshTopology& topology
   if (kind != PointKind::faces && kind != PointKind::vertices)
     throw InputError("points", to_string(kind),
                      "a mesh's contact points are its faces or its vertices; point clouds are read "
-                     "with read_point_cloud and cloud_contact_points (--cloud FILE)");
+                     "with read_point_cloud and cloud_contact_points");
   check_topology(mesh, topology);
   ContactPointSet<T> out;
   if constexpr (is_exact_v<T>)

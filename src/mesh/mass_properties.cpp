@@ -52,7 +52,7 @@ MeshTopology require_closed_oriented(const Mesh& mesh, const char* what) {
                     std::to_string(topo.inconsistent_edges) + " inconsistently oriented edges";
   if (topo.repeated_vertex_faces > 0)
     msg += ", " + std::to_string(topo.repeated_vertex_faces) + " faces with a repeated vertex";
-  msg += "); give the reference point explicitly (--center) or repair the mesh";
+  msg += "); give the reference point c explicitly (the object option `center`) or repair the mesh";
   throw GeometryError(msg);
 }
 

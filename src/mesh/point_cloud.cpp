@@ -718,9 +718,9 @@ ContactPointSet<T> cloud_contact_points(const PointCloud& cloud, const CloudOpti
     const CloudNormals other = flip ? CloudNormals::inward : CloudNormals::outward;
     throw GeometryError(
         "the point-cloud normals look reversed (outward taken for inward): " + counts +
-        " normals, taken as inward (--cloud-normals " + to_string(options.given) +
+        " normals, taken as inward (declared " + to_string(options.given) +
         "), point away from the cloud's centroid; the file's normals seem to be " + to_string(other) +
-        ": use --cloud-normals " + to_string(other));
+        ": declare them " + to_string(other));
   }
 
   ContactPointSet<T> out;

@@ -540,7 +540,7 @@ TEST(CloudContactPoints, OutwardTakenForInwardThrows) {
       ADD_FAILURE() << "outward normals taken as inward were accepted";
     } catch (const GeometryError& e) {
       EXPECT_TRUE(contains(e.what(), "2000 of 2000")) << e.what();
-      EXPECT_TRUE(contains(e.what(), "use --cloud-normals outward")) << e.what();
+      EXPECT_TRUE(contains(e.what(), "declare them outward")) << e.what();
     }
   }
   // A file with inward normals read as outward.
@@ -550,7 +550,7 @@ TEST(CloudContactPoints, OutwardTakenForInwardThrows) {
     cloud_contact_points<double>(inward, CloudOptions{8, CloudNormals::outward}, nullptr);
     ADD_FAILURE() << "inward normals taken as outward were accepted";
   } catch (const GeometryError& e) {
-    EXPECT_TRUE(contains(e.what(), "use --cloud-normals inward")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "declare them inward")) << e.what();
   }
   std::vector<std::string> notes;
   const auto s = cloud_contact_points<double>(inward, CloudOptions{8, CloudNormals::inward}, &notes);
