@@ -7,6 +7,7 @@ packages=(
   libqhull-dev                                                   # float hull engine (qhull)
   nlohmann-json3-dev libcli11-dev                                # JSON output, command line
   libgtest-dev libgmock-dev libbenchmark-dev                     # tests and benchmarks
+  libcdd-dev                                                     # tests: cddlib (GMP rationals) hull oracle
   pybind11-dev python3-dev python3-numpy                         # Python module (python/)
   python3-matplotlib                                             # certgrasp render (PNG pictures)
 )
