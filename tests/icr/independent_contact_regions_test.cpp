@@ -1,11 +1,14 @@
 // Tests of include/certgrasp/icr/independent_contact_regions.hpp: the certification claim of
 // design.md section 4 checked directly. For each object and setting, random grasps with one point
-// in each certified region (region boundary points included) are evaluated with the library's
-// EXACT hull on the primitive wrenches of those points (same model, same centre and rho), and
-// Q^2 >= Q_r^2 is asserted exactly. Under position uncertainty every contact is also displaced by
-// a rational delta with |delta| <= dp (the ball surface included, |delta| = dp exactly) keeping
-// its normal; under kappa / theta the check uses mu_min. Empty minimal regions report a reason.
-// Trends (mean region sizes) are printed and recorded as test properties, never asserted.
+// in each certified region (region boundary points included) and the adversarial grasp of the
+// members farthest from the starts are evaluated with an INDEPENDENT exact hull (cddlib in GMP
+// rationals, tests/oracle/cdd_hull.hpp) on the primitive wrenches of those points (same model,
+// same centre and rho), and Q^2 >= Q_r^2 is asserted exactly. Under position uncertainty every
+// contact is also displaced by a rational delta with |delta| <= dp (the ball surface included,
+// |delta| = dp exactly) keeping its normal; under kappa / theta the check uses the certified
+// minimal model, and under theta every primitive of every contact is also checked against
+// actually tilted normals at the rim of the cone (design.md section 7). Empty minimal regions
+// report a reason. Trends (mean region sizes) are printed and recorded as test properties.
 
 #include "certgrasp/icr/independent_contact_regions.hpp"
 
@@ -22,6 +25,7 @@
 
 #include "certgrasp/errors.hpp"
 #include "icr/icr_test_support.hpp"
+#include "oracle/cdd_hull.hpp"
 
 namespace certgrasp {
 namespace {
@@ -57,17 +61,93 @@ struct CertStats {
   int perturbed = 0;
   int on_sphere = 0;          // perturbed grasps with every |delta| = dp exactly
   int strict = 0;             // grasps with Q^2 > Q_r^2 strictly
+  int tilted = 0;             // (primitive, tilted normal) pairs checked under theta
 };
 
-/// The certification check: `count` random grasps from `regions` under `model` (the model the
-/// regions certify: mu_min under kappa / theta), each with exact Q^2 >= qr2; with dp > 0 each
-/// grasp is also displaced twice (all |delta| = dp exactly, then random |delta| <= dp).
+/// Status and Q^2 of the grasp by cddlib, not by the library's hull engines.
+ClosureResult<Exact> oracle_closure(const std::vector<Contact<Exact>>& contacts, const ContactModel& model,
+                                    const TorqueFrame<Exact>& frame) {
+  const WrenchSet<Exact> w = primitive_wrenches(contacts, model, frame);
+  const oracle::CddHull h = oracle::cdd_convex_hull(w.wrenches);
+  ClosureResult<Exact> r;
+  r.rank = h.affine_rank;
+  r.status = oracle::cdd_status(h);
+  r.quality_squared = oracle::cdd_quality_squared(h);
+  r.quality = std::sqrt(to_double(r.quality_squared));
+  return r;
+}
+
+/// The point of `region` farthest (in double) from its first point, the start.
+int farthest_member(const GraspObject& object, const std::vector<int>& region) {
+  const auto& p = object.float_points().points;
+  int best = region.front();
+  double best_d = -1;
+  for (int i : region) {
+    double d = 0;
+    for (int k = 0; k < 3; ++k) d += (p[i][k] - p[region.front()][k]) * (p[i][k] - p[region.front()][k]);
+    if (d > best_d) best_d = d, best = i;
+  }
+  return best;
+}
+
+/// Every primitive force of `model` at contact `c` lies in the true friction cone (friction
+/// mu_true) truncated at f.n' <= 1 for normals n' tilted by (almost) theta from the nominal one,
+/// towards and away from each primitive and sideways. n' is a rational vector (not unit); the
+/// tests are squared: f.n' >= 0, (f.n')^2 <= |n'|^2, |f|^2 |n'|^2 - (f.n')^2 <= mu^2 (f.n')^2,
+/// and n' is used only when (n'.N)^2 >= cos^2(theta) |n'|^2 |N|^2 is proven with a bound above
+/// cos^2(theta). Returns the number of (primitive, normal) pairs checked.
+int check_tilted_normals(const Contact<Exact>& c, const ContactModel& model, double theta_degrees,
+                         const Exact& mu_true) {
+  const double theta = theta_degrees * M_PI / 180;
+  const Exact cos2 = exact_from_double(std::cos(theta) * std::cos(theta)) + rat(1, 1000000000000L);
+  const Vec3<Exact>& N = c.normal;
+  const Exact N2 = squared_norm(N);
+  std::array<double, 3> n{to_double(N[0]), to_double(N[1]), to_double(N[2])};
+  const double nl = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  for (auto& x : n) x /= nl;
+  const ContactPrimitives<Exact> prims = contact_primitives<Exact>(N, model);
+  int checked = 0;
+  for (const auto& f : prims.forces) {
+    std::array<double, 3> t, side;
+    const double fn = to_double(f[0]) * n[0] + to_double(f[1]) * n[1] + to_double(f[2]) * n[2];
+    for (int k = 0; k < 3; ++k) t[k] = to_double(f[k]) - fn * n[k];
+    const double tl = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+    if (tl == 0) continue;
+    for (auto& x : t) x /= tl;
+    side = {n[1] * t[2] - n[2] * t[1], n[2] * t[0] - n[0] * t[2], n[0] * t[1] - n[1] * t[0]};
+    for (const auto& e : {t, std::array<double, 3>{-t[0], -t[1], -t[2]}, side}) {
+      const double phi = theta * (1 - 1e-7);
+      Vec3<Exact> np;
+      for (int k = 0; k < 3; ++k) np[k] = exact_from_double(std::cos(phi) * n[k] + std::sin(phi) * e[k]);
+      const Exact d = dot(np, N), n2 = squared_norm(np);
+      if (sgn(d) <= 0 || d * d < cos2 * n2 * N2) continue;  // not proven inside the cone
+      for (const auto& g : prims.forces) {
+        const Exact h = dot(g, np);
+        EXPECT_GE(sgn(h), 0);
+        EXPECT_LE(h * h, n2) << "f.n' > 1 for a normal tilted within theta";
+        EXPECT_LE(squared_norm(g) * n2 - h * h, mu_true * mu_true * h * h) << "outside the tilted true cone";
+        ++checked;
+      }
+    }
+  }
+  return checked;
+}
+
+/// The certification check: `count` random grasps from `regions` and the grasp of the members
+/// farthest from the starts, under `model` (the model the regions certify: the minimal model
+/// under kappa / theta), each with exact Q^2 >= qr2 by cddlib; with dp > 0 each grasp is also
+/// displaced twice (all |delta| = dp exactly, then random |delta| <= dp); with theta > 0 every
+/// contact's primitives are checked against tilted normals (true friction mu_true).
 void certify(const GraspObject& object, const ContactModel& model, const std::vector<std::vector<int>>& regions,
-             const Exact& qr2, const Exact& dp, int count, unsigned seed, CertStats& st) {
+             const Exact& qr2, const Exact& dp, int count, unsigned seed, CertStats& st, double theta_degrees = 0,
+             const Exact& mu_true = 0) {
   ASSERT_FALSE(regions.empty());
   for (const auto& r : regions) ASSERT_FALSE(r.empty()) << "a certified region is empty";
   std::mt19937 rng(seed);
-  const auto grasps = draw_grasps(object, regions, count, rng);
+  auto grasps = draw_grasps(object, regions, count, rng);
+  std::vector<int> far;
+  for (const auto& r : regions) far.push_back(farthest_member(object, r));
+  if (std::set<int>(far.begin(), far.end()).size() == far.size()) grasps.push_back(far);
   ASSERT_FALSE(grasps.empty());
   std::vector<std::set<int>> bnd;
   for (const auto& r : regions) {
@@ -83,8 +163,10 @@ void certify(const GraspObject& object, const ContactModel& model, const std::ve
   for (const auto& g : grasps) {
     for (std::size_t i = 0; i < g.size(); ++i) st.boundary_contacts += bnd[i].count(g[i]) ? 1 : 0;
     const std::vector<Contact<Exact>> contacts = object.contacts<Exact>(g);
-    const ClosureResult<Exact> r = exact_closure(contacts, model, frame);
+    const ClosureResult<Exact> r = oracle_closure(contacts, model, frame);
     ++st.grasps;
+    if (theta_degrees > 0)
+      for (const auto& c : contacts) st.tilted += check_tilted_normals(c, model, theta_degrees, mu_true);
     ASSERT_TRUE(r.force_closure()) << "grasp " << describe(g) << " from the regions is not force closure ("
                                    << to_string(r.status) << ", rank " << r.rank << ")";
     EXPECT_GE(r.quality_squared, qr2) << "grasp " << describe(g) << ": Q = " << r.quality
@@ -101,7 +183,7 @@ void certify(const GraspObject& object, const ContactModel& model, const std::ve
         }
         c.point = c.point + d;  // the normal is kept
       }
-      const ClosureResult<Exact> rp = exact_closure(moved, model, frame);
+      const ClosureResult<Exact> rp = oracle_closure(moved, model, frame);
       ++st.perturbed;
       if (variant == 0) ++st.on_sphere;
       ASSERT_TRUE(rp.force_closure()) << "grasp " << describe(g) << " displaced within dp = " << to_double(dp)
@@ -197,9 +279,9 @@ TEST(IcrCertification, FandiskSflBothRules) {
 }
 TEST(IcrCertification, ElephantSfePrimitiveRule) {
   // rho = auto on this object: the check uses the object's own frame, as the regions do. Only the
-  // primitive rule (SFE hulls on this mesh's long rationals cost ~2 s each); the paper rule with
-  // SFE is covered on the box and the cylinder.
-  both_rules_case("elephant sfe", elephant(), sfe42(), start_of(elephant()), 2, 0, 403, 4, false);
+  // primitive rule, one random grasp and the farthest one (the oracle takes ~30 s per SFE hull on
+  // this mesh's long rationals); the paper rule with SFE is covered on the box and the cylinder.
+  both_rules_case("elephant sfe", elephant(), sfe42(), start_of(elephant()), 1, 0, 403, 4, false);
 }
 
 TEST(IcrCertification, EllipsoidVerticesHardPrimitiveRule) {
@@ -354,10 +436,32 @@ TEST(IcrCertification, NormalUncertaintyThetaEllipsoidHard) {
   EXPECT_EQ(r.maximal->mu, *r.mu_max);
   ASSERT_FALSE(r.minimal->empty());
   CertStats st;
-  certify(ellipsoid(), m.with_mu(*r.mu_min), r.minimal->regions, r.qr_squared, Exact(0), 3, 801, st);
+  EXPECT_LT(r.minimal->force_scale, 1);
+  certify(ellipsoid(), *minimal_model(m, s.uncertainty), r.minimal->regions, r.qr_squared, Exact(0), 3, 801, st,
+          3.0, m.mu());
+  EXPECT_GT(st.tilted, 100);
   report("ellipsoid hard theta=3", "nominal " + sizes_string(r.nominal.regions) + ", minimal " +
                                        sizes_string(r.minimal->regions) + ", maximal " +
                                        sizes_string(r.maximal->regions));
+}
+
+// Soft fingers under theta: the minimal regions use the force primitives only (the torsion ones
+// act about the nominal normal), and are certified for every tilted normal.
+TEST(IcrCertification, NormalUncertaintySoftFingerUsesForcesOnly) {
+  const ContactModel m = sfe42();
+  IcrSettings s = settings_for(m, kBoxStart, InclusionRule::primitive, rat(1, 3));
+  s.uncertainty.theta_degrees = 2;
+  const IcrResult<Exact> r = independent_contact_regions<Exact>(box(), s);
+  ASSERT_TRUE(r.minimal.has_value());
+  EXPECT_TRUE(r.minimal->certified);
+  EXPECT_TRUE(r.minimal->torsion_dropped);
+  const ContactModel minimal = *minimal_model(m, s.uncertainty);
+  EXPECT_EQ(minimal.type(), ContactType::hard);
+  EXPECT_EQ(r.minimal->force_scale, minimal.force_scale());
+  ASSERT_FALSE(r.minimal->empty()) << r.minimal->empty_reasons.front();
+  CertStats st;
+  certify(box(), minimal, r.minimal->regions, r.qr_squared, Exact(0), 3, 811, st, 2.0, m.mu());
+  EXPECT_GT(st.tilted, 100);
 }
 
 TEST(IcrCertification, CombinedUncertaintyBoxHard) {
@@ -375,7 +479,9 @@ TEST(IcrCertification, CombinedUncertaintyBoxHard) {
   EXPECT_EQ(r.minimal->dp, rat(1, 100));
   ASSERT_FALSE(r.minimal->empty()) << r.minimal->empty_reasons.front();
   CertStats st;
-  certify(box(), m.with_mu(*r.mu_min), r.minimal->regions, r.qr_squared, s.uncertainty.dp, 3, 901, st);
+  certify(box(), *minimal_model(m, s.uncertainty), r.minimal->regions, r.qr_squared, s.uncertainty.dp, 3, 901, st,
+          2.0, m.mu() / s.uncertainty.kappa);
+  EXPECT_GT(st.tilted, 100);
   EXPECT_GT(st.on_sphere, 0);
   report("box hard kappa=11/10 theta=2 dp=1/100", "nominal " + sizes_string(r.nominal.regions) + ", minimal " +
                                                       sizes_string(r.minimal->regions));
