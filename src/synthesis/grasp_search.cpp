@@ -188,7 +188,11 @@ public:
       usable_[i] = !is_zero(ep.normals[i]) && float_ok;
       if (usable_[i]) usable_list_.push_back(static_cast<int>(i));
     }
-    if (s.time_budget_seconds > 0)
+    // A budget beyond what the clock can represent from now (about 292 years of nanoseconds)
+    // can never run out: no deadline, rather than an overflowed one in the past.
+    const double representable =
+        std::chrono::duration<double>(Clock::time_point::max() - start_time_).count() / 2;
+    if (s.time_budget_seconds > 0 && s.time_budget_seconds < representable)
       deadline_ = start_time_ + std::chrono::duration_cast<Clock::duration>(
                                     std::chrono::duration<double>(s.time_budget_seconds));
   }

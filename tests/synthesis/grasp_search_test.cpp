@@ -500,6 +500,21 @@ TEST(Synthesis, TimeBudgetBoundsTheSearch) {
   EXPECT_NE(r.message.find("time budget"), std::string::npos) << r.message;
 }
 
+// A budget far beyond the clock's range (1e10 s and more) never runs out: the search ends by its
+// restarts, as without a budget, instead of reporting an overflowed deadline as exhausted.
+TEST(Synthesis, HugeTimeBudgetIsNoLimit) {
+  const GraspObject cube = object_of(data("cube.off"));
+  SynthesisSettings s{hard(1, 2, 4), 3};
+  s.restarts = 2;
+  for (double budget : {1e10, 1e300}) {
+    s.time_budget_seconds = budget;
+    const SynthesisResult r = synthesize(cube, s);
+    EXPECT_FALSE(r.budget_exhausted) << budget;
+    EXPECT_EQ(r.restarts_done, 2) << budget;
+    ASSERT_FALSE(r.grasps.empty()) << budget;
+  }
+}
+
 TEST(Synthesis, ProgressIsReported) {
   const GraspObject cube = object_of(data("cube.off"));
   SynthesisSettings s{hard(1, 2, 4), 3};
