@@ -3,14 +3,23 @@
 // fails the test, decided both by the library and by the rule written in tests/icr; every region
 // point passes it, except the start kept without position uncertainty), the BFS bookkeeping, and
 // the containment theorems of design.md section 4: `primitive` regions contain `paper` regions,
-// a larger Q_r gives subsets, dp > 0 gives subsets of dp = 0 (and a larger dp smaller ones).
-// Exact and float regions agree on the well-conditioned box. Trends are printed, not asserted.
+// a larger Q_r gives subsets, dp > 0 gives subsets of dp = 0 (and a larger dp smaller ones), for
+// every friction and contact model tried (each on its own start hull; regions of different hulls
+// are not compared). Exact and filtered regions are the same vectors; float regions agree on the
+// well-conditioned box and, on real meshes, differ only through points at the rounding level of a
+// zone boundary.
 
 #include "certgrasp/icr/region_growing.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <functional>
 #include <iostream>
+#include <iterator>
+#include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -388,57 +397,375 @@ TEST(IcrRegionGrowing, ExactAndFloatAgreeOnTheBox) {
   }
 }
 
-TEST(IcrRegionGrowing, ExactAndFloatOnRealMeshesReported) {
-  // Not asserted (float decisions near a zone boundary may differ): the differences are reported.
-  for (const GraspObject* obj : {&cylinder(), &fandisk()}) {
-    ASSERT_EQ(start_of(*obj).size(), 4u);
-    const IcrSettings s = settings(hard4(), start_of(*obj), InclusionRule::primitive, rat(1, 2));
-    const auto ex = independent_contact_regions<Exact>(*obj, s);
-    const auto fl = independent_contact_regions<Float>(*obj, s);
-    std::ostringstream line;
-    int differing = 0;
-    for (std::size_t i = 0; i < ex.nominal.regions.size(); ++i) {
-      const auto& a = ex.nominal.regions[i];
-      const auto& b = fl.nominal.regions[i];
-      if (std::set<int>(a.begin(), a.end()) != std::set<int>(b.begin(), b.end())) {
-        ++differing;
-        line << "region " << i << " " << region_difference(a, b) << "; ";
+// ---- exact, filtered and float on real meshes ------------------------------------------------------
+
+constexpr unsigned long kMarginBits = 256;
+
+/// (a.x - Q_r |a|) / (|a| |x|) from the exact data, in 256-bit floating point (qr2 = Q_r^2).
+double relative_margin(const Wrench<Exact>& a, const Exact& qr2, const Wrench<Exact>& x) {
+  auto big = [](const Exact& q) {
+    mpf_class r(0, kMarginBits);
+    r = q;
+    return r;
+  };
+  auto root = [&](const Exact& q) {
+    mpf_class r(0, kMarginBits);
+    mpf_sqrt(r.get_mpf_t(), big(q).get_mpf_t());
+    return r;
+  };
+  const Exact a2 = dot_exact(a, a);
+  const mpf_class scale = root(a2 * dot_exact(x, x));
+  if (scale == 0) return HUGE_VAL;
+  mpf_class m(0, kMarginBits);
+  m = (big(dot_exact(a, x)) - root(qr2 * a2)) / scale;
+  return m.get_d();
+}
+
+/// The smallest |relative margin| among the atoms of a contact's rule at one point: every facet of
+/// F(i) against every wrench of the point.
+double closest_atom(const ZoneData& z, const Exact& qr2, const std::vector<Wrench<Exact>>& wrenches) {
+  double best = HUGE_VAL;
+  for (const auto& a : z.normals)
+    for (const auto& x : wrenches) best = std::min(best, std::fabs(relative_margin(a, qr2, x)));
+  return best;
+}
+
+/// The connected component of `start` among the points accepted by `pass`, searched here (the
+/// start kept untested, points with a zero normal never join); every decision is stored in
+/// `decided`.
+std::set<int> component(const GraspObject& object, int start, const std::function<bool(int)>& pass,
+                        std::map<int, bool>& decided) {
+  const auto& pts = object.exact_points();
+  std::set<int> in{start};
+  std::vector<int> stack{start};
+  while (!stack.empty()) {
+    const int h = stack.back();
+    stack.pop_back();
+    for (int k = pts.neighbour_offsets[h]; k < pts.neighbour_offsets[h + 1]; ++k) {
+      const int s = pts.neighbours[k];
+      if (in.count(s) || decided.count(s)) continue;
+      const bool ok = !is_zero(pts.normals[s]) && pass(s);
+      decided[s] = ok;
+      if (ok) {
+        in.insert(s);
+        stack.push_back(s);
       }
     }
-    report(obj == &fandisk() ? "fandisk hard exact vs float" : "cylinder hard exact vs float",
-           differing == 0 ? "identical" : line.str());
+  }
+  return in;
+}
+
+/// A rational Q_r (Q_r^2 < Q_s^2) within 2^-64 below a.x / |a| for a facet a of F(i) and a wrench x
+/// of a neighbour of start point i with Q_s^2 / 16 < (a.x)^2 / |a|^2 < Q_s^2 (the one nearest
+/// Q_s^2 / 4): that half-space decision sits below the float rounding level.
+struct NearBoundary {
+  Exact qr;
+  int contact = -1, point = -1;
+};
+
+std::optional<NearBoundary> near_boundary_qr(const GraspObject& object, const ContactModel& m,
+                                             const ConvexHull<Exact>& hull, const WrenchSet<Exact>& w,
+                                             const std::vector<int>& start, const Exact& qs2) {
+  const auto& pts = object.exact_points();
+  std::optional<Exact> best_v2;
+  NearBoundary out;
+  for (int i = 0; i < static_cast<int>(start.size()); ++i) {
+    const ZoneData z = independent_zones(hull, w, i);
+    for (int k = pts.neighbour_offsets[start[i]]; k < pts.neighbour_offsets[start[i] + 1]; ++k) {
+      const int p = pts.neighbours[k];
+      if (is_zero(pts.normals[p])) continue;
+      for (const auto& x : point_wrenches<Exact>(object, m, p))
+        for (const auto& a : z.normals) {
+          const Exact A = dot_exact(a, x);
+          if (sgn(A) <= 0) continue;
+          const Exact v2 = A * A / dot_exact(a, a);
+          if (v2 * 16 <= qs2 || v2 >= qs2) continue;
+          if (!best_v2 || abs(v2 - qs2 / 4) < abs(*best_v2 - qs2 / 4)) {
+            best_v2 = v2;
+            out.contact = i;
+            out.point = p;
+          }
+        }
+    }
+  }
+  if (!best_v2) return std::nullopt;
+  mpf_class v(0, kMarginBits), v2(0, kMarginBits);
+  v2 = *best_v2;
+  mpf_sqrt(v.get_mpf_t(), v2.get_mpf_t());
+  const mpz_class two64 = mpz_class(1) << 64;
+  mpf_class scaled(0, kMarginBits);
+  scaled = v * two64;
+  out.qr = Exact(mpz_class(scaled), two64);
+  out.qr.canonicalize();
+  return out;
+}
+
+// Float decides every half-space in double and certifies nothing; exact and filtered decide them
+// exactly and give the same regions (P5.8). The exact region is the connected component of the
+// start among the points passing the rule re-decided here (P4.1 on zones rebuilt here), the float
+// region the component among the points passing the float rule. So the regions can differ only
+// through points where the two rules disagree, and the float rule can only disagree with the exact
+// one at a point having an atom (a facet of F(i) against a wrench of the point) within rounding
+// error of its boundary: |a.x - Q_r |a|| < 1e-9 |a| |x| (the double errors are near 1e-15 here).
+// Second Q_r: a rational put within 2^-64 of one such boundary on purpose.
+TEST(IcrRegionGrowing, ExactFilteredAndFloatOnRealMeshes) {
+  const ContactModel m = hard4();
+  std::size_t compared = 0, disagreements = 0, differing_points = 0;
+  for (const GraspObject* obj : {&cylinder(), &fandisk()}) {
+    const std::vector<int>& start = start_of(*obj);
+    ASSERT_EQ(start.size(), 4u);
+    const WrenchSet<Exact> w = primitive_wrenches(obj->contacts<Exact>(start), m, obj->torque_frame<Exact>());
+    const ConvexHull<Exact> hull = convex_hull(w.wrenches);
+    const ClosureResult<Exact> closure = evaluate_closure(hull);
+    ASSERT_TRUE(closure.force_closure());
+    const std::optional<NearBoundary> nb = near_boundary_qr(*obj, m, hull, w, start, closure.quality_squared);
+    ASSERT_TRUE(nb.has_value()) << "no start neighbour has a wrench in the wanted range";
+    // That point is decided by both searches (it neighbours the start), at the rounding level.
+    EXPECT_LT(closest_atom(independent_zones(hull, w, nb->contact), nb->qr * nb->qr,
+                           point_wrenches<Exact>(*obj, m, nb->point)),
+              1e-18);
+    IcrSettings near = settings(m, start, InclusionRule::primitive, rat(1, 2));
+    near.alpha.reset();
+    near.qr = nb->qr;
+    for (const IcrSettings& base : {settings(m, start, InclusionRule::primitive, rat(1, 2)), near}) {
+      const std::string name = std::string(obj == &fandisk() ? "fandisk" : "cylinder") +
+                               (base.alpha ? " alpha 1/2" : " Q_r " + to_string(*base.qr));
+      SCOPED_TRACE(name);
+      IcrSettings se = base, sf = base;
+      se.arithmetic = Arithmetic::exact;
+      sf.arithmetic = Arithmetic::filtered;
+      const IcrResult<Exact> ex = independent_contact_regions<Exact>(*obj, se);
+      const IcrResult<Exact> fi = independent_contact_regions<Exact>(*obj, sf);
+      const IcrResult<Float> fl = independent_contact_regions<Float>(*obj, base);
+      EXPECT_TRUE(ex.nominal.certified);
+      EXPECT_TRUE(ex.nominal.not_certified_reason.empty());
+      EXPECT_TRUE(fi.nominal.certified);
+      EXPECT_TRUE(fi.nominal.not_certified_reason.empty());
+      EXPECT_FALSE(fl.nominal.certified);
+      EXPECT_FALSE(fl.nominal.not_certified_reason.empty());
+      EXPECT_EQ(ex.qs_squared, closure.quality_squared);
+      EXPECT_EQ(fi.qs_squared, ex.qs_squared);
+      EXPECT_EQ(fi.qr_squared, ex.qr_squared);
+      EXPECT_EQ(fi.nominal.regions, ex.nominal.regions) << "filtered and exact regions must be the same vectors";
+      EXPECT_NEAR(fl.qs, std::sqrt(to_double(closure.quality_squared)), 1e-9 * fl.qs);
+      ASSERT_TRUE(fl.nominal.zones.has_value());
+      const Exact qr2 = ex.qr_squared;
+      for (int i = 0; i < 4; ++i) {
+        SCOPED_TRACE("contact " + std::to_string(i));
+        const ZoneData mine = independent_zones(hull, w, i);
+        auto exact_rule = [&](int p) {
+          return independent_rule(mine, false, qr2, Exact(0), point_wrenches<Exact>(*obj, m, p));
+        };
+        auto float_rule = [&](int p) { return point_in_zone<Float>(*obj, m, *fl.nominal.zones, i, p); };
+        std::map<int, bool> exact_pass, float_pass;
+        const std::set<int> exact_component = component(*obj, start[i], exact_rule, exact_pass);
+        const std::set<int> float_component = component(*obj, start[i], float_rule, float_pass);
+        const std::vector<int>& re = ex.nominal.regions[i];
+        const std::vector<int>& rf = fl.nominal.regions[i];
+        ASSERT_FALSE(re.empty());
+        EXPECT_EQ(re.front(), start[i]);
+        EXPECT_EQ(std::set<int>(re.begin(), re.end()), exact_component);
+        EXPECT_EQ(re.size(), exact_component.size()) << "a point listed twice";
+        ASSERT_FALSE(rf.empty());
+        EXPECT_EQ(rf.front(), start[i]);
+        EXPECT_EQ(std::set<int>(rf.begin(), rf.end()), float_component);
+        std::set<int> difference;
+        std::set_symmetric_difference(exact_component.begin(), exact_component.end(), float_component.begin(),
+                                      float_component.end(), std::inserter(difference, difference.end()));
+        differing_points += difference.size();
+        // Every point either search decided: the two rules, and how close its nearest atom is.
+        std::set<int> decided;
+        for (const auto& [p, pass] : exact_pass) decided.insert(p);
+        for (const auto& [p, pass] : float_pass) decided.insert(p);
+        for (int p : decided) {
+          if (is_zero(obj->exact_points().normals[p])) continue;
+          const bool e = exact_pass.count(p) ? exact_pass.at(p) : exact_rule(p);
+          const bool f = float_pass.count(p) ? float_pass.at(p) : float_rule(p);
+          ++compared;
+          if (e != f) {
+            ++disagreements;
+            const double margin = closest_atom(mine, qr2, point_wrenches<Exact>(*obj, m, p));
+            EXPECT_LT(margin, 1e-9) << "point " << p << ": exact says " << e << ", float says " << f
+                                    << " with every atom at relative margin >= " << margin;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 100u);
+  ::testing::Test::RecordProperty("points_compared", static_cast<int>(compared));
+  ::testing::Test::RecordProperty("rule_disagreements", static_cast<int>(disagreements));
+  ::testing::Test::RecordProperty("region_differences", static_cast<int>(differing_points));
+}
+
+// ---- provable monotonicity, for each friction and contact model ----------------------------------
+
+/// Containments checked per relation, and how many were strict (so that no relation is vacuous).
+struct Nesting {
+  std::map<std::string, int> checked, strict;
+};
+
+void expect_nested(const std::string& relation, const std::string& what, const std::vector<std::vector<int>>& small,
+                   const std::vector<std::vector<int>>& large, Nesting& count) {
+  expect_subsets(relation + ": " + what, small, large);
+  for (std::size_t i = 0; i < small.size() && i < large.size(); ++i) {
+    ++count.checked[relation];
+    if (small[i].size() < large[i].size()) ++count.strict[relation];
   }
 }
 
-// ---- trends (measured, reported, not asserted) ------------------------------------------------------
-
-TEST(IcrRegionGrowing, TrendsFrictionAndContactModel) {
-  std::ostringstream mu_line;
-  for (const Exact& mu : {rat(2, 5), rat(1, 2), rat(7, 10), Exact(1)}) {
-    const ContactModel m = ContactModel::hard(mu, 4);
-    if (!exact_closure(box(), m, kBoxStart).force_closure()) {
-      mu_line << "mu " << to_string(mu) << ": start not force closure; ";
-      continue;
+/// The relations that hold among regions grown from ONE start hull (object, model and start fixed),
+/// whatever friction or contact model made that hull:
+///  (d) with dp = 0 every region is non-empty and lists its start first (P4.4: kept untested);
+///  (a) paper regions lie in primitive regions (P4.2: primitive admits every point paper admits, and
+///      the component of the start can only grow with the set of admitted points);
+///  (b) a smaller Q_r gives supersets (every H_k grows, and both rules are monotone in the H_k);
+///  (c) a larger dp gives subsets, dp = 0 the largest (the robust half-spaces shrink as dp grows,
+///      P4.5; dp > 0 tests the start, dp = 0 keeps it). The nominal regions ignore dp.
+/// `alphas` decreasing, `dps` increasing; (c) runs at the first alpha.
+void check_monotone(const std::string& name, const GraspObject& object, const ContactModel& model,
+                    const std::vector<int>& start, const std::vector<Exact>& alphas, const std::vector<Exact>& dps,
+                    Nesting& count) {
+  SCOPED_TRACE(name);
+  ASSERT_TRUE(exact_closure(object, model, start).force_closure());
+  const std::vector<InclusionRule> rules{InclusionRule::primitive, InclusionRule::paper};
+  std::map<InclusionRule, std::vector<std::vector<int>>> previous, at_first_alpha;
+  for (const Exact& alpha : alphas) {
+    std::map<InclusionRule, std::vector<std::vector<int>>> now;
+    for (InclusionRule rule : rules) {
+      const auto r = independent_contact_regions<Exact>(object, settings(model, start, rule, alpha));
+      EXPECT_TRUE(r.nominal.certified);
+      ASSERT_EQ(r.nominal.regions.size(), start.size());
+      for (std::size_t i = 0; i < start.size(); ++i) {
+        ASSERT_FALSE(r.nominal.regions[i].empty()) << "(d) region " << i << " alpha " << to_string(alpha);
+        EXPECT_EQ(r.nominal.regions[i].front(), start[i]) << "(d) region " << i << " alpha " << to_string(alpha);
+      }
+      if (previous.count(rule))
+        expect_nested("(b) smaller Q_r", to_string(rule) + " up to alpha " + to_string(alpha), previous[rule],
+                      r.nominal.regions, count);
+      now[rule] = r.nominal.regions;
     }
-    const auto r = independent_contact_regions<Exact>(box(), settings(m, kBoxStart, InclusionRule::primitive, rat(1, 2)));
-    mu_line << "mu " << to_string(mu) << ": " << mean_size(r.nominal.regions) << "; ";
+    expect_nested("(a) paper in primitive", "alpha " + to_string(alpha), now[InclusionRule::paper],
+                  now[InclusionRule::primitive], count);
+    if (previous.empty()) at_first_alpha = now;
+    previous = now;
   }
-  report("box hard primitive alpha=1/2 vs mu", mu_line.str());
-  std::ostringstream model_line;
-  for (const ContactModel& m : {hard4(), sfl4(), ContactModel::sfl(rat(1, 2), rat(1, 2), 4)}) {
-    const auto r = independent_contact_regions<Exact>(box(), settings(m, kBoxStart, InclusionRule::primitive, rat(1, 2)));
-    model_line << to_string(m.type()) << " mu_t " << to_string(m.mu_torsion()) << ": " << mean_size(r.nominal.regions) << "; ";
+  for (InclusionRule rule : rules) {
+    std::vector<std::vector<int>> larger = at_first_alpha[rule];
+    for (const Exact& dp : dps) {
+      Uncertainty u;
+      u.dp = dp;
+      const auto r = independent_contact_regions<Exact>(object, settings(model, start, rule, alphas.front(), u));
+      ASSERT_TRUE(r.minimal.has_value());
+      EXPECT_EQ(r.minimal->dp, dp);
+      EXPECT_EQ(r.minimal->mu, model.mu());
+      EXPECT_TRUE(r.minimal->certified);
+      EXPECT_EQ(r.nominal.regions, at_first_alpha[rule]) << "the nominal regions do not depend on dp";
+      expect_nested("(c) larger dp", to_string(rule) + " up to dp " + to_string(dp), r.minimal->regions, larger,
+                    count);
+      larger = r.minimal->regions;
+    }
   }
-  report("box primitive alpha=1/2 vs contact model", model_line.str());
-  std::ostringstream kappa_line;
-  for (const Exact& kappa : {rat(11, 10), rat(5, 4), rat(3, 2)}) {
-    Uncertainty u;
-    u.kappa = kappa;
-    const auto r = independent_contact_regions<Exact>(box(), settings(hard4(), kBoxStart, InclusionRule::primitive, rat(1, 4), u));
-    kappa_line << "kappa " << to_string(kappa) << ": nominal " << mean_size(r.nominal.regions) << ", minimal "
-               << (r.minimal ? mean_size(r.minimal->regions) : 0.0) << "; ";
+}
+
+/// A rational q with q^2 <= x (x >= 0), within 2^-30 of sqrt(x).
+Exact sqrt_below(const Exact& x) {
+  const mpz_class scaled = (x.get_num() << 60) / x.get_den();
+  mpz_class r;
+  mpz_sqrt(r.get_mpz_t(), scaled.get_mpz_t());
+  Exact q(r, mpz_class(1) << 30);
+  q.canonicalize();
+  return q;
+}
+
+/// Every relation must have been strict somewhere, or the sweep would not test it.
+void expect_not_vacuous(const Nesting& count) {
+  EXPECT_EQ(count.checked.size(), 3u);
+  for (const auto& [relation, n] : count.checked) {
+    const auto it = count.strict.find(relation);
+    const int strict = it == count.strict.end() ? 0 : it->second;
+    EXPECT_GT(strict, 0) << relation << ": every containment was an equality, the sweep tests nothing";
+    ::testing::Test::RecordProperty(relation, std::to_string(strict) + " strict of " + std::to_string(n));
   }
-  report("box hard primitive alpha=1/4 nominal vs minimal", kappa_line.str());
+}
+
+TEST(IcrRegionGrowing, MonotoneForEachFrictionAndContactModelBox) {
+  Nesting count;
+  const std::vector<Exact> alphas{rat(1, 2), rat(1, 4)}, dps{rat(1, 100), rat(1, 50)};
+  for (const Exact& mu : {rat(2, 5), rat(1, 2), rat(7, 10), Exact(1)})
+    check_monotone("box hard mu " + to_string(mu), box(), ContactModel::hard(mu, 4), kBoxStart, alphas, dps, count);
+  for (const Exact& mu_t : {rat(1, 5), rat(1, 2)})
+    check_monotone("box sfl mu_t " + to_string(mu_t), box(), ContactModel::sfl(rat(1, 2), mu_t, 4), kBoxStart, alphas,
+                   dps, count);
+  expect_not_vacuous(count);
+}
+
+TEST(IcrRegionGrowing, MonotoneForEachContactModelRealMeshes) {
+  ASSERT_EQ(start_of(cylinder()).size(), 4u);
+  ASSERT_EQ(start_of(fandisk()).size(), 4u);
+  Nesting count;
+  for (const ContactModel& m : {hard4(), sfl4()})
+    check_monotone("cylinder " + to_string(m.type()), cylinder(), m, start_of(cylinder()), {rat(1, 2), rat(1, 4)},
+                   {rat(1, 100), rat(1, 50)}, count);
+  // The robust tests are all rational: on fandisk (long coordinates) dp runs with hard contacts only.
+  check_monotone("fandisk hard", fandisk(), hard4(), start_of(fandisk()), {rat(1, 2), rat(1, 3)},
+                 {rat(1, 200), rat(1, 100)}, count);
+  check_monotone("fandisk sfl", fandisk(), sfl4(), start_of(fandisk()), {rat(1, 2), rat(1, 3)}, {}, count);
+  expect_not_vacuous(count);
+}
+
+// Friction reduction alone (theta = 0): the minimal model is the nominal one with mu / kappa exactly
+// (design.md section 7), so at the same absolute Q_r the minimal regions are the regions grown from
+// the hull of mu / kappa, with and without dp; they are certified and the nominal ones are not.
+// (Regions for different kappa come from different hulls and are not nested in general.)
+TEST(IcrRegionGrowing, FrictionReductionIsTheReducedFrictionHull) {
+  struct Case {
+    const GraspObject* object;
+    std::vector<int> start;
+    Exact kappa;
+  };
+  ASSERT_EQ(start_of(fandisk()).size(), 4u);
+  const std::vector<Case> cases{{&box(), kBoxStart, rat(11, 10)},
+                                {&box(), kBoxStart, rat(5, 4)},
+                                {&box(), kBoxStart, rat(3, 2)},
+                                {&fandisk(), start_of(fandisk()), rat(5, 4)}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE((c.object == &box() ? "box kappa " : "fandisk kappa ") + to_string(c.kappa));
+    const Exact mu_k = rat(1, 2) / c.kappa;
+    const ContactModel reduced = ContactModel::hard(mu_k, 4);
+    const ClosureResult<Exact> rc = exact_closure(*c.object, reduced, c.start);
+    ASSERT_TRUE(rc.force_closure());
+    // Q_r <= Q_s(mu / kappa) / 3 <= Q_s(mu): with m = 4 the reduced cone's primitives are convex
+    // combinations of the nominal ones (n is the mean of the four ring primitives).
+    const Exact qr = sqrt_below(rc.quality_squared / 9);
+    for (const Exact& dp : {Exact(0), rat(1, 100)}) {
+      Uncertainty u;
+      u.kappa = c.kappa;
+      u.dp = dp;
+      IcrSettings s = settings(hard4(), c.start, InclusionRule::primitive, Exact(1), u);
+      s.alpha.reset();
+      s.qr = qr;
+      const auto r = independent_contact_regions<Exact>(*c.object, s);
+      ASSERT_TRUE(r.minimal.has_value());
+      EXPECT_EQ(r.minimal->mu, mu_k);
+      EXPECT_EQ(r.minimal->force_scale, 1);
+      EXPECT_TRUE(r.minimal->certified);
+      EXPECT_FALSE(r.nominal.certified);
+      EXPECT_FALSE(r.nominal.not_certified_reason.empty());
+      EXPECT_EQ(r.minimal->start.quality_squared, rc.quality_squared);
+      Uncertainty only_dp;
+      only_dp.dp = dp;
+      IcrSettings d = settings(reduced, c.start, InclusionRule::primitive, Exact(1), only_dp);
+      d.alpha.reset();
+      d.qr = qr;
+      const auto direct = independent_contact_regions<Exact>(*c.object, d);
+      EXPECT_EQ(r.minimal->regions, direct.certified().regions) << "dp " << to_string(dp);
+      for (std::size_t i = 0; i < c.start.size() && sgn(dp) == 0; ++i) {
+        ASSERT_FALSE(r.minimal->regions[i].empty());
+        EXPECT_EQ(r.minimal->regions[i].front(), c.start[i]);
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -4,13 +4,16 @@
 // half-space tests agree with independent decisions: an exact squared comparison written here,
 // a robust test by a different squaring route (A - sqrt(Y) > sqrt(X)), and a 1024-bit
 // floating evaluation of a.x - Q_r |a| (resp. a.x - c|f||a_tau| - Q_r|a|) where its margin is
-// large. The half-spaces are open: a.x == Q_r |a| exactly is outside.
+// large. The half-spaces are open: a.x == Q_r |a| exactly is outside. The filters of the filtered
+// mode (the double zone filter, the interval primitives of region growing) give the exact
+// decisions on real grasps, at exact boundaries too.
 
 #include "certgrasp/icr/search_zones.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <optional>
 #include <random>
 #include <set>
 #include <string>
@@ -458,6 +461,287 @@ TEST(IcrSearchZones, InclusionRuleNames) {
   EXPECT_EQ(parse_inclusion_rule("paper"), InclusionRule::paper);
   EXPECT_THROW(parse_inclusion_rule("Paper"), InputError);
   EXPECT_THROW(parse_inclusion_rule(""), InputError);
+}
+
+// ---- the filters of the filtered mode against the exact decisions ------------------------------
+//
+// Arithmetic::filtered answers a zone test with the semi-static double filter (P5.5) and a point
+// with interval primitives in three-valued logic (P5.6, P5.7), and goes to rationals only when they
+// cannot decide. A decided filter must give the exact answer, so `use_filters = true` and `false`
+// must agree on every (facet, wrench) pair and grow the same regions, while the counters show that
+// the filters decide most tests. Exactly on a boundary (a.x = Q_r |a|) neither strict side can be
+// proven, so the filter must leave the test to rationals, which answer "outside".
+//
+// The double filter refuses a facet whose integer normal has 900 bits or more (P5.5;
+// `filter_usable` is false): every test against it goes to rationals. Real meshes (doubles with
+// long mantissas) and SFE models have many such facets, so "most tests decided" is required of the
+// usable facets, and the refused ones must all go to rationals.
+
+/// Points within two neighbour rings of p.
+std::set<int> two_rings(const GraspObject& object, int p) {
+  const auto& pts = object.exact_points();
+  std::set<int> ring{p};
+  for (int r = 0; r < 2; ++r) {
+    std::set<int> next = ring;
+    for (int q : ring)
+      for (int k = pts.neighbour_offsets[q]; k < pts.neighbour_offsets[q + 1]; ++k) next.insert(pts.neighbours[k]);
+    ring = next;
+  }
+  return ring;
+}
+
+struct FilterTotals {
+  ZoneTestCounters usable, refused;  ///< filtered plain-zone tests against usable / refused facets
+  std::size_t pairs = 0, robust_pairs = 0, pairs_in = 0;
+  std::size_t points_tested = 0, points_exact = 0, boundary_cases = 0;
+};
+
+/// A neighbour p of start point i exactly at the edge of the primitive rule. With the key
+/// sgn(a.x) (a.x)^2 / |a|^2 (increasing in a.x / |a|), p passes at Q_r iff its score
+/// min over zones of max over wrenches of min over the zone's facets of the key exceeds Q_r^2; at
+/// Q_r^2 = score the atom (a, x) attaining it lies exactly on its boundary, p fails, and p passes for
+/// every smaller Q_r. The point with Q_s^2 / 16 < score < Q_s^2 nearest Q_s^2 / 4 is taken.
+struct BoundaryCase {
+  int facet = -1, point = -1;
+  Wrench<Exact> x;
+  Exact qr2;
+};
+
+const Exact& just_below() {
+  static const Exact b = 1 - Exact(mpz_class(1), mpz_class(1) << 100);
+  return b;
+}
+
+/// `z`: the library's zones (any Q_r), used only to pick the input; the test re-derives its answers.
+std::optional<BoundaryCase> boundary_case(const GraspObject& object, const ContactModel& m,
+                                          const SearchZones<Exact>& z, const Exact& qs2, int contact,
+                                          int start_point) {
+  const auto& pts = object.exact_points();
+  const ContactZones& cz = z.contacts[contact];
+  std::optional<BoundaryCase> best;
+  for (int n = pts.neighbour_offsets[start_point]; n < pts.neighbour_offsets[start_point + 1]; ++n) {
+    const int p = pts.neighbours[n];
+    if (is_zero(pts.normals[p])) continue;
+    const auto pw = point_wrenches<Exact>(object, m, p);
+    std::optional<BoundaryCase> score;  // min over zones
+    for (const auto& zone : cz.primitive_zones) {
+      std::optional<BoundaryCase> served;  // max over wrenches
+      for (const auto& x : pw) {
+        std::optional<BoundaryCase> weakest;  // min over the zone's facets
+        for (int lf : zone) {
+          const Wrench<Exact>& a = z.facets[cz.facets[lf]].normal;
+          const Exact A = dot_exact(a, x);
+          const Exact key = sgn(A) * A * A / dot_exact(a, a);
+          if (!weakest || key < weakest->qr2) weakest = BoundaryCase{cz.facets[lf], p, x, key};
+        }
+        if (!served || weakest->qr2 > served->qr2) served = weakest;
+      }
+      if (!score || served->qr2 < score->qr2) score = served;
+    }
+    if (!score || score->qr2 * 16 <= qs2 || score->qr2 >= qs2) continue;
+    if (!best || abs(score->qr2 - qs2 / 4) < abs(best->qr2 - qs2 / 4)) best = score;
+  }
+  return best;
+}
+
+/// Contact i: its region grown with and without the filters, and in_zone_halfspace both ways on
+/// `samples` (facet, wrench) pairs drawn (fixed seed) from the wrenches of the points within two
+/// rings of the start and on either side of the exact region's boundary, against the facets of F(i)
+/// (three draws in four) or any facet.
+void compare_filter_on_contact(const GraspObject& object, const ContactModel& m, const SearchZones<Exact>& z_off,
+                               int i, int start_point, bool grow, int samples, std::mt19937& rng, FilterTotals& t) {
+  SCOPED_TRACE("contact " + std::to_string(i) + (z_off.robust() ? " robust" : ""));
+  SearchZones<Exact> z_on = z_off;
+  z_on.use_filters = true;
+  std::set<int> points = two_rings(object, start_point);
+  if (grow) {
+    const bool keep_start = !z_off.robust();
+    GrowthStats st_off, st_on;
+    const std::vector<int> r_off = grow_region(object, m, z_off, i, start_point, keep_start, &st_off);
+    const std::vector<int> r_on = grow_region(object, m, z_on, i, start_point, keep_start, &st_on);
+    EXPECT_EQ(r_on, r_off) << "regions grown with and without the filters";
+    EXPECT_EQ(st_off.points_exact, 0u);
+    EXPECT_EQ(st_off.zone_tests.exact_fallbacks, 0u);
+    EXPECT_EQ(st_on.points_tested, st_off.points_tested);
+    if (z_off.robust()) {
+      EXPECT_EQ(st_on.points_exact, 0u) << "no interval filter under position uncertainty";
+    } else {
+      t.points_tested += st_on.points_tested;
+      t.points_exact += st_on.points_exact;
+    }
+    for (int p : boundary_points(object, r_off)) points.insert(p);
+    for (int p : outer_neighbours(object, r_off)) points.insert(p);
+  }
+  std::vector<std::vector<Wrench<Exact>>> wrenches;
+  for (int p : points)
+    if (!is_zero(object.exact_points().normals[p])) wrenches.push_back(point_wrenches<Exact>(object, m, p));
+  ASSERT_FALSE(wrenches.empty());
+  const std::vector<int>& own = z_off.contacts[i].facets;
+  ASSERT_FALSE(own.empty());
+  std::uniform_int_distribution<std::size_t> pick_point(0, wrenches.size() - 1), pick_own(0, own.size() - 1),
+      pick_any(0, z_off.facets.size() - 1);
+  std::uniform_int_distribution<int> quarter(0, 3);
+  ZoneTestCounters off;
+  for (int n = 0; n < samples; ++n) {
+    const auto& pw = wrenches[pick_point(rng)];
+    const Wrench<Exact>& x = pw[std::uniform_int_distribution<std::size_t>(0, pw.size() - 1)(rng)];
+    const int k = quarter(rng) != 0 ? own[pick_own(rng)] : static_cast<int>(pick_any(rng));
+    const bool expect = in_zone_halfspace(z_off, k, x, &off);
+    ZoneTestCounters* on = z_off.robust() ? nullptr : z_off.facets[k].filter_usable ? &t.usable : &t.refused;
+    ASSERT_EQ(in_zone_halfspace(z_on, k, x, on), expect) << "facet " << k;
+    ++(z_off.robust() ? t.robust_pairs : t.pairs);
+    t.pairs_in += expect;
+  }
+  EXPECT_EQ(off.exact_fallbacks, 0u) << "without the filter nothing falls back";
+}
+
+/// Which growths to run: exact growth is slow with many primitives and long coordinates, and the
+/// robust growth is the same (rational) code with or without the filters.
+struct Budget {
+  std::set<int> grow_plain{0, 1, 2, 3}, grow_robust{0, 1, 2, 3};
+  std::size_t boundary_cases = 2;  ///< at most, from the first contacts that have one
+  std::set<InclusionRule> grow_at_boundary{InclusionRule::primitive, InclusionRule::paper};
+};
+
+/// The start is `preferred` when it is force closure under m, else a grasp searched for m.
+void compare_filters(const std::string& name, const GraspObject& object, const ContactModel& m,
+                     const std::vector<int>& preferred, unsigned seed, const Budget& budget) {
+  SCOPED_TRACE(name);
+  ASSERT_EQ(preferred.size(), 4u);
+  std::vector<int> start = preferred;
+  StartHull s = start_hull(object, m, start);
+  if (!s.closure.force_closure()) {
+    start = find_start_grasp(object, m);
+    ASSERT_EQ(start.size(), 4u);
+    s = start_hull(object, m, start);
+  }
+  ASSERT_TRUE(s.closure.force_closure());
+  std::mt19937 rng(seed);
+  FilterTotals t;
+  for (const Exact& dp : {Exact(0), rat(1, 100)}) {
+    const bool robust = sgn(dp) != 0;
+    const SearchZones<Exact> z_off =
+        search_zones(s.hull, s.w, s.closure.quality_squared / 4, InclusionRule::primitive, Exact(dp / object.rho()));
+    for (int i = 0; i < 4; ++i)
+      compare_filter_on_contact(object, m, z_off, i, start[i],
+                                (robust ? budget.grow_robust : budget.grow_plain).count(i) > 0, robust ? 300 : 1500,
+                                rng, t);
+  }
+  // Exactly on a boundary.
+  const SearchZones<Exact> layout = search_zones(s.hull, s.w, s.closure.quality_squared / 4, InclusionRule::primitive);
+  for (int i = 0; i < 4 && t.boundary_cases < budget.boundary_cases; ++i) {
+    const std::optional<BoundaryCase> b = boundary_case(object, m, layout, s.closure.quality_squared, i, start[i]);
+    if (!b) continue;
+    SCOPED_TRACE("boundary of facet " + std::to_string(b->facet) + ", point " + std::to_string(b->point));
+    ++t.boundary_cases;
+    const Wrench<Exact>& a = s.hull.facets[b->facet].normal;
+    ASSERT_EQ(dot_exact(a, b->x) * dot_exact(a, b->x), b->qr2 * dot_exact(a, a)) << "a.x = Q_r |a| exactly";
+    ASSERT_FALSE(halfspace_exact(a, b->qr2, b->x));
+    const Exact eps(mpz_class(1), mpz_class(1) << 60);
+    Wrench<Exact> up = b->x, down = b->x;
+    for (int j = 0; j < 6; ++j) {
+      up[j] *= 1 + eps;
+      down[j] *= 1 - eps;
+    }
+    ASSERT_TRUE(halfspace_exact(a, b->qr2, up));
+    ASSERT_FALSE(halfspace_exact(a, b->qr2, down));
+    const std::vector<Wrench<Exact>> pw = point_wrenches<Exact>(object, m, b->point);
+    const ZoneData mine = independent_zones(s.hull, s.w, i);
+    ASSERT_FALSE(independent_rule(mine, false, b->qr2, Exact(0), pw)) << "the edge point fails at its score";
+    ASSERT_TRUE(independent_rule(mine, false, b->qr2 * just_below(), Exact(0), pw)) << "and passes just below";
+    for (InclusionRule rule : {InclusionRule::primitive, InclusionRule::paper}) {
+      SCOPED_TRACE(to_string(rule));
+      const bool paper = rule == InclusionRule::paper;
+      const SearchZones<Exact> z_off = search_zones(s.hull, s.w, b->qr2, rule);
+      SearchZones<Exact> z_on = z_off;
+      z_on.use_filters = true;
+      ZoneTestCounters c;
+      EXPECT_FALSE(in_zone_halfspace(z_on, b->facet, b->x, &c)) << "on the boundary: outside (strict >)";
+      EXPECT_EQ(c.tests, 1u);
+      EXPECT_EQ(c.exact_fallbacks, 1u) << "the filter cannot prove a strict side of an equality";
+      EXPECT_FALSE(in_zone_halfspace(z_off, b->facet, b->x));
+      EXPECT_TRUE(in_zone_halfspace(z_on, b->facet, up));
+      EXPECT_FALSE(in_zone_halfspace(z_on, b->facet, down));
+      const bool expect = independent_rule(mine, paper, b->qr2, Exact(0), pw);
+      EXPECT_EQ(passes_rule(z_on, i, pw), expect) << "point " << b->point;
+      EXPECT_EQ(passes_rule(z_off, i, pw), expect) << "point " << b->point;
+      if (!budget.grow_at_boundary.count(rule)) continue;
+      // The boundary point neighbours the start, so the search decides it, as the rule written here.
+      auto grown = [&](const Exact& qr2) {
+        SearchZones<Exact> zo = search_zones(s.hull, s.w, qr2, rule);
+        const std::vector<int> r_off = grow_region(object, m, zo, i, start[i], true);
+        zo.use_filters = true;
+        const std::vector<int> r_on = grow_region(object, m, zo, i, start[i], true);
+        EXPECT_EQ(r_on, r_off) << "region at Q_r^2 = " << to_string(qr2);
+        return std::find(r_on.begin(), r_on.end(), b->point) != r_on.end();
+      };
+      EXPECT_EQ(grown(b->qr2), expect) << "point " << b->point;
+      if (!paper) EXPECT_TRUE(grown(b->qr2 * just_below())) << "point " << b->point;
+    }
+  }
+  EXPECT_GT(t.pairs_in, 0u);
+  EXPECT_LT(t.pairs_in, t.pairs + t.robust_pairs);
+  EXPECT_EQ(t.usable.tests + t.refused.tests, t.pairs);
+  EXPECT_EQ(t.refused.exact_fallbacks, t.refused.tests) << "a refused facet always goes to rationals";
+  EXPECT_GT(t.usable.tests, 0u);
+  EXPECT_LT(t.usable.exact_fallbacks * 10, t.usable.tests) << "the double filter should decide most tests";
+  EXPECT_GT(t.points_tested, 0u);
+  EXPECT_LT(t.points_exact * 10, t.points_tested) << "the interval filter should decide most points";
+  EXPECT_GT(t.boundary_cases, 0u);
+  ::testing::Test::RecordProperty(name + " pairs",
+                                  std::to_string(t.pairs) + " plain, " + std::to_string(t.robust_pairs) + " robust");
+  ::testing::Test::RecordProperty(name + " double filter fallbacks",
+                                  std::to_string(t.usable.exact_fallbacks) + " of " + std::to_string(t.usable.tests) +
+                                      " on usable facets, " + std::to_string(t.refused.tests) + " on refused facets");
+  ::testing::Test::RecordProperty(name + " points left to exact",
+                                  std::to_string(t.points_exact) + " of " + std::to_string(t.points_tested));
+}
+
+std::vector<ContactModel> filter_models() {
+  return {ContactModel::hard(rat(1, 2), 4), ContactModel::sfl(rat(1, 2), rat(1, 5), 4),
+          ContactModel::sfe(rat(1, 2), rat(1, 5), 3, 2)};
+}
+
+/// Full growth for hard contacts; fewer exact growths for SFL (robust: contact 0, or none on a real
+/// mesh) and SFE (plain: contacts 0 and 2; one boundary case, its half-space only; no robust growth).
+Budget budget_for(const ContactModel& m, bool real_mesh) {
+  Budget b;
+  if (m.type() == ContactType::sfl) b.grow_robust = real_mesh ? std::set<int>{} : std::set<int>{0};
+  if (m.type() == ContactType::sfe) {
+    b.grow_plain = {0, 2};
+    b.grow_robust = {};
+    b.boundary_cases = 1;
+    b.grow_at_boundary = {};
+  }
+  return b;
+}
+
+TEST(IcrSearchZones, FiltersGiveTheExactDecisionsBox) {
+  unsigned seed = 21;
+  for (const ContactModel& m : filter_models())
+    compare_filters("box " + to_string(m.type()), box(), m, kBoxStart, seed++, budget_for(m, false));
+}
+
+TEST(IcrSearchZones, FiltersGiveTheExactDecisionsEllipsoid) {
+  const std::vector<int> hard_start = find_start_grasp(ellipsoid(), ContactModel::hard(rat(1, 2), 4));
+  unsigned seed = 31;
+  for (const ContactModel& m : filter_models())
+    compare_filters("ellipsoid " + to_string(m.type()), ellipsoid(), m, hard_start, seed++, budget_for(m, false));
+}
+
+TEST(IcrSearchZones, FiltersGiveTheExactDecisionsFandisk) {
+  ASSERT_EQ(fandisk_start().size(), 4u);
+  unsigned seed = 41;
+  for (const ContactModel& m : filter_models())
+    if (m.type() != ContactType::sfe)
+      compare_filters("fandisk " + to_string(m.type()), fandisk(), m, fandisk_start(), seed++, budget_for(m, true));
+}
+
+TEST(IcrSearchZones, FiltersGiveTheExactDecisionsFandiskSfe) {
+  ASSERT_EQ(fandisk_start().size(), 4u);
+  const ContactModel m = filter_models().back();
+  ASSERT_EQ(m.type(), ContactType::sfe);
+  compare_filters("fandisk sfe", fandisk(), m, fandisk_start(), 51, budget_for(m, true));
 }
 
 }  // namespace
