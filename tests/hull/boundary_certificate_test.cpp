@@ -131,6 +131,24 @@ TEST(BoundaryCertificate, RejectsASimplexOffTheBoundary) {
   EXPECT_FALSE(certify(cross_polytope(), {}, true));
 }
 
+// A proposal that is a perfect outward cycle of its own vertices, but not of the whole set: the
+// boundary of the cross-polytope while the points also hold the doubled cross-polytope. Every
+// proposed hyperplane s.x = 1 has 2 s_i e_i above it, so only the supporting-hyperplane step can
+// refuse it (flipping every facet keeps the cycle and the orientations consistent).
+TEST(BoundaryCertificate, RejectsAnInnerCycleThatDoesNotSupportAllPoints) {
+  auto pts = cross_polytope();
+  for (const auto& w : cross_polytope()) {
+    Wrench<Exact> d = w;
+    for (auto& x : d) x *= 2;
+    pts.push_back(d);
+  }
+  for (bool filters : {false, true}) {
+    std::string why;
+    EXPECT_FALSE(certify(pts, cross_polytope_boundary(), filters, nullptr, &why));
+    EXPECT_NE(why.find("separates"), std::string::npos) << why;
+  }
+}
+
 // Random simplicial polytopes: the boundary read off the exact engine's facets (each facet holds
 // exactly six points in general position) is accepted and reproduces them; dropping any one
 // simplex, or all but seven, is rejected.
