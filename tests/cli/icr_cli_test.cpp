@@ -456,6 +456,28 @@ TEST_F(IcrCli, PaperRuleRecheckSixContacts) {
   EXPECT_GT(rc.neighbours, 0);
 }
 
+// The review's case: outer regions were written as certified. Every certified field of
+// RESULT.json and the notes must now say they are not.
+TEST_F(IcrCli, OuterLinearisationRegionsAreNotCertified) {
+  ASSERT_EQ(icr("--mesh '" + data_file("box.off") + "' --contacts " + kBoxStart +
+                " --model hard --mu 1/2 --edges 4 --alpha 4/5 --linearisation outer --out '" + path("o.json") +
+                "' --quiet"),
+            0)
+      << err_;
+  const Json j = read_json("o.json");
+  EXPECT_EQ(j.at("certified"), false);
+  EXPECT_FALSE(j.at("not_certified_reason").get<std::string>().empty());
+  for (const auto& set : j.at("region_sets")) EXPECT_EQ(set.at("certified"), false);
+  bool says = false;
+  for (const auto& n : j.at("notes")) says |= n.get<std::string>().find("NOT certified") != std::string::npos;
+  EXPECT_TRUE(says);
+  ASSERT_EQ(icr("--mesh '" + data_file("box.off") + "' --contacts " + kBoxStart +
+                " --model hard --mu 1/2 --edges 4 --alpha 4/5 --out '" + path("i.json") + "' --quiet"),
+            0)
+      << err_;
+  EXPECT_EQ(read_json("i.json").at("certified"), true);
+}
+
 TEST_F(IcrCli, FloatModeMarksRegionsUncertified) {
   const std::string mesh = data_file("box.off");
   const std::string common = "--mesh '" + mesh + "' --contacts " + kBoxStart + " --model hard --mu 1/2 --edges 4 --alpha 1/2 ";

@@ -487,6 +487,30 @@ TEST(IcrCertification, CombinedUncertaintyBoxHard) {
                                                       sizes_string(r.minimal->regions));
 }
 
+// What the regions prove (design.md section 6): only the inner linearisation in a certified mode
+// certifies; outer regions (every family) and float regions say why they are not certified.
+TEST(IcrCertification, OnlyInnerRegionsInACertifiedModeAreCertified) {
+  IcrSettings s = settings_for(hard4(), kBoxStart, InclusionRule::primitive, rat(4, 5));
+  const IcrResult<Exact> inner = independent_contact_regions<Exact>(box(), s);
+  EXPECT_TRUE(inner.nominal.certified);
+  EXPECT_TRUE(inner.nominal.not_certified_reason.empty());
+  const IcrResult<Float> fl = independent_contact_regions<Float>(box(), s);
+  EXPECT_FALSE(fl.nominal.certified);
+  EXPECT_NE(fl.nominal.not_certified_reason.find("float"), std::string::npos);
+  s.model = ContactModel::hard(rat(1, 2), 4, Linearisation::outer);
+  s.uncertainty.kappa = rat(11, 10);
+  s.uncertainty.theta_degrees = 1;
+  const IcrResult<Exact> outer = independent_contact_regions<Exact>(box(), s);
+  for (const RegionSet<Exact>* rs : {&outer.nominal, outer.minimal ? &*outer.minimal : nullptr,
+                                     outer.maximal ? &*outer.maximal : nullptr}) {
+    ASSERT_NE(rs, nullptr);
+    EXPECT_FALSE(rs->certified) << rs->kind;
+    EXPECT_FALSE(rs->not_certified_reason.empty()) << rs->kind;
+  }
+  EXPECT_NE(outer.minimal->not_certified_reason.find("outer"), std::string::npos);
+  EXPECT_FALSE(outer.certified().certified);
+}
+
 // ---- empty minimal regions, with the reason ---------------------------------------------------
 
 TEST(IcrCertification, EmptyMinimalWhenKappaBreaksTheStart) {
