@@ -10,6 +10,7 @@ endif()
 
 option(CERTGRASP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CERTGRASP_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
+option(CERTGRASP_BUILD_PAPERS "Build the programs of papers/ (the linearisation study)" ON)
 
 find_package(CGAL 5.5 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -39,6 +40,8 @@ add_library(certgrasp ${CERTGRASP_LIB_SOURCES})
 target_include_directories(certgrasp PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
+# Internal headers (src/hull/*.hpp, src/mesh/scaled_integer.hpp) are included as "hull/...".
+target_include_directories(certgrasp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(certgrasp PRIVATE -Wall -Wextra)
 target_link_libraries(certgrasp
   PUBLIC ${GMPXX_LIBRARY} ${GMP_LIBRARY} Threads::Threads
@@ -66,6 +69,9 @@ add_subdirectory(python)
 include(cmake/certgrasp-install.cmake)
 if(CERTGRASP_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(CERTGRASP_BUILD_PAPERS)
+  add_subdirectory(papers)
 endif()
 if(CERTGRASP_FUZZ)
   if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")

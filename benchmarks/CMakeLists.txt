@@ -4,8 +4,6 @@ foreach(src ${CERTGRASP_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE certgrasp benchmark::benchmark)
+  # quality_benchmark times the qhull run itself (src/hull/qhull_run.hpp, an internal header).
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
 endforeach()
-
-# Linearisation-error study for papers/linearisation.md; a plain program, not a test.
-add_executable(linearisation linearisation/linearisation.cpp)
-target_link_libraries(linearisation PRIVATE certgrasp)

@@ -9,9 +9,9 @@
 #include <limits>
 #include <string>
 
-#include "certgrasp/closure.hpp"
+#include "certgrasp/quality/closure.hpp"
 #include "certgrasp/contact/primitive_wrenches.hpp"
-#include "certgrasp/internal/qhull_run.hpp"
+#include "hull/qhull_run.hpp"
 
 namespace {
 

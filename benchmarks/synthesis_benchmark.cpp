@@ -12,7 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "certgrasp/closure.hpp"
+#include "certgrasp/contact/primitive_wrenches.hpp"
+#include "certgrasp/quality/closure.hpp"
 #include "certgrasp/errors.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
 #include "certgrasp/synthesis/grasp_search.hpp"

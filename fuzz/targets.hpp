@@ -47,7 +47,7 @@
 #include <vector>
 
 #include "certgrasp/arithmetic.hpp"
-#include "certgrasp/closure.hpp"
+#include "certgrasp/quality/closure.hpp"
 #include "certgrasp/contact/contact_model.hpp"
 #include "certgrasp/errors.hpp"
 #include "certgrasp/grasp_object.hpp"

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Plots and the Markdown write-up of the linearisation study from the CSV files written by
-benchmarks/linearisation (run by papers/run_linearisation.sh).
+papers/linearisation/linearisation.cpp (run by papers/run_linearisation.sh).
 
   /usr/bin/python3 papers/plot_linearisation.py CSV_DIR OUT.md
 

@@ -15,5 +15,5 @@ MD=${MD:-papers/linearisation.md}
 [ -f "$BUILD/CMakeCache.txt" ] || cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build "$BUILD" --target linearisation
 mkdir -p "$OUT"
-"$BUILD/benchmarks/linearisation" --data data --test-data "$TEST_DATA" --out "$OUT" "$@" 2> "$OUT/run.log"
+"$BUILD/papers/linearisation" --data data --test-data "$TEST_DATA" --out "$OUT" "$@" 2> "$OUT/run.log"
 /usr/bin/python3 papers/plot_linearisation.py "$OUT" "$MD"

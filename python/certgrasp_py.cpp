@@ -22,10 +22,10 @@
 #include <vector>
 
 #include "certgrasp/arithmetic.hpp"
-#include "certgrasp/closure.hpp"
+#include "certgrasp/quality/closure.hpp"
 #include "certgrasp/contact/contact_model.hpp"
 #include "certgrasp/contact/primitive_wrenches.hpp"
-#include "certgrasp/cross_check.hpp"
+#include "certgrasp/quality/cross_check.hpp"
 #include "certgrasp/errors.hpp"
 #include "certgrasp/grasp_object.hpp"
 #include "certgrasp/hull/convex_hull.hpp"

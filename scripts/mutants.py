@@ -128,10 +128,10 @@ MUTANTS = [
         new="const double bound = 0 * kUnit * magnitude + 0x1p-1000 * coords;  // MUTANT filtered-side-bound",
         filter=HULL + ":" + ZONES,
     ),
-    # --- closure (src/closure.cpp) -----------------------------------------------------------
+    # --- closure (src/quality/closure.cpp) -----------------------------------------------------------
     dict(
         name="closure-boundary-as-interior",
-        file="src/closure.cpp",
+        file="src/quality/closure.cpp",
         desc="closure_status treats a facet through the origin (offset 0) as interior",
         old="    on_boundary |= s == 0;\n",
         new="    on_boundary |= false && s == 0;  // MUTANT closure-boundary-as-interior\n",

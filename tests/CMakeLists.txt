@@ -6,7 +6,7 @@ include(GoogleTest)
 file(GLOB_RECURSE CERTGRASP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 file(GLOB_RECURSE CERTGRASP_ORACLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/oracle/*.cpp)
 add_executable(certgrasp_tests ${CERTGRASP_TEST_SOURCES} ${CERTGRASP_ORACLE_SOURCES})
-target_include_directories(certgrasp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(certgrasp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)  # tests of internal headers
 # cddlib in GMP rationals (Debian libcdd-dev: libcddgmp + cddlib/cdd.h), for the oracle in
 # tests/oracle/cdd_hull.cpp only. Only libcddgmp is linked: libcdd (double) exports the same dd_*
 # symbol names with another ABI.

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "certgrasp/contact/primitive_wrenches.hpp"
+#include "certgrasp/contact/contact.hpp"
 #include "certgrasp/mesh/contact_points.hpp"
 #include "certgrasp/mesh/mesh.hpp"
 #include "certgrasp/mesh/point_cloud.hpp"

@@ -7,8 +7,9 @@
 #include <memory>
 #include <optional>
 
-#include "certgrasp/closure.hpp"
-#include "certgrasp/cross_check.hpp"
+#include "certgrasp/contact/primitive_wrenches.hpp"
+#include "certgrasp/quality/closure.hpp"
+#include "certgrasp/quality/cross_check.hpp"
 #include "certgrasp/errors.hpp"
 #include "certgrasp/io/atomic_file.hpp"
 #include "certgrasp/io/wrench_file.hpp"

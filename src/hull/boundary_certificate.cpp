@@ -1,11 +1,11 @@
 // The completeness certificate of a 6D convex hull (proof in
-// include/certgrasp/internal/boundary_certificate.hpp and design.md section 3).
+// src/hull/boundary_certificate.hpp and design.md section 3).
 //
 // Every sign in step 1 is first evaluated in double with a proven error bound and only decided in
 // integers when the bound does not settle it (always the case for wrenches exactly on a facet);
 // the orientations are first evaluated in interval arithmetic. Without filters every sign is
 // decided in integers.
-#include "certgrasp/internal/boundary_certificate.hpp"
+#include "hull/boundary_certificate.hpp"
 
 #include <CGAL/Interval_nt.h>
 
@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "certgrasp/errors.hpp"
-#include "certgrasp/internal/integer_hyperplane.hpp"
+#include "hull/integer_hyperplane.hpp"
 
 namespace certgrasp::internal {
 

@@ -1,5 +1,5 @@
 // Exact 6D convex hull: CGAL's dD triangulation (Epeck_d, exact predicates) proposes the boundary
-// simplices; the completeness certificate (internal/boundary_certificate.hpp) recomputes the facet
+// simplices; the completeness certificate (src/hull/boundary_certificate.hpp) recomputes the facet
 // hyperplanes from the input wrenches in integers, checks that they support every wrench, that the
 // simplices form an outward-oriented cycle, and so proves that the facet list is complete.
 #ifndef CGAL_USE_GMPXX
@@ -14,8 +14,8 @@
 
 #include "certgrasp/errors.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
-#include "certgrasp/internal/boundary_certificate.hpp"
-#include "certgrasp/internal/integer_hyperplane.hpp"
+#include "hull/boundary_certificate.hpp"
+#include "hull/integer_hyperplane.hpp"
 
 namespace certgrasp {
 

@@ -1,5 +1,5 @@
 // Filtered exact 6D convex hull (design.md section 5): qhull in double proposes the boundary,
-// the completeness certificate (internal/boundary_certificate.hpp: supporting hyperplanes, an
+// the completeness certificate (src/hull/boundary_certificate.hpp: supporting hyperplanes, an
 // oriented cycle, outward orientation) proves it in exact arithmetic with double and interval
 // filters in front, and the exact engine (exact_hull.cpp) rebuilds the hull only when the
 // certificate fails.
@@ -14,8 +14,8 @@
 
 #include "certgrasp/errors.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
-#include "certgrasp/internal/boundary_certificate.hpp"
-#include "certgrasp/internal/qhull_run.hpp"
+#include "hull/boundary_certificate.hpp"
+#include "hull/qhull_run.hpp"
 
 namespace certgrasp {
 

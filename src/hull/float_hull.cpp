@@ -22,7 +22,7 @@
 
 #include "certgrasp/errors.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
-#include "certgrasp/internal/qhull_run.hpp"
+#include "hull/qhull_run.hpp"
 
 namespace certgrasp {
 

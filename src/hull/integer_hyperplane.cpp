@@ -1,4 +1,4 @@
-#include "certgrasp/internal/integer_hyperplane.hpp"
+#include "hull/integer_hyperplane.hpp"
 
 #include "certgrasp/errors.hpp"
 

@@ -7,6 +7,7 @@
 #include <exception>
 #include <thread>
 
+#include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/errors.hpp"
 
 namespace certgrasp {

@@ -1,3 +1,4 @@
+#include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/icr/region_growing.hpp"
 
 #include <CGAL/Interval_nt.h>

@@ -1,6 +1,7 @@
 #include "certgrasp/mesh/contact_points.hpp"
 
 #include "certgrasp/errors.hpp"
+#include "mesh/scaled_integer.hpp"
 
 namespace certgrasp {
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "certgrasp/errors.hpp"
+#include "mesh/scaled_integer.hpp"
 
 namespace certgrasp {
 

@@ -28,6 +28,7 @@
 #include "certgrasp/errors.hpp"
 #include "certgrasp/io/input_limits.hpp"
 #include "certgrasp/mesh/mesh.hpp"
+#include "mesh/scaled_integer.hpp"
 
 namespace certgrasp {
 

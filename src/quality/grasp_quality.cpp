@@ -1,3 +1,4 @@
+#include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/quality/grasp_quality.hpp"
 
 #include "certgrasp/errors.hpp"

@@ -1,4 +1,5 @@
 // Grasp synthesis by hill climbing over mesh neighbours (see grasp_search.hpp for the method).
+#include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/synthesis/grasp_search.hpp"
 
 #include <algorithm>

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/icr/region_growing.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
 #include "icr/icr_test_support.hpp"

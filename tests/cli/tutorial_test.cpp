@@ -19,7 +19,8 @@
 #include <iostream>
 #include <vector>
 
-#include "certgrasp/closure.hpp"
+#include "certgrasp/contact/primitive_wrenches.hpp"
+#include "certgrasp/quality/closure.hpp"
 #include "certgrasp/grasp_object.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
 #include "certgrasp/icr/independent_contact_regions.hpp"

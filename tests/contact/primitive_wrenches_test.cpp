@@ -38,7 +38,7 @@
 #include <string>
 #include <vector>
 
-#include "certgrasp/closure.hpp"
+#include "certgrasp/quality/closure.hpp"
 #include "certgrasp/errors.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
 #include "oracle/brute_force_hull.hpp"

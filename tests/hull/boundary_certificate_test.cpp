@@ -1,11 +1,11 @@
-// Tests of include/certgrasp/internal/boundary_certificate.hpp, the completeness certificate both
+// Tests of src/hull/boundary_certificate.hpp, the completeness certificate both
 // hull engines must pass (design.md section 3, proof P3). A correct boundary is accepted and gives
 // the facets of an independent construction; each broken proposal is rejected by the step of the
 // proof it violates: a missing simplex (no cycle), a duplicated or tripled simplex (a cycle whose
 // non-degenerate members do not all face outwards), a simplex off the boundary (no supporting
 // hyperplane), and one simplex per facet of a few facets only (incomplete, and not a cycle).
 
-#include "certgrasp/internal/boundary_certificate.hpp"
+#include "hull/boundary_certificate.hpp"
 
 #include <gtest/gtest.h>
 

@@ -24,7 +24,7 @@
 #include <thread>
 #include <vector>
 
-#include "certgrasp/closure.hpp"
+#include "certgrasp/quality/closure.hpp"
 #include "certgrasp/contact/contact_model.hpp"
 #include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/filter_stats.hpp"

@@ -18,7 +18,7 @@
 
 #include <gtest/gtest.h>
 
-#include "certgrasp/closure.hpp"
+#include "certgrasp/quality/closure.hpp"
 #include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/grasp_object.hpp"
 #include "certgrasp/hull/convex_hull.hpp"

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/errors.hpp"
 #include "icr/icr_test_support.hpp"
 #include "oracle/cdd_hull.hpp"

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/errors.hpp"
 #include "certgrasp/icr/independent_contact_regions.hpp"
 #include "icr/icr_test_support.hpp"

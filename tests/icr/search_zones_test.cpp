@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/errors.hpp"
 #include "certgrasp/icr/region_growing.hpp"
 #include "icr/icr_test_support.hpp"

@@ -35,7 +35,7 @@ foreach(item config version_file library)
     message(FATAL_ERROR "install test: no ${item} installed under ${prefix}")
   endif()
 endforeach()
-foreach(f include/certgrasp/closure.hpp include/certgrasp/grasp_object.hpp
+foreach(f include/certgrasp/quality/closure.hpp include/certgrasp/grasp_object.hpp
           include/certgrasp/icr/independent_contact_regions.hpp bin/certgrasp)
   if(NOT EXISTS "${prefix}/${f}")
     message(FATAL_ERROR "install test: ${prefix}/${f} was not installed")

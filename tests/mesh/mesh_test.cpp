@@ -13,6 +13,7 @@
 
 #include "certgrasp/errors.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
+#include "mesh/scaled_integer.hpp"
 
 namespace certgrasp {
 namespace {

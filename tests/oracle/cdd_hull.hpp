@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "certgrasp/arithmetic.hpp"
-#include "certgrasp/closure.hpp"
+#include "certgrasp/quality/closure.hpp"
 #include "certgrasp/wrench.hpp"
 
 namespace certgrasp::oracle {

@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-#include "certgrasp/closure.hpp"
+#include "certgrasp/quality/closure.hpp"
 #include "certgrasp/contact/contact_model.hpp"
 #include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/grasp_object.hpp"

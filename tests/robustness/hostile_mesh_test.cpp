@@ -29,7 +29,7 @@
 #include <vector>
 
 #include "certgrasp/arithmetic.hpp"
-#include "certgrasp/closure.hpp"
+#include "certgrasp/quality/closure.hpp"
 #include "certgrasp/contact/contact_model.hpp"
 #include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/errors.hpp"

@@ -23,7 +23,8 @@
 #include <string>
 #include <vector>
 
-#include "certgrasp/closure.hpp"
+#include "certgrasp/contact/primitive_wrenches.hpp"
+#include "certgrasp/quality/closure.hpp"
 #include "certgrasp/errors.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"

@@ -12,25 +12,12 @@
 
 #include <vector>
 
+#include "certgrasp/contact/contact.hpp"
 #include "certgrasp/contact/contact_model.hpp"
 #include "certgrasp/vec3.hpp"
 #include "certgrasp/wrench.hpp"
 
 namespace certgrasp {
-
-/// A contact on the object: point p and inward normal N (any positive length), in mesh units.
-template <class T>
-struct Contact {
-  Vec3<T> point;
-  Vec3<T> normal;
-};
-
-/// Where torques are taken and how they are scaled: w = (f, (p - c) x f / rho).
-template <class T>
-struct TorqueFrame {
-  Vec3<T> center;  ///< reference point c, mesh units
-  T rho = T(1);    ///< torque scale rho > 0, mesh units
-};
 
 /// Per-contact report of the certified generator (exact mode).
 struct GeneratorReport {

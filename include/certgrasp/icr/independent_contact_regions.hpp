@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "certgrasp/closure.hpp"
+#include "certgrasp/quality/closure.hpp"
 #include "certgrasp/icr/region_growing.hpp"
 #include "certgrasp/icr/search_zones.hpp"
 #include "certgrasp/contact/uncertainty.hpp"

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "certgrasp/contact/contact_model.hpp"
 #include "certgrasp/grasp_object.hpp"
 #include "certgrasp/icr/search_zones.hpp"
 

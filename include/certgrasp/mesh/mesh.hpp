@@ -63,18 +63,4 @@ struct MeshTopology {
 /// throws InputError if a face index is out of range.
 MeshTopology mesh_topology(const Mesh& mesh);
 
-/// The vertices as integers times one common power of two: vertex i is exactly
-/// coords[i] * 2^exponent. `exponent` is the largest one for which all coordinates are integers
-/// (0 for an all-zero mesh). Used for fast exact sums (volumes, normals) in mpz arithmetic.
-struct ScaledIntegerVertices {
-  std::vector<Vec3<mpz_class>> coords;
-  long exponent = 0;
-};
-
-/// Exact conversion; throws InputError if a coordinate is NaN or infinite.
-ScaledIntegerVertices scaled_integer_vertices(const Mesh& mesh);
-
-/// q * 2^e exactly, as a canonical rational.
-Exact times_power_of_two(const mpz_class& q, long e);
-
 }  // namespace certgrasp

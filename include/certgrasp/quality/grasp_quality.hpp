@@ -12,7 +12,8 @@
 #include <string_view>
 #include <vector>
 
-#include "certgrasp/closure.hpp"
+#include "certgrasp/contact/primitive_wrenches.hpp"
+#include "certgrasp/quality/closure.hpp"
 #include "certgrasp/contact/uncertainty.hpp"
 #include "certgrasp/grasp_object.hpp"
 

@@ -2,7 +2,7 @@
 // cross-polytope {+-e_i} is Q^2 = 1/6 (every facet sum_i s_i x_i = 1 is at distance 1/sqrt(6)).
 // Exits 0 when the exact path gives exactly 1/6 and the float path (qhull) agrees, 1 otherwise.
 #include <certgrasp/arithmetic.hpp>
-#include <certgrasp/closure.hpp>
+#include <certgrasp/quality/closure.hpp>
 #include <certgrasp/hull/convex_hull.hpp>
 #include <certgrasp/wrench.hpp>
 

@@ -1,7 +1,7 @@
-// Tests of include/certgrasp/closure.hpp: force-closure status, Ferrari-Canny Q^2 in closed form
+// Tests of include/certgrasp/quality/closure.hpp: force-closure status, Ferrari-Canny Q^2 in closed form
 // and against the brute-force oracle (tests/oracle/brute_force_hull.hpp), and sqrt_nearest.
 
-#include "certgrasp/closure.hpp"
+#include "certgrasp/quality/closure.hpp"
 
 #include <gtest/gtest.h>
 

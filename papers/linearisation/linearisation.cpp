@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "certgrasp/closure.hpp"
+#include "certgrasp/quality/closure.hpp"
 #include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/errors.hpp"
 #include "certgrasp/grasp_object.hpp"

@@ -1,4 +1,4 @@
-#include "certgrasp/cross_check.hpp"
+#include "certgrasp/quality/cross_check.hpp"
 
 #include <cmath>
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "certgrasp/closure.hpp"
+#include "certgrasp/quality/closure.hpp"
 
 namespace certgrasp {
 

@@ -1,4 +1,4 @@
-#include "certgrasp/closure.hpp"
+#include "certgrasp/quality/closure.hpp"
 
 #include <cmath>
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Tests of include/certgrasp/cross_check.hpp: exact vs float agreement on random well-conditioned
+// Tests of include/certgrasp/quality/cross_check.hpp: exact vs float agreement on random well-conditioned
 // integer wrench sets (fixed seeds), and documented cases where they disagree or where only the
 // exact path can say "boundary".
 //
@@ -8,7 +8,7 @@
 // differ only when some exact facet holds more than 6 points (qhull merges or splits coplanar
 // simplices), and the exact facet count is checked against the brute-force oracle when n <= 16.
 
-#include "certgrasp/cross_check.hpp"
+#include "certgrasp/quality/cross_check.hpp"
 
 #include <gtest/gtest.h>
 
