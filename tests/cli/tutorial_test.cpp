@@ -20,11 +20,11 @@
 #include <vector>
 
 #include "certgrasp/contact/primitive_wrenches.hpp"
-#include "certgrasp/quality/closure.hpp"
 #include "certgrasp/grasp_object.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
 #include "certgrasp/icr/independent_contact_regions.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
+#include "certgrasp/quality/closure.hpp"
 #include "certgrasp/synthesis/grasp_search.hpp"
 
 int main() {
