@@ -44,7 +44,7 @@ target_include_directories(certgrasp PUBLIC
 target_include_directories(certgrasp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(certgrasp PRIVATE -Wall -Wextra)
 target_link_libraries(certgrasp
-  PUBLIC ${GMPXX_LIBRARY} ${GMP_LIBRARY} Threads::Threads
+  PUBLIC ${GMPXX_LIBRARY} ${GMP_LIBRARY} Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE CGAL::CGAL CGAL::Eigen3_support Qhull::qhull_r)
 # C++20 for consumers of the installed package; PIC so the Python module can link the library.
 target_compile_features(certgrasp PUBLIC cxx_std_20)

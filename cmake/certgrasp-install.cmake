@@ -31,6 +31,7 @@ endif()
 # The minimum versions the top-level CMakeLists.txt asks for.
 set(CERTGRASP_CGAL_MIN_VERSION 5.5)
 set(CERTGRASP_EIGEN3_MIN_VERSION 3.3)
+set(CERTGRASP_NLOHMANN_JSON_MIN_VERSION 3)
 configure_package_config_file("${CMAKE_CURRENT_LIST_DIR}/certgrasp-config.cmake.in"
                               "${PROJECT_BINARY_DIR}/cmake/certgrasp-config.cmake"
                               INSTALL_DESTINATION "${CERTGRASP_INSTALL_CMAKEDIR}")

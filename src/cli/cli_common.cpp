@@ -129,20 +129,6 @@ Json ModelOptions::to_json() const {
   return j;
 }
 
-Json exact_json(const Exact& q) { return to_string(q); }
-
-Json filter_json(const FilterStats& s) {
-  Json j;
-  j["filtered_decisions"] = s.filtered;
-  j["exact_fallbacks"] = s.exact_fallbacks;
-  j["hulls"] = s.hulls;
-  j["hull_fallbacks"] = s.hull_fallbacks;
-  if (!s.hull_fallback_reason.empty()) j["hull_fallback_reason"] = s.hull_fallback_reason;
-  return j;
-}
-
-Json vec3_json(const Vec3<Exact>& v) { return Json::array({to_string(v[0]), to_string(v[1]), to_string(v[2])}); }
-
 void write_json(const std::string& path, const Json& j) {
   if (path == "-") {
     std::cout << j.dump(2) << '\n';

@@ -3,19 +3,17 @@
 // and the construction of models and objects from options.
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "certgrasp/contact/contact_model.hpp"
-#include "certgrasp/filter_stats.hpp"
 #include "certgrasp/grasp_object.hpp"
+#include "certgrasp/report/json.hpp"
 
 namespace certgrasp::cli {
 
-using Json = nlohmann::ordered_json;
+using report::Json;
 
 /// Exit codes (documented in the README).
 enum ExitCode : int {
@@ -55,11 +53,6 @@ struct ModelOptions {
 int parse_int(const std::string& text, const std::string& field, long lo, long hi);
 std::vector<int> parse_index_list(const std::string& text, const std::string& field);
 Vec3<Exact> parse_point(const std::string& text, const std::string& field);
-
-Json exact_json(const Exact& q);
-Json vec3_json(const Vec3<Exact>& v);
-/// The counts of the filtered mode (design.md section 5) and the reason of a hull rebuild.
-Json filter_json(const FilterStats& s);
 
 /// Writes JSON to `path` atomically (or to stdout when path is "-").
 void write_json(const std::string& path, const Json& j);

@@ -50,26 +50,6 @@ std::string status_word(const SynthesizedGrasp& g) {
                                   : "NOT verified as a local optimum";
 }
 
-Json grasp_json(const SynthesizedGrasp& g, bool verify) {
-  Json j;
-  j["contacts"] = g.contacts;
-  j["status"] = to_string(g.exact.status);
-  j["force_closure"] = g.exact.force_closure();
-  j["quality_squared"] = to_string(g.exact.quality_squared);
-  j["quality"] = g.exact.quality;
-  j["float_quality"] = g.float_quality;
-  j["rank"] = g.exact.rank;
-  j["facets"] = g.exact.num_facets;
-  j["local_optimum_verified"] = g.local_optimum_verified;
-  j["verification"] = verify ? "exact" : "skipped";
-  j["neighbour_moves_checked"] = g.neighbour_moves_checked;
-  j["refinements"] = g.refinements;
-  j["restart"] = g.restart;
-  j["mu_effective"] = to_string(g.mu_effective);
-  j["mu_effective_double"] = to_double(g.mu_effective);
-  return j;
-}
-
 int run(const GraspOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   if (o.fingers.empty()) throw InputError("fingers", "", "--fingers N is required");
@@ -114,35 +94,8 @@ int run(const GraspOptions& o) {
   out["command"] = "grasp";
   out[o.model.mesh.empty() ? "cloud" : "mesh"] = o.model.object_path();
   out["settings"] = o.model.to_json();
-  out["fingers"] = s.fingers;
-  out["seed"] = s.seed;
-  out["restarts"] = s.restarts;
-  out["iterations"] = s.max_iterations;
-  out["time_budget_seconds"] = s.time_budget_seconds;
-  out["best"] = s.best;
-  out["min_spacing"] = s.min_spacing;
-  if (!s.initial.empty()) out["initial"] = s.initial;
-  out["num_points"] = object.num_points();
-  out["center"] = vec3_json(object.center());
-  out["center_given"] = object.center_given();
-  out["rho"] = to_string(object.rho());
-  out["primitives_per_contact"] = model.primitives_per_contact();
-  Json grasps = Json::array();
-  for (const auto& g : r.grasps) grasps.push_back(grasp_json(g, s.verify_local_optimum));
-  out["grasps"] = grasps;
-  out["found"] = !r.grasps.empty();
-  out["evaluations"] = r.evaluations;
-  out["exact_evaluations"] = r.exact_evaluations;
-  out["arithmetic"] = to_string(s.certification);
-  if (s.certification == Arithmetic::filtered) {
-    out["exact_fallbacks"] = r.filter.exact_fallbacks;
-    out["filter"] = filter_json(r.filter);
-  }
-  out["hull_failures"] = r.hull_failures;
-  out["restarts_done"] = r.restarts_done;
-  out["local_optima"] = r.local_optima;
-  out["budget_exhausted"] = r.budget_exhausted;
-  out["message"] = r.message;
+  out.update(report::synthesis_settings_json(s));
+  out.update(report::synthesis_result_json(object, s, r));
   out["seconds"] = seconds;
   if (!object.notes().empty()) out["notes"] = object.notes();
 

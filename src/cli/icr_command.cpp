@@ -7,7 +7,8 @@
 
 #include "certgrasp/errors.hpp"
 #include "certgrasp/icr/independent_contact_regions.hpp"
-#include "certgrasp/mesh/mesh_io.hpp"
+#include "certgrasp/report/json.hpp"
+#include "certgrasp/report/region_ply.hpp"
 #include "certgrasp/synthesis/grasp_search.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
@@ -31,73 +32,6 @@ struct IcrOptions {
   std::string threads = "0";
   bool quiet = false;
 };
-
-template <class T>
-std::string number_string(const T& x) {
-  if constexpr (is_exact_v<T>) {
-    return to_string(x);
-  } else {
-    return format_double(x);
-  }
-}
-
-template <class T>
-Json zones_json(const SearchZones<T>& z) {
-  Json all = Json::array();
-  for (const auto& cz : z.contacts) {
-    Json c;
-    Json facets = Json::array();
-    for (int k : cz.facets) {
-      const auto& f = z.facets[k];
-      Json normal = Json::array();
-      for (int i = 0; i < 6; ++i) normal.push_back(number_string(f.normal[i]));
-      facets.push_back({{"normal", normal}, {"offset", number_string(f.offset)}});
-    }
-    c["facets"] = facets;
-    c["primitive_zones"] = cz.primitive_zones;
-    c["zone_primitive"] = cz.zone_primitive;
-    c["threshold_squared"] = to_string(z.qr_squared);
-    c["rule"] = to_string(z.rule);
-    all.push_back(c);
-  }
-  return all;
-}
-
-std::vector<std::size_t> sizes(const std::vector<std::vector<int>>& regions) {
-  std::vector<std::size_t> s;
-  for (const auto& r : regions) s.push_back(r.size());
-  return s;
-}
-
-template <class T>
-Json region_set_json(const RegionSet<T>& rs) {
-  Json j;
-  j["kind"] = rs.kind;
-  j["certified"] = rs.certified;
-  if (!rs.certified) j["not_certified_reason"] = rs.not_certified_reason;
-  j["mu"] = to_string(rs.mu);
-  j["mu_double"] = to_double(rs.mu);
-  j["force_scale"] = to_string(rs.force_scale);
-  j["force_scale_double"] = to_double(rs.force_scale);
-  j["torsion_dropped"] = rs.torsion_dropped;
-  j["position_uncertainty"] = to_string(rs.dp);
-  j["start_status"] = to_string(rs.start.status);
-  j["start_quality"] = rs.start.quality;
-  j["region_sizes"] = sizes(rs.regions);
-  bool any_reason = false;
-  for (const auto& r : rs.empty_reasons) any_reason |= !r.empty();
-  if (any_reason) j["empty_reasons"] = rs.empty_reasons;
-  std::size_t tested = 0;
-  for (const auto& s : rs.stats) tested += s.points_tested;
-  j["points_tested"] = tested;
-  j["seconds_hull"] = rs.seconds_hull;
-  j["seconds_growing"] = rs.seconds_growing;
-  return j;
-}
-
-const std::array<std::array<unsigned char, 3>, 8> kPalette{{{228, 26, 28}, {55, 126, 184}, {77, 175, 74},
-                                                              {152, 78, 163}, {255, 127, 0}, {166, 86, 40},
-                                                              {247, 129, 191}, {0, 170, 170}}};
 
 template <class T>
 int run_mode(const IcrOptions& o, const Arithmetic arith) {
@@ -126,9 +60,7 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
     if (found.grasps.empty())
       throw GeometryError("--contacts auto found no force-closure grasp: " + found.message);
     s.contacts = found.grasps.front().contacts;
-    synthesis = {{"seed", ss.seed}, {"restarts", found.restarts_done}, {"evaluations", found.evaluations},
-                 {"local_optimum_verified", found.grasps.front().local_optimum_verified},
-                 {"seconds", found.seconds}};
+    synthesis = report::starting_grasp_json(found, ss);
   }
   const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const IcrResult<T> r = independent_contact_regions<T>(object, s);
@@ -138,110 +70,18 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
   j["command"] = "icr";
   j[o.model.mesh.empty() ? "cloud" : "mesh"] = o.model.object_path();
   Json settings = o.model.to_json();
-  settings["rule"] = o.rule;
-  if (s.alpha) settings["alpha"] = to_string(*s.alpha);
-  if (s.qr) settings["qr"] = to_string(*s.qr);
-  settings["kappa"] = to_string(s.uncertainty.kappa);
-  settings["normal_uncertainty_degrees"] = to_string(s.uncertainty.theta_degrees);
-  settings["position_uncertainty"] = to_string(s.uncertainty.dp);
-  settings["arith"] = to_string(arith);
+  settings.update(report::icr_settings_json(s));
   j["settings"] = settings;
   j["contacts"] = s.contacts;
   if (auto_contacts) j["synthesis"] = synthesis;
-  j["num_points"] = object.num_points();
-  j["center"] = vec3_json(object.center());
-  j["rho"] = to_string(object.rho());
-  j["start_status"] = to_string(r.start.status);
-  j["start_facets"] = r.start.num_facets;
-  j["q_s"] = r.qs;
-  j["q_r"] = r.qr;
-  if (is_certified(arith)) {
-    j["q_s_squared"] = to_string(r.qs_squared);
-    j["q_r_squared"] = to_string(r.qr_squared);
-  } else {
-    // Float mode: the squares of the doubles, printed as decimals (not exact values).
-    j["q_s_squared"] = format_double(r.qs * r.qs);
-    j["q_r_squared"] = format_double(r.qr * r.qr);
-  }
-  if (r.mu_min) {
-    j["mu_min"] = to_string(*r.mu_min);
-    j["mu_min_double"] = to_double(*r.mu_min);
-  }
-  if (r.mu_max) {
-    j["mu_max"] = to_string(*r.mu_max);
-    j["mu_max_double"] = to_double(*r.mu_max);
-  }
+  j.update(report::icr_result_json(object, s, r, {setup, total}));
   const RegionSet<T>& cert = r.certified();
-  j["regions_kind"] = cert.kind;
-  j["certified"] = cert.certified;
-  if (!cert.certified) j["not_certified_reason"] = cert.not_certified_reason;
-  j["regions"] = cert.regions;
-  j["region_sizes"] = sizes(cert.regions);
-  if (r.minimal) {
-    j["nominal_regions"] = r.nominal.regions;
-    j["nominal_region_sizes"] = sizes(r.nominal.regions);
-  }
-  if (r.maximal) {
-    j["maximal_regions"] = r.maximal->regions;
-    j["maximal_region_sizes"] = sizes(r.maximal->regions);
-  }
-  Json families = Json::array({region_set_json(r.nominal)});
-  if (r.minimal) families.push_back(region_set_json(*r.minimal));
-  if (r.maximal) families.push_back(region_set_json(*r.maximal));
-  j["region_sets"] = families;
-  if (cert.empty()) {
-    j["empty"] = true;
-    j["empty_reasons"] = cert.empty_reasons;
-  }
-  if (cert.zones) {
-    j["zones"] = zones_json(*cert.zones);
-    j["zone_position_uncertainty_over_rho"] = to_string(Exact(cert.dp / object.rho()));
-  }
-  j["timings"] = {{"setup_seconds", setup}, {"total_seconds", total},
-                  {"hull_seconds", cert.seconds_hull}, {"zones_seconds", cert.seconds_zones},
-                  {"growing_seconds", cert.seconds_growing}};
-  std::vector<std::string> notes = object.notes();
-  if (arith == Arithmetic::filtered) {
-    // Decisions the double filters proved, and those left to rationals: hull certificates,
-    // closure minima and zone tests (the zone filter runs in both certified modes).
-    std::size_t zone_tests = 0, zone_exact = 0;
-    for (const auto* rs : {&r.nominal, r.minimal ? &*r.minimal : nullptr, r.maximal ? &*r.maximal : nullptr}) {
-      if (!rs) continue;
-      for (const auto& st : rs->stats) zone_tests += st.zone_tests.tests, zone_exact += st.zone_tests.exact_fallbacks;
-    }
-    j["filter"] = filter_json(r.filter);  // hulls and closures
-    j["filter"]["zone_tests"] = zone_tests;
-    j["filter"]["zone_exact_fallbacks"] = zone_exact;
-    j["exact_fallbacks"] = r.filter.exact_fallbacks + zone_exact;
-  }
-  if (!cert.certified) notes.push_back("the " + cert.kind + " regions are NOT certified: " + cert.not_certified_reason);
-  if (cert.torsion_dropped)
-    notes.push_back("soft finger under normal uncertainty: the minimal regions use the force primitives only (the "
-                    "torsion primitives act about the nominal normal, outside the soft set of a tilted one)");
-  if (sgn(cert.force_scale - 1) != 0)
-    notes.push_back("normal uncertainty: the minimal primitives are scaled by s = " +
-                    format_double(to_double(cert.force_scale)) + " so that f.n' <= 1 for every admissible normal");
-  if (!notes.empty()) j["notes"] = notes;
-
-  if (!o.ply.empty()) {
-    // One colour per finger's region, the starting points black; faces for `faces`, vertex
-    // colours for `vertices`, coloured points for clouds.
-    const Mesh& mesh = object.mesh();
-    std::vector<std::array<unsigned char, 3>> colors(object.num_points(), {200, 200, 200});
-    for (std::size_t i = 0; i < cert.regions.size(); ++i)
-      for (int f : cert.regions[i]) colors[f] = kPalette[i % kPalette.size()];
-    for (int f : s.contacts) colors[f] = {20, 20, 20};
-    switch (object.point_kind()) {
-      case PointKind::faces: write_ply(o.ply, mesh, &colors); break;
-      case PointKind::vertices: write_ply(o.ply, mesh, nullptr, &colors); break;
-      case PointKind::cloud: write_points_ply(o.ply, mesh.vertices, colors); break;
-    }
-  }
+  if (!o.ply.empty()) report::write_region_ply(o.ply, object, cert.regions, s.contacts);
   write_json(o.out, j);
   if (!o.quiet) {
     std::cerr << "certgrasp icr: Q_s = " << format_double(r.qs) << ", Q_r = " << format_double(r.qr) << ", "
               << cert.kind << " regions";
-    for (auto n : sizes(cert.regions)) std::cerr << " " << n;
+    for (auto n : report::region_sizes(cert.regions)) std::cerr << " " << n;
     std::cerr << (cert.certified ? " (certified)" : " (NOT certified)");
     std::cerr << (cert.empty() ? " (EMPTY: " + cert.empty_reasons.front() + ")" : "") << "; "
               << std::fixed << std::setprecision(3) << total << " s\n";

@@ -32,39 +32,6 @@ struct QualityOptions {
   bool cross = false;
 };
 
-template <class T>
-Json closure_json(const ClosureResult<T>& r) {
-  Json j;
-  j["status"] = to_string(r.status);
-  j["force_closure"] = r.force_closure();
-  j["rank"] = r.rank;
-  j["quality"] = r.quality;
-  if constexpr (is_exact_v<T>) j["quality_squared"] = to_string(r.quality_squared);
-  j["facets"] = r.num_facets;
-  return j;
-}
-
-/// The force_closure field: what is proven about the true grasp (design.md section 6), or, in
-/// float mode, the same rule applied to the double answer: true for an interior inner hull,
-/// false for a non-interior outer hull (or a wrench file that is not interior), null otherwise.
-Json force_closure_json(ClosureStatus status, std::optional<Linearisation> lin) {
-  const bool interior = status == ClosureStatus::interior;
-  if (!lin) return interior;
-  if (*lin == Linearisation::inner) return interior ? Json(true) : Json(nullptr);
-  return interior ? Json(nullptr) : Json(false);
-}
-
-Json side_json(const QualitySide& side, Linearisation lin) {
-  Json j = side.exact_wrenches.size() > 0 ? closure_json(side.exact) : closure_json(side.floating);
-  j["force_closure"] = force_closure_json(side.status(), lin);
-  j["wrenches"] = side.exact_wrenches.size() > 0 ? side.exact_wrenches.size() : side.float_wrenches.size();
-  if (side.exact_wrenches.size() > 0) {
-    j["mu_effective"] = to_string(side.generator.mu_effective);
-    j["mu_effective_double"] = to_double(side.generator.mu_effective);
-  }
-  return j;
-}
-
 std::string status_sentence(ClosureStatus s, int rank) {
   switch (s) {
     case ClosureStatus::interior: return "the origin lies strictly inside the wrench hull";
@@ -144,80 +111,21 @@ int run(const QualityOptions& o) {
     out[o.model.mesh.empty() ? "cloud" : "mesh"] = o.model.object_path();
     out["contacts"] = idx;
     out["settings"] = o.model.to_json();
-    out["center"] = vec3_json(object.center());
-    out["center_given"] = object.center_given();
-    out["rho"] = to_string(object.rho());
     g = grasp_quality(object, idx, settings);
     certified = g->certifies;
-    out["linearisation"] = to_string(g->linearisation);
-    out["certifies"] = to_string(certified);
+    out.update(report::grasp_quality_json(object, *g, u));
     const QualitySide& main = g->inner ? *g->inner : *g->outer;
     exact_w = main.exact_wrenches;
     float_w = main.float_wrenches;
-    if (u.friction_changes()) {
-      Json uj;
-      uj["kappa"] = to_string(u.kappa);
-      uj["normal_uncertainty_degrees"] = to_string(u.theta_degrees);
-      uj["mu_min"] = to_string(main.model.mu());
-      uj["mu_min_double"] = to_double(main.model.mu());
-      uj["force_scale"] = to_string(main.model.force_scale());
-      uj["force_scale_double"] = to_double(main.model.force_scale());
-      uj["torsion_dropped"] = main.model.torsion_dropped();
-      out["uncertainty"] = uj;
-      notes.push_back("the primitives are the certified minimal model: mu_min = " +
-                      format_double(to_double(main.model.mu())) + ", every primitive scaled by s = " +
-                      format_double(to_double(main.model.force_scale())) +
-                      ", so the result holds for every true normal within the cone and every friction >= mu / kappa");
-      if (main.model.torsion_dropped())
-        notes.push_back("soft finger under normal uncertainty: the torsion primitives act about the nominal normal "
-                        "and are left out; only the force primitives (the cone edges) are used");
-    }
-    if (g->linearisation == QualityLinearisation::sandwich) {
-      out["inner"] = side_json(*g->inner, Linearisation::inner);
-      out["outer"] = side_json(*g->outer, Linearisation::outer);
-      out["force_closure"] = certified == Certifies::force_closure       ? Json(true)
-                             : certified == Certifies::not_force_closure ? Json(false)
-                                                                         : Json(nullptr);
-      out["quality_lower"] = g->quality_lower;
-      out["quality_upper"] = g->quality_upper;
-      if (g->quality_lower_squared) {
-        out["quality_lower_squared"] = to_string(*g->quality_lower_squared);
-        out["quality_upper_squared"] = to_string(*g->quality_upper_squared);
-      }
-      out["wrenches"] = out["inner"]["wrenches"];
-    } else {
-      const Linearisation lin = g->inner ? Linearisation::inner : Linearisation::outer;
-      out.update(side_json(main, lin));
-    }
-    out["primitives_per_contact"] = main.model.primitives_per_contact();
-    notes.insert(notes.begin(), object.notes().begin(), object.notes().end());
-    if (arith == Arithmetic::filtered) {
-      out["filter"] = filter_json(g->filter);
-      out["exact_fallbacks"] = g->filter.exact_fallbacks;
-    }
+    notes = object.notes();
+    for (const auto& n : report::grasp_quality_notes(*g, u)) notes.push_back(n);
   } else {
     exact_w = read_wrench_file(o.wrenches);
     out["wrenches_file"] = o.wrenches;
     if (arith == Arithmetic::floating) float_w = convert_wrenches<Float>(exact_w);
-    out["wrenches"] = is_certified(arith) ? exact_w.size() : float_w.size();
-    ClosureStatus status;
-    if (is_certified(arith)) {
-      FilterStats stats;
-      auto r = evaluate_closure(certified_convex_hull(exact_w.wrenches, arith, &stats), arith, &stats);
-      out.update(closure_json(r));
-      if (arith == Arithmetic::filtered) {
-        out["filter"] = filter_json(stats);
-        out["exact_fallbacks"] = stats.exact_fallbacks;
-      }
-      status = r.status;
-    } else {
-      auto r = evaluate_closure(convex_hull(float_w.wrenches));
-      out.update(closure_json(r));
-      status = r.status;
-    }
-    certified = certifies_wrench_set(status, arith);
-    out["certifies"] = to_string(certified);
-    out["force_closure"] = force_closure_json(status, std::nullopt);
+    const WrenchSetQuality q = wrench_set_quality(exact_w, arith);
+    certified = q.certifies;
+    out.update(report::wrench_set_quality_json(q));
   }
   if (!o.dump.empty()) write_dump(o.dump, arith, exact_w, float_w);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -228,13 +136,7 @@ int run(const QualityOptions& o) {
                            : primitive_wrenches(o.model.object().contacts<Exact>(parse_index_list(o.contacts, "contacts")),
                                                 (g->inner ? *g->inner : *g->outer).model,
                                                 o.model.object().torque_frame<Exact>());
-    CrossCheck c = cross_check(cw.wrenches);
-    Json cj;
-    cj["agree"] = c.agree();
-    cj["exact"] = closure_json(c.exact);
-    if (!c.float_failed) cj["float"] = closure_json(c.floating);
-    cj["disagreements"] = c.disagreements;
-    out["cross_check"] = cj;
+    out["cross_check"] = report::cross_check_json(cross_check(cw.wrenches));
   }
   if (!notes.empty()) out["notes"] = notes;
 

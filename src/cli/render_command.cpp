@@ -23,7 +23,7 @@
 #include "certgrasp/errors.hpp"
 #include "certgrasp/grasp_object.hpp"
 #include "certgrasp/io/atomic_file.hpp"
-#include "certgrasp/mesh/mesh_io.hpp"
+#include "certgrasp/report/result_file.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 
@@ -182,36 +182,6 @@ std::pair<int, int> parse_size(const std::string& text) {
   return {parse_int(text.substr(0, x), "size", 64, 8000), parse_int(text.substr(x + 1), "size", 64, 8000)};
 }
 
-/// RESULT.json's path to the object, or the override; relative paths are tried against the
-/// working directory first, then against the directory of RESULT.json.
-std::string object_path(const Json& r, const RenderOptions& o, bool& is_cloud) {
-  if (!o.mesh.empty() || !o.cloud.empty()) {
-    is_cloud = o.mesh.empty();
-    return is_cloud ? o.cloud : o.mesh;
-  }
-  is_cloud = !r.contains("mesh") && r.contains("cloud");
-  const char* key = is_cloud ? "cloud" : "mesh";
-  if (!r.contains(key) || !r[key].is_string())
-    throw FileError(o.result, 0, "has no 'mesh' or 'cloud' path (give --mesh FILE or --cloud FILE)");
-  const fs::path p = r[key].get<std::string>();
-  std::error_code ec;
-  if (p.is_relative() && !fs::exists(p, ec)) {
-    const fs::path beside = fs::path(o.result).parent_path() / p;
-    if (fs::exists(beside, ec)) return beside.string();
-  }
-  return p.string();
-}
-
-std::vector<int> int_list(const Json& j, const std::string& file, const std::string& what) {
-  if (!j.is_array()) throw FileError(file, 0, what + " is not a list of point indices");
-  std::vector<int> out;
-  for (const auto& v : j) {
-    if (!v.is_number_integer()) throw FileError(file, 0, what + " holds a value that is not an integer");
-    out.push_back(v.get<int>());
-  }
-  return out;
-}
-
 Json vec_json(const Vec3<double>& v, double scale = 1) {
   return Json::array({v[0] * scale, v[1] * scale, v[2] * scale});
 }
@@ -232,71 +202,17 @@ int run(const RenderOptions& o) {
     if (!fs::is_directory(dir, ec)) throw FileError(o.png, 0, "the output directory does not exist");
   }
 
-  Json r;
-  try {
-    r = Json::parse(read_text(o.result));
-  } catch (const Json::parse_error& e) {
-    throw FileError(o.result, 0, std::string("not a JSON file: ") + e.what());
-  }
-  if (!r.is_object()) throw FileError(o.result, 0, "not a JSON object");
-  const std::string command = r.value("command", std::string(r.contains("regions") ? "icr" : ""));
-  if (command != "icr" && command != "grasp")
-    throw FileError(o.result, 0, "not a result of `certgrasp icr` or `certgrasp grasp --json`");
-
-  // Contacts and regions.
-  std::vector<int> contacts;
+  const report::ResultFile r = report::read_result_file(o.result);
+  const std::vector<int>& contacts = r.contacts;
   std::vector<std::vector<int>> regions;
-  if (command == "grasp") {
-    if (!r.contains("grasps") || !r["grasps"].is_array() || r["grasps"].empty())
-      throw FileError(o.result, 0, "holds no grasp");
-    contacts = int_list(r["grasps"][0].value("contacts", Json()), o.result, "grasps[0].contacts");
-  } else {
-    contacts = int_list(r.value("contacts", Json()), o.result, "contacts");
-    std::string key = o.regions == "certified" ? "regions" : o.regions + "_regions";
-    if (key == "nominal_regions" && !r.contains(key)) key = "regions";  // no uncertainty: nominal = certified
-    if (!r.contains(key))
-      throw InputError("regions", o.regions, o.result + " has no '" + key + "' (computed without that uncertainty)");
-    if (!r[key].is_array()) throw FileError(o.result, 0, key + " is not a list");
-    for (std::size_t i = 0; i < r[key].size(); ++i)
-      regions.push_back(int_list(r[key][i], o.result, key + "[" + std::to_string(i) + "]"));
-  }
+  if (r.command == "icr") regions = r.regions_named(o.regions);
 
   // The object, as icr built it.
-  bool is_cloud = false;
-  const std::string path = object_path(r, o, is_cloud);
-  const Json settings = r.value("settings", Json::object());
-  ObjectOptions oo;
-  if (r.contains("center") && r["center"].is_array() && r["center"].size() == 3) {
-    Vec3<Exact> c;
-    for (int k = 0; k < 3; ++k) {
-      if (!r["center"][k].is_string()) throw FileError(o.result, 0, "center is not three exact numbers");
-      c[k] = parse_rational(r["center"][k].get<std::string>(), "center");
-    }
-    oo.center = c;
-  }
-  GraspObject object = [&]() {
-    if (is_cloud) {
-      CloudOptions co;
-      co.neighbours = parse_int(settings.value("neighbours", std::string("8")), "neighbours", 1, 64);
-      co.given = parse_cloud_normals(settings.value("cloud_normals", std::string("outward")));
-      return GraspObject::from_cloud(read_point_cloud(path), co, oo);
-    }
-    oo.points = parse_point_kind(settings.value("points", std::string("faces")));
-    return GraspObject::from_mesh(read_mesh(path), oo);
-  }();
-  const auto n = static_cast<long>(object.num_points());
-  if (r.contains("num_points") && r["num_points"].is_number_integer() && r["num_points"].get<long>() != n)
-    throw InputError("mesh", path, "has " + std::to_string(n) + " " + to_string(object.point_kind()) +
-                                       " points but " + o.result + " was computed on " +
-                                       std::to_string(r["num_points"].get<long>()));
-  auto check = [&](int i, const std::string& what) {
-    if (i < 0 || i >= n)
-      throw FileError(o.result, 0, what + " " + std::to_string(i) + " is not a point of " + path + " (" +
-                                       std::to_string(n) + " points)");
-  };
-  for (int c : contacts) check(c, "contact");
-  for (const auto& reg : regions)
-    for (int p : reg) check(p, "region point");
+  const bool is_cloud = o.mesh.empty() && o.cloud.empty() ? r.cloud : o.mesh.empty();
+  if (o.mesh.empty() && o.cloud.empty() && r.object_path.empty())
+    throw FileError(o.result, 0, "has no 'mesh' or 'cloud' path (give --mesh FILE or --cloud FILE)");
+  const std::string path = !o.mesh.empty() ? o.mesh : !o.cloud.empty() ? o.cloud : r.resolved_object_path();
+  const GraspObject object = r.object(path, is_cloud);
 
   // The scene for the script (format: python/certgrasp_render.py).
   const Mesh& mesh = object.mesh();
@@ -325,10 +241,12 @@ int run(const RenderOptions& o) {
   }
   scene["contact_points"] = std::move(cp);
   scene["contact_normals"] = std::move(cn);
-  Json summary = {{"command", command}, {"settings", settings}, {"region_set", o.regions}};
-  for (const char* k : {"mesh", "cloud", "q_s", "q_r", "regions_kind"})
-    if (r.contains(k)) summary[k] = r[k];
-  if (command == "grasp") summary["grasps"] = Json::array({r["grasps"][0]});
+  Json summary = {{"command", r.command}, {"settings", r.settings}, {"region_set", o.regions}};
+  if (!r.object_path.empty()) summary[r.cloud ? "cloud" : "mesh"] = r.object_path;
+  if (r.q_s) summary["q_s"] = *r.q_s;
+  if (r.q_r) summary["q_r"] = *r.q_r;
+  if (!r.regions_kind.empty()) summary["regions_kind"] = r.regions_kind;
+  if (r.best_grasp) summary["grasps"] = Json::array({*r.best_grasp});
   scene["result"] = std::move(summary);
 
   const std::string python = o.python;

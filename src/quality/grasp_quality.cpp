@@ -115,4 +115,20 @@ GraspQuality grasp_quality(const GraspObject& object, const std::vector<int>& co
   return out;
 }
 
+ClosureStatus WrenchSetQuality::status() const { return is_certified(arithmetic) ? exact.status : floating.status; }
+
+double WrenchSetQuality::quality() const { return is_certified(arithmetic) ? exact.quality : floating.quality; }
+
+WrenchSetQuality wrench_set_quality(const WrenchSet<Exact>& w, Arithmetic mode) {
+  WrenchSetQuality out;
+  out.arithmetic = mode;
+  out.wrenches = w.size();
+  if (is_certified(mode))
+    out.exact = evaluate_closure(certified_convex_hull(w.wrenches, mode, &out.filter), mode, &out.filter);
+  else
+    out.floating = evaluate_closure(convex_hull(convert_wrenches<Float>(w).wrenches));
+  out.certifies = certifies_wrench_set(out.status(), mode);
+  return out;
+}
+
 }  // namespace certgrasp

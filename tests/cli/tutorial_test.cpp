@@ -15,16 +15,16 @@
 
 #define main certgrasp_tutorial_main
 // [tutorial]
-#include <array>
 #include <iostream>
 #include <vector>
 
 #include "certgrasp/contact/primitive_wrenches.hpp"
-#include "certgrasp/quality/closure.hpp"
 #include "certgrasp/grasp_object.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
 #include "certgrasp/icr/independent_contact_regions.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
+#include "certgrasp/quality/closure.hpp"
+#include "certgrasp/report/region_ply.hpp"
 #include "certgrasp/synthesis/grasp_search.hpp"
 
 int main() {
@@ -49,12 +49,7 @@ int main() {
   std::cout << "\n";
 
   // A picture: the mesh with one colour per region, for MeshLab (or use `certgrasp render`).
-  const std::array<std::array<unsigned char, 3>, 4> palette{
-      {{228, 26, 28}, {55, 126, 184}, {77, 175, 74}, {152, 78, 163}}};
-  std::vector<std::array<unsigned char, 3>> colors(object.num_points(), {200, 200, 200});
-  for (std::size_t i = 0; i < icr.certified().regions.size(); ++i)
-    for (int face : icr.certified().regions[i]) colors[face] = palette[i % palette.size()];
-  write_ply("regions.ply", object.mesh(), &colors);
+  report::write_region_ply("regions.ply", object, icr.certified().regions, contacts);
   return 0;
 }
 // [/tutorial]

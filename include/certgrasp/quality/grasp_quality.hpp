@@ -83,4 +83,22 @@ struct GraspQuality {
 GraspQuality grasp_quality(const GraspObject& object, const std::vector<int>& contacts,
                            const GraspQualitySettings& settings);
 
+/// The quality of a given wrench set (a wrench file is its own contact model, design.md
+/// section 3): the closure of CH(W) in the exact member (certified modes) or, in float mode, of
+/// the wrenches rounded to double, and what it proves (certifies_wrench_set).
+struct WrenchSetQuality {
+  Arithmetic arithmetic = Arithmetic::filtered;
+  std::size_t wrenches = 0;
+  ClosureResult<Exact> exact;     ///< certified modes
+  ClosureResult<Float> floating;  ///< float mode
+  Certifies certifies = Certifies::nothing;
+  FilterStats filter;             ///< filtered mode: the hull's and the closure's counts
+  ClosureStatus status() const;
+  double quality() const;
+};
+
+/// Status and quality of CH(W) for the wrenches `w` decided in `mode`. Throws HullError when the
+/// float engine fails.
+WrenchSetQuality wrench_set_quality(const WrenchSet<Exact>& w, Arithmetic mode);
+
 }  // namespace certgrasp
