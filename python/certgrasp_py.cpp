@@ -34,6 +34,8 @@
 #include "certgrasp/mesh/mesh.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
 #include "certgrasp/mesh/point_cloud.hpp"
+#include "certgrasp/report/region_ply.hpp"
+#include "certgrasp/report/result_file.hpp"
 #include "certgrasp/quality/grasp_quality.hpp"
 #include "certgrasp/synthesis/grasp_search.hpp"
 #include "certgrasp/wrench.hpp"
@@ -47,6 +49,41 @@ namespace cg = certgrasp;
 using cg::Exact;
 using cg::Float;
 
+namespace pybind11::detail {
+
+/// Exact rationals are fractions.Fraction in Python. Accepted on input: int, any
+/// numbers.Rational (Fraction) and a str of a rational ("1/3", "0.3"), each exactly; a malformed
+/// str raises certgrasp.InputError.
+template <>
+struct type_caster<Exact> {
+  PYBIND11_TYPE_CASTER(Exact, const_name("fractions.Fraction"));
+
+  bool load(handle src, bool) {
+    if (!src || PyBool_Check(src.ptr())) return false;
+    if (py::isinstance<py::str>(src)) {
+      value = cg::parse_rational(src.cast<std::string>(), "number");
+      return true;
+    }
+    if (PyLong_Check(src.ptr())) {
+      value = cg::parse_rational(py::str(src).cast<std::string>(), "number");
+      return true;
+    }
+    if (py::isinstance(src, py::module_::import("numbers").attr("Rational"))) {
+      value = cg::parse_rational(py::str(src.attr("numerator")).cast<std::string>() + "/" +
+                                     py::str(src.attr("denominator")).cast<std::string>(),
+                                 "number");
+      return true;
+    }
+    return false;
+  }
+
+  static handle cast(const Exact& q, return_value_policy, handle) {
+    return py::module_::import("fractions").attr("Fraction")(cg::to_string(q)).release();
+  }
+};
+
+}  // namespace pybind11::detail
+
 namespace {
 
 // ---------------------------------------------------------------------------------------------
@@ -59,12 +96,10 @@ auto without_gil(F&& f) {
   return f();
 }
 
-py::object fraction(const Exact& q) {
-  return py::module_::import("fractions").attr("Fraction")(cg::to_string(q));
-}
-py::object number(const Exact& q) { return fraction(q); }
+py::object fraction(const Exact& q) { return py::cast(q); }
+py::object number(const Exact& q) { return py::cast(q); }
 py::object number(double x) { return py::float_(x); }
-py::object optional_fraction(const std::optional<Exact>& q) { return q ? fraction(*q) : py::none(); }
+py::object optional_fraction(const std::optional<Exact>& q) { return py::cast(q); }
 
 py::tuple fraction_vec3(const cg::Vec3<Exact>& v) {
   return py::make_tuple(fraction(v[0]), fraction(v[1]), fraction(v[2]));
@@ -308,20 +343,10 @@ Quality make_quality(const cg::ClosureResult<T>& r, std::size_t wrenches) {
 }
 
 Quality wrench_set_quality(const Wrenches& w) {
-  Quality q;
-  cg::ClosureStatus status;
-  if (cg::is_certified(w.arith)) {
-    auto r = without_gil(
-        [&] { return cg::evaluate_closure(cg::certified_convex_hull(w.exact.wrenches, w.arith), w.arith); });
-    q = make_quality(r, w.size());
-    status = r.status;
-  } else {
-    auto r = without_gil([&] { return cg::evaluate_closure(cg::convex_hull(w.floating.wrenches)); });
-    q = make_quality(r, w.size());
-    status = r.status;
-  }
+  const cg::WrenchSetQuality r = without_gil([&] { return cg::wrench_set_quality(w.as_exact(), w.arith); });
+  Quality q = cg::is_certified(w.arith) ? make_quality(r.exact, r.wrenches) : make_quality(r.floating, r.wrenches);
   q.arithmetic = cg::to_string(w.arith);
-  q.certifies = cg::to_string(cg::certifies_wrench_set(status, w.arith));
+  q.certifies = cg::to_string(r.certifies);
   return q;
 }
 
@@ -439,6 +464,8 @@ RegionFamily make_family(const cg::RegionSet<T>& rs, std::size_t start_wrenches)
 
 struct Icr {
   std::string arithmetic;
+  int threads = 0;
+  cg::FilterStats filter;
   std::vector<int> contacts;
   Quality start;
   double q_s = 0, q_r = 0;
@@ -454,6 +481,8 @@ template <class T>
 Icr make_icr(const cg::IcrResult<T>& r, const cg::IcrSettings& s) {
   Icr out;
   out.arithmetic = cg::is_exact_v<T> ? "exact" : "float";
+  out.threads = s.threads;
+  out.filter = r.filter;
   out.contacts = s.contacts;
   const std::size_t start_wrenches = s.contacts.size() * static_cast<std::size_t>(s.model.primitives_per_contact());
   out.start = make_quality(r.start, start_wrenches);
@@ -493,6 +522,8 @@ struct SynthGrasp {
 
 struct Synthesis {
   py::list grasps;
+  std::string arithmetic;
+  cg::FilterStats filter;
   std::size_t evaluations = 0, hull_failures = 0, exact_evaluations = 0, local_optima = 0;
   int restarts_done = 0;
   bool budget_exhausted = false;
@@ -587,6 +618,72 @@ PYBIND11_MODULE(certgrasp, m) {
   g_internal_error = new_exception(m, "InternalError", {g_error, PyExc_RuntimeError},
                                    "An internal invariant failed: a bug in certgrasp, please report it.");
   py::register_exception_translator(&translate);
+
+  // Results read back and written by the library's report module.
+  py::class_<cg::FilterStats>(m, "FilterStats", "What the filtered arithmetic did (design.md section 5).")
+      .def_readonly("filtered", &cg::FilterStats::filtered, "decisions proved in double")
+      .def_readonly("exact_fallbacks", &cg::FilterStats::exact_fallbacks, "decisions left to exact rationals")
+      .def_readonly("hulls", &cg::FilterStats::hulls, "hulls computed by the filtered engine")
+      .def_readonly("hull_fallbacks", &cg::FilterStats::hull_fallbacks, "of those, rebuilt by the exact engine")
+      .def_readonly("hull_fallback_reason", &cg::FilterStats::hull_fallback_reason)
+      .def("__repr__", [](const cg::FilterStats& f) {
+        return "FilterStats(filtered=" + std::to_string(f.filtered) + ", exact_fallbacks=" +
+               std::to_string(f.exact_fallbacks) + ", hulls=" + std::to_string(f.hulls) + ", hull_fallbacks=" +
+               std::to_string(f.hull_fallbacks) + ")";
+      });
+  py::class_<cg::report::ResultFile>(
+      m, "ResultFile", "A RESULT.json of `certgrasp icr` (or the JSON of `certgrasp grasp --json`) read back.")
+      .def_readonly("path", &cg::report::ResultFile::path)
+      .def_readonly("command", &cg::report::ResultFile::command, "'icr' or 'grasp'")
+      .def_readonly("cloud", &cg::report::ResultFile::cloud, "the object is a point cloud")
+      .def_readonly("object_path", &cg::report::ResultFile::object_path, "the mesh or cloud path as written")
+      .def_property_readonly("settings",
+                             [](const cg::report::ResultFile& r) {
+                               return py::module_::import("json").attr("loads")(r.settings.dump());
+                             },
+                             "the options of the computation as written (dict)")
+      .def_readonly("center", &cg::report::ResultFile::center, "reference point (Fractions) or None")
+      .def_readonly("num_points", &cg::report::ResultFile::num_points)
+      .def_readonly("contacts", &cg::report::ResultFile::contacts, "icr: the starting grasp; grasp: the best one")
+      .def_readonly("q_s", &cg::report::ResultFile::q_s)
+      .def_readonly("q_r", &cg::report::ResultFile::q_r)
+      .def_readonly("regions_kind", &cg::report::ResultFile::regions_kind)
+      .def_readonly("certified", &cg::report::ResultFile::certified)
+      .def_readonly("regions", &cg::report::ResultFile::regions, "icr: the certified regions")
+      .def_readonly("nominal_regions", &cg::report::ResultFile::nominal_regions)
+      .def_readonly("maximal_regions", &cg::report::ResultFile::maximal_regions)
+      .def("regions_named", &cg::report::ResultFile::regions_named, py::arg("which"),
+           "the regions of family 'certified', 'nominal' or 'maximal'")
+      .def("resolved_object_path", &cg::report::ResultFile::resolved_object_path)
+      .def(
+          "object",
+          [](const cg::report::ResultFile& r, const std::string& object_file) {
+            return without_gil([&] { return std::make_shared<cg::GraspObject>(r.object(object_file)); });
+          },
+          py::arg("object_file") = "",
+          "the GraspObject as the computation built it (default: the path in the file), checked against it")
+      .def("to_json",
+           [](const cg::report::ResultFile& r) {
+             return py::module_::import("json").attr("loads")(cg::report::to_json(r).dump());
+           },
+           "the fields read, under their names in the result document (dict)")
+      .def("__repr__", [](const cg::report::ResultFile& r) {
+        return "ResultFile(" + r.command + ", " + r.object_path + ", " + std::to_string(r.regions.size()) +
+               " regions)";
+      });
+  m.def("read_result_file", [](const std::string& path) { return without_gil([&] { return cg::report::read_result_file(path); }); },
+        py::arg("path"), "Reads and validates a RESULT.json; raises FileError naming the field.");
+  m.def(
+      "write_region_ply",
+      [](const std::string& path, const cg::GraspObject& object, const std::vector<std::vector<int>>& regions,
+         const std::vector<int>& contacts) {
+        without_gil([&] {
+          cg::report::write_region_ply(path, object, regions, contacts);
+          return 0;
+        });
+      },
+      py::arg("path"), py::arg("object"), py::arg("regions"), py::arg("contacts"),
+      "Writes the object with one colour per region and the contacts dark, as PLY (the file of `icr --ply`).");
 
   // Meshes.
   py::class_<cg::Mesh>(m, "Mesh", "A triangle mesh: vertices (n x 3 float64) and faces (m x 3 vertex indices).")
@@ -969,6 +1066,8 @@ PYBIND11_MODULE(certgrasp, m) {
       });
   py::class_<Icr>(m, "IcrResult", "Independent contact regions (Algorithm 1).")
       .def_readonly("arithmetic", &Icr::arithmetic)
+      .def_readonly("threads", &Icr::threads, "threads growing the regions (0: all cores)")
+      .def_readonly("filter", &Icr::filter, "filtered mode: the hulls' and the closures' filter counts")
       .def_readonly("contacts", &Icr::contacts)
       .def_readonly("start", &Icr::start, "the starting grasp (nominal)")
       .def_readonly("q_s", &Icr::q_s)
@@ -1009,13 +1108,14 @@ PYBIND11_MODULE(certgrasp, m) {
       "independent_contact_regions",
       [](const cg::GraspObject& object, const std::vector<int>& contacts, const cg::ContactModel& model,
          py::object alpha, py::object qr, const std::string& rule, py::object kappa, py::object theta, py::object dp,
-         const std::string& arith) {
+         const std::string& arith, int threads) {
         cg::IcrSettings s{model, contacts, optional_exact(alpha, "alpha"), optional_exact(qr, "qr"),
                           cg::parse_inclusion_rule(rule), {}};
         s.uncertainty.kappa = to_exact(kappa, "kappa");
         s.uncertainty.theta_degrees = to_exact(theta, "normal-uncertainty");
         s.uncertainty.dp = to_exact(dp, "position-uncertainty");
         s.arithmetic = cg::parse_arithmetic(arith);
+        s.threads = threads;
         if (cg::is_certified(s.arithmetic)) {
           const auto r = without_gil([&] { return cg::independent_contact_regions<Exact>(object, s); });
           return make_icr(r, s);
@@ -1025,10 +1125,11 @@ PYBIND11_MODULE(certgrasp, m) {
       },
       py::arg("object"), py::arg("contacts"), py::arg("model"), py::kw_only(), py::arg("alpha") = py::none(),
       py::arg("qr") = py::none(), py::arg("rule") = "primitive", py::arg("kappa") = 1, py::arg("theta") = 0,
-      py::arg("dp") = 0, py::arg("arith") = "filtered",
+      py::arg("dp") = 0, py::arg("arith") = "filtered", py::arg("threads") = 0,
       "ICRs around the starting grasp `contacts` (as `certgrasp icr`): exactly one of alpha (Q_r = alpha Q_s, "
       "0 < alpha <= 1) or qr (absolute Q_r); rule 'primitive' or 'paper'; friction uncertainty kappa >= 1; "
-      "normal uncertainty theta (degrees); position uncertainty dp (mesh units); arith 'filtered' (default), 'exact' or 'float'.");
+      "normal uncertainty theta (degrees); position uncertainty dp (mesh units); arith 'filtered' (default), 'exact' or 'float'; threads growing the "
+      "regions side by side (0: all cores, 1: serial; the same regions).");
 
   // Grasp synthesis.
   py::class_<SynthGrasp>(m, "SynthesizedGrasp", "A locally optimal force-closure grasp found by synthesize().")
@@ -1046,6 +1147,8 @@ PYBIND11_MODULE(certgrasp, m) {
       });
   py::class_<Synthesis>(m, "SynthesisResult", "Result of synthesize().")
       .def_readonly("grasps", &Synthesis::grasps, "best first (by exact Q^2)")
+      .def_readonly("arithmetic", &Synthesis::arithmetic, "engine of the certification: 'filtered' or 'exact'")
+      .def_readonly("filter", &Synthesis::filter, "filtered certification: the filter's counts")
       .def_readonly("evaluations", &Synthesis::evaluations)
       .def_readonly("hull_failures", &Synthesis::hull_failures)
       .def_readonly("exact_evaluations", &Synthesis::exact_evaluations)
@@ -1058,7 +1161,7 @@ PYBIND11_MODULE(certgrasp, m) {
       "synthesize",
       [](const cg::GraspObject& object, const cg::ContactModel& model, int fingers, std::uint64_t seed, int restarts,
          int max_iterations, double time_budget, int best, int min_spacing, std::optional<std::vector<int>> initial,
-         bool verify_local_optimum, py::object progress) {
+         bool verify_local_optimum, const std::string& arith, py::object progress) {
         const cg::SynthesisSettings s{.model = model,
                                       .fingers = fingers,
                                       .seed = seed,
@@ -1068,7 +1171,10 @@ PYBIND11_MODULE(certgrasp, m) {
                                       .best = best,
                                       .min_spacing = min_spacing,
                                       .initial = initial.value_or(std::vector<int>{}),
-                                      .verify_local_optimum = verify_local_optimum};
+                                      .verify_local_optimum = verify_local_optimum,
+                                      .certification = cg::parse_arithmetic(arith)};
+        if (!cg::is_certified(s.certification))
+          throw cg::InputError("arith", arith, "synthesis certifies its result: 'filtered' (default) or 'exact'");
         // Called by the search with the GIL released: takes it, lets Ctrl-C interrupt, forwards.
         const cg::SynthesisProgress callback = [&progress](int restart, int iteration, double best_q) {
           py::gil_scoped_acquire gil;
@@ -1090,6 +1196,8 @@ PYBIND11_MODULE(certgrasp, m) {
           sg.refinements = g.refinements;
           out.grasps.append(py::cast(std::move(sg)));
         }
+        out.arithmetic = cg::to_string(s.certification);
+        out.filter = r.filter;
         out.evaluations = r.evaluations;
         out.hull_failures = r.hull_failures;
         out.exact_evaluations = r.exact_evaluations;
@@ -1103,8 +1211,8 @@ PYBIND11_MODULE(certgrasp, m) {
       py::arg("object"), py::arg("model"), py::arg("fingers"), py::kw_only(), py::arg("seed") = 1,
       py::arg("restarts") = 8, py::arg("max_iterations") = 200, py::arg("time_budget") = 0.0, py::arg("best") = 1,
       py::arg("min_spacing") = 0, py::arg("initial") = py::none(), py::arg("verify_local_optimum") = true,
-      py::arg("progress") = py::none(),
+      py::arg("arith") = "filtered", py::arg("progress") = py::none(),
       "Locally optimal force-closure grasps by hill climbing with random restarts (float search, exact "
-      "certification of the returned grasps). progress(restart, iteration, best_q) is called during the search; "
+      "certification of the returned grasps, arith 'filtered' or 'exact'). progress(restart, iteration, best_q) is called during the search; "
       "Ctrl-C interrupts it.");
 }

@@ -393,6 +393,64 @@ class SynthesisTest(unittest.TestCase):
         with self.assertRaises(KeyError):
             certgrasp.synthesize(Box.obj(), certgrasp.hard_finger("1/2"), 4, restarts=1, progress=stop)
 
+    def test_certification_engines_agree(self):
+        model = certgrasp.hard_finger(mu="1/2")
+        runs = {a: certgrasp.synthesize(Box.obj(), model, 4, seed=3, restarts=1, max_iterations=10,
+                                        verify_local_optimum=False, arith=a) for a in ("filtered", "exact")}
+        self.assertEqual(runs["filtered"].arithmetic, "filtered")
+        self.assertEqual(runs["exact"].filter.hulls, 0)  # the exact engine never filters
+        self.assertEqual([list(g.contacts) for g in runs["filtered"].grasps],
+                         [list(g.contacts) for g in runs["exact"].grasps])
+        with self.assertRaises(certgrasp.InputError):
+            certgrasp.synthesize(Box.obj(), model, 4, restarts=1, arith="float")
+
+
+class ReportTest(unittest.TestCase):
+    def test_threads_give_the_same_regions(self):
+        model = certgrasp.hard_finger(mu="1/2", edges=8)
+        serial = certgrasp.independent_contact_regions(Box.obj(), GRASP, model, alpha="1/2", threads=1)
+        parallel = certgrasp.independent_contact_regions(Box.obj(), GRASP, model, alpha="1/2", threads=3)
+        self.assertEqual((serial.threads, parallel.threads), (1, 3))
+        self.assertEqual(regions_as_lists(serial.regions), regions_as_lists(parallel.regions))
+        self.assertGreater(serial.filter.hulls, 0)
+
+    def test_result_file_is_the_cli_document(self):
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "result.json")
+            run_cli("icr", "--mesh", BOX, "--contacts", ",".join(map(str, GRASP)), "--quiet", "--out", out,
+                    "--mu", "1/2", "--alpha", "1/2", "--normal-uncertainty", "2")
+            with open(out) as f:
+                doc = json.load(f)
+            r = certgrasp.read_result_file(out)
+            self.assertEqual(r.command, "icr")
+            self.assertEqual(r.contacts, GRASP)
+            self.assertEqual(r.regions, doc["regions"])
+            self.assertEqual(r.regions_named("maximal"), doc["maximal_regions"])
+            self.assertEqual(r.settings, doc["settings"])
+            self.assertEqual(list(r.center), [Fraction(c) for c in doc["center"]])
+            for key, value in r.to_json().items():
+                self.assertEqual(value, doc[key], key)
+            self.assertEqual(r.object().num_points, doc["num_points"])
+            bad = os.path.join(d, "bad.json")
+            doc["regions"][1] = ["x"]
+            with open(bad, "w") as f:
+                json.dump(doc, f)
+            with self.assertRaises(certgrasp.FileError) as e:
+                certgrasp.read_result_file(bad)
+            self.assertEqual(e.exception.path, bad)
+            self.assertIn("regions[1]", str(e.exception))
+
+    def test_region_ply_is_the_cli_file(self):
+        model = certgrasp.hard_finger(mu="1/2", edges=8)
+        icr = certgrasp.independent_contact_regions(Box.obj(), GRASP, model, alpha="1/2")
+        with tempfile.TemporaryDirectory() as d:
+            mine, cli = os.path.join(d, "mine.ply"), os.path.join(d, "cli.ply")
+            certgrasp.write_region_ply(mine, Box.obj(), [list(map(int, r)) for r in icr.regions], GRASP)
+            run_cli("icr", "--mesh", BOX, "--contacts", ",".join(map(str, GRASP)), "--quiet", "--out",
+                    os.path.join(d, "r.json"), "--mu", "1/2", "--alpha", "1/2", "--ply", cli)
+            with open(mine) as a, open(cli) as b:
+                self.assertEqual(a.read(), b.read())
+
 
 if __name__ == "__main__":
     unittest.main()
