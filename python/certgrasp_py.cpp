@@ -1,4 +1,5 @@
-// The Python module `certgrasp`: thin pybind11 bindings over the C++ library (python/README.md).
+// The extension certgrasp._certgrasp of the Python package `certgrasp`: thin pybind11 bindings over the
+// C++ library (python/README.md; python/certgrasp/__init__.py re-exports every name).
 //
 // No logic of its own: arguments are converted to the library's types, the library computes, and
 // results are converted back (numpy arrays for point and index data, fractions.Fraction for every
@@ -596,7 +597,7 @@ std::string repr_fields(const char* name, const std::vector<std::pair<std::strin
 
 }  // namespace
 
-PYBIND11_MODULE(certgrasp, m) {
+PYBIND11_MODULE(_certgrasp, m) {
   m.doc() =
       "certgrasp: certified force closure, Ferrari-Canny quality and independent contact regions in "
       "exact arithmetic (thin bindings over the C++ library; see python/README.md).\n\n"
@@ -657,11 +658,15 @@ PYBIND11_MODULE(certgrasp, m) {
       .def("resolved_object_path", &cg::report::ResultFile::resolved_object_path)
       .def(
           "object",
-          [](const cg::report::ResultFile& r, const std::string& object_file) {
-            return without_gil([&] { return std::make_shared<cg::GraspObject>(r.object(object_file)); });
+          [](const cg::report::ResultFile& r, const std::string& object_file, std::optional<bool> cloud) {
+            return without_gil([&] {
+              return std::make_shared<cg::GraspObject>(object_file.empty() ? r.object()
+                                                                           : r.object(object_file, cloud.value_or(r.cloud)));
+            });
           },
-          py::arg("object_file") = "",
-          "the GraspObject as the computation built it (default: the path in the file), checked against it")
+          py::arg("object_file") = "", py::arg("cloud") = py::none(),
+          "the GraspObject as the computation built it, checked against the file: from `object_file` (default: the "
+          "path in the file; cloud: read it as a point cloud, default as the result's object)")
       .def("to_json",
            [](const cg::report::ResultFile& r) {
              return py::module_::import("json").attr("loads")(cg::report::to_json(r).dump());

@@ -1,7 +1,7 @@
 """Tests of the Python module certgrasp (plain unittest; run by CTest as `python_bindings`).
 
 Environment (set by python/CMakeLists.txt; defaults for a run by hand from a checkout with ./build):
-  CERTGRASP_PYTHON_DIR  directory holding the built module (build/python)
+  CERTGRASP_PYTHON_DIR  directory holding the built package certgrasp/ (build/python)
   CERTGRASP_CLI         the build's certgrasp executable, used as the reference
   CERTGRASP_SOURCE_DIR  the source tree (data/, python/README.md)
 """

@@ -1,4 +1,4 @@
-"""Tests of `certgrasp render` (src/cli/render_command.cpp + python/certgrasp_render.py), run by
+"""Tests of `certgrasp render` (src/cli/render_command.cpp + python/certgrasp/render.py), run by
 CTest as `render_png` with Debian's /usr/bin/python3. Exits with 77 (CTest: skipped) when
 matplotlib is not importable.
 
@@ -8,7 +8,8 @@ picture without the regions fails. Also: a failed render leaves no file, a missi
 python3 gives exit code 5 and one line, and a signal leaves a whole PNG or none and no temporary
 file.
 
-Environment (set by python/CMakeLists.txt): CERTGRASP_CLI, CERTGRASP_SOURCE_DIR.
+Environment (set by python/CMakeLists.txt): CERTGRASP_CLI, CERTGRASP_PYTHON_DIR (the directory
+holding the built package certgrasp/), CERTGRASP_SOURCE_DIR.
 """
 
 import json
@@ -21,9 +22,10 @@ import unittest
 SOURCE_DIR = os.environ.get(
     "CERTGRASP_SOURCE_DIR", os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
 CLI = os.environ.get("CERTGRASP_CLI", os.path.join(SOURCE_DIR, "build", "certgrasp"))
+PYTHON_DIR = os.environ.get("CERTGRASP_PYTHON_DIR", os.path.join(SOURCE_DIR, "build", "python"))
 BOX = os.path.join(SOURCE_DIR, "data", "box.off")
 GRASP = "2140,2212,2408,2646"
-# The colours of certgrasp_render.PALETTE / `icr --ply`, written out here independently.
+# The colours of certgrasp.render.PALETTE / `icr --ply`, written out here independently.
 REGION_RGB = [(228, 26, 28), (55, 126, 184), (77, 175, 74), (152, 78, 163)]
 
 
@@ -178,6 +180,25 @@ class RenderTest(unittest.TestCase):
         self.assertIn("python3-matplotlib", p.stderr)
         self.assertFalse(os.path.exists(out))
         self.assertEqual([n for n in os.listdir(self.tmp.name) if n.startswith(".certgrasp")], [])
+
+    def test_python_entry_point(self):
+        # `python3 -m certgrasp.render` is the program behind `certgrasp render`: same exit codes.
+        env = dict(os.environ, PYTHONPATH=PYTHON_DIR)
+        out = self.path("module.png")
+        p = subprocess.run([sys.executable, "-m", "certgrasp.render", self.result, "--png", out, "--views", "1",
+                            "--size", "320x240"], capture_output=True, text=True, env=env, timeout=600)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertRegex(p.stderr, r"^certgrasp render: wrote .* \(320x240 pixels, 4 regions, 4 contacts, view ")
+        self.assertEqual(self.read_png(out).shape[:2], (240, 320))
+        bad = self.path("module-bad.json")
+        with open(bad, "w") as f:
+            json.dump(dict(self.icr, contacts="2140"), f)
+        p = subprocess.run([sys.executable, "-m", "certgrasp.render", bad, "--png", self.path("never.png")],
+                           capture_output=True, text=True, env=env, timeout=600)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertEqual(p.stderr.count("\n"), 1, p.stderr)
+        self.assertIn("contacts", p.stderr)
+        self.assertFalse(os.path.exists(self.path("never.png")))
 
 
 if __name__ == "__main__":

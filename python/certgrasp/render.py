@@ -1,37 +1,38 @@
 """Pictures of certgrasp results: the object with each independent contact region in its own
 colour and the starting contacts marked, drawn with matplotlib's mplot3d (Poly3DCollection).
 
-Two ways in:
+Three ways in:
 
-* ``certgrasp render RESULT.json --png out.png`` (the CLI) loads the object with the C++ library,
-  writes a *scene* (JSON, described below) and runs this file as a script on it::
+* ``python3 -m certgrasp.render RESULT.json --png out.png`` (``certgrasp render`` runs this with
+  Debian's python3): reads RESULT.json with the library's reader (certgrasp.read_result_file),
+  rebuilds its object as the computation did and draws it; options ``--elev E --azim A
+  --size WxH --views auto|1|2 --regions certified|nominal|maximal --mesh FILE | --cloud FILE
+  --title TEXT --no-legend --quiet``.
+* From Python::
 
-      /usr/bin/python3 certgrasp_render.py --scene scene.json --png out.png [--elev E --azim A]
-          [--size WxH] [--title TEXT] [--no-legend] [--views auto|1|2]
+      from certgrasp import render
+      render.render_result("result.json", "out.png")                 # a RESULT.json
+      render.render_regions(obj, contacts, icr.regions, "out.png")   # objects in memory
 
-* From Python, with the ``certgrasp`` module importable::
+* ``render_scene(scene, png)`` on a *scene*: a dict with ``kind`` ("faces", "vertices" or
+  "cloud"), ``vertices`` (n x 3, file units), ``faces`` (m x 3 vertex indices, empty for clouds),
+  ``oriented`` (true when the mesh is closed and its faces are counter-clockwise seen from
+  outside), ``point_normals`` (clouds only: one outward normal per point), ``regions`` (one list
+  of point indices per finger), ``contacts`` (one point index per finger), ``contact_points`` and
+  ``contact_normals`` (inward, any length), and optionally ``title`` and ``labels`` (one legend
+  text per finger).
 
-      import certgrasp_render
-      certgrasp_render.render_result("result.json", "out.png")            # a RESULT.json
-      certgrasp_render.render_regions(obj, contacts, icr.regions, "out.png")  # objects in memory
-
-The scene is a dict with ``kind`` ("faces", "vertices" or "cloud"), ``vertices`` (n x 3, file
-units), ``faces`` (m x 3 vertex indices, empty for clouds), ``oriented`` (true when the mesh is
-closed and its faces are counter-clockwise seen from outside), ``point_normals`` (clouds only:
-one outward normal per point), ``regions`` (one list of point indices per finger), ``contacts``
-(one point index per finger), ``contact_points`` and ``contact_normals`` (inward, any length),
-and optionally ``title`` and ``labels`` (one legend text per finger).
-
-Exit codes of the script: 0 written, 2 bad scene or arguments, 5 matplotlib or numpy missing.
-Errors are one line on stderr starting with ``certgrasp: error:``.
+Exit codes of the program: 0 written, 2 bad input (RESULT.json, object, option), 5 matplotlib or
+numpy missing, 128 + signal when interrupted (the PNG is then whole or absent). Errors are one
+line on stderr starting with ``certgrasp: error:``.
 """
 
 import json
 import math
 import os
+import signal
 import sys
 import tempfile
-from fractions import Fraction
 
 EXIT_INPUT = 2
 EXIT_MISSING = 5
@@ -43,7 +44,7 @@ GREY = (200, 200, 200)
 
 
 class SceneError(ValueError):
-    """The scene or an argument is malformed (exit code 2 from the script)."""
+    """The scene or an argument is malformed (exit code 2 from main)."""
 
 
 def region_color(i):
@@ -395,52 +396,28 @@ def render_scene(scene, png_path, elev=None, azim=None, size=(800, 600), title=N
     return angles
 
 
-def scene_from_result(result, region_set="certified", mesh_path=None):
-    """The scene of a RESULT.json of `certgrasp icr` (a dict, or a path to the file), built with
-    the `certgrasp` Python module so that point indices mean what they meant to the library.
+def scene_from_result(result, region_set="certified", mesh_path=None, cloud_path=None):
+    """The scene of a RESULT.json of `certgrasp icr` (or the JSON of `certgrasp grasp --json`),
+    given as a path or as a certgrasp.ResultFile, read and its object rebuilt by the library so
+    that point indices mean what they meant to the computation.
 
-    `region_set` is "certified" (the key ``regions``), "nominal" or "maximal"; `mesh_path`
-    overrides the mesh or cloud path stored in the result."""
+    `region_set` is "certified" (the key ``regions``), "nominal" or "maximal"; a mesh file
+    `mesh_path` or a point-cloud file `cloud_path` replaces the object path stored in the result. Raises certgrasp.FileError or
+    certgrasp.InputError for a malformed result or object."""
     import certgrasp
 
-    base_dir = "."
-    if isinstance(result, (str, os.PathLike)):
-        base_dir = os.path.dirname(os.path.abspath(result))
-        with open(result) as f:
-            result = json.load(f)
-    settings = result.get("settings", {})
-    path = mesh_path or result.get("mesh") or result.get("cloud")
-    if not path:
-        raise SceneError("RESULT.json has neither 'mesh' nor 'cloud'")
-    if not os.path.isabs(path) and not os.path.exists(path) and os.path.exists(os.path.join(base_dir, path)):
-        path = os.path.join(base_dir, path)
-    center = [Fraction(c) for c in result["center"]] if "center" in result else None
-    is_cloud = "cloud" in result and "mesh" not in result
-    kind = "cloud" if is_cloud else settings.get("points", "faces")
-    if is_cloud:
-        obj = certgrasp.load_cloud(path, neighbours=int(settings.get("neighbours", 8)),
-                                   normals=settings.get("cloud_normals", "outward"), center=center)
+    r = certgrasp.read_result_file(os.fspath(result)) if isinstance(result, (str, os.PathLike)) else result
+    regions = r.regions_named(region_set) if r.command == "icr" else []
+    if cloud_path:
+        obj = r.object(cloud_path, cloud=True)
+    elif mesh_path:
+        obj = r.object(mesh_path, cloud=False)
     else:
-        obj = certgrasp.load_object(path, points=kind, center=center)
-    if "num_points" in result and int(result["num_points"]) != obj.num_points:
-        raise SceneError(f"{path} has {obj.num_points} {kind} points but RESULT.json was computed on "
-                         f"{result['num_points']}")
-    contacts, regions = _contacts_and_regions(result, region_set)
-    return scene_from_object(obj, contacts, regions, default_title(result, region_set))
-
-
-def _contacts_and_regions(result, region_set):
-    if result.get("command") == "grasp":
-        grasps = result.get("grasps") or []
-        return (list(grasps[0]["contacts"]) if grasps else []), []
-    key = {"certified": "regions", "nominal": "nominal_regions", "maximal": "maximal_regions"}.get(region_set)
-    if key is None:
-        raise SceneError(f"regions: certified, nominal or maximal (got {region_set!r})")
-    if key == "nominal_regions" and key not in result:
-        key = "regions"  # without uncertainty the certified regions are the nominal ones
-    if key not in result:
-        raise SceneError(f"RESULT.json has no '{key}' (computed without that uncertainty)")
-    return list(result.get("contacts", [])), [list(r) for r in result[key]]
+        obj = r.object()
+    summary = {"command": r.command, "settings": r.settings, "region_set": region_set}
+    summary.update({k: v for k, v in r.to_json().items()
+                    if k in ("mesh", "cloud", "q_s", "q_r", "regions_kind", "certified", "grasps")})
+    return scene_from_object(obj, r.contacts, regions, default_title(summary, region_set))
 
 
 def default_title(result, region_set="certified"):
@@ -519,35 +496,71 @@ def _parse_size(text):
         raise SceneError(f"size: expected WIDTHxHEIGHT in pixels, e.g. 800x600 (got {text!r})") from None
 
 
+class _Terminated(BaseException):
+    """SIGTERM or SIGHUP: unwinds like Ctrl-C so that the temporary PNG is removed."""
+
+    def __init__(self, sig):
+        super().__init__(sig)
+        self.sig = sig
+
+
+def _on_signal(sig, _frame):
+    signal.signal(sig, signal.SIG_DFL)  # a second signal ends the process at once
+    raise _Terminated(sig)
+
+
+def _error(message, code):
+    print(f"certgrasp: error: {message}", file=sys.stderr)
+    return code
+
+
 def main(argv=None):
+    """`certgrasp render`: draws RESULT.json into a PNG; returns the exit code."""
     import argparse
 
-    p = argparse.ArgumentParser(prog="certgrasp_render.py",
-                                description="draw a certgrasp scene (written by `certgrasp render`) to a PNG")
-    p.add_argument("--scene", required=True, help="scene JSON")
+    for sig in (signal.SIGTERM, signal.SIGHUP):
+        if signal.getsignal(sig) != signal.SIG_IGN:
+            signal.signal(sig, _on_signal)
+    p = argparse.ArgumentParser(prog="certgrasp render",
+                                description="draw a RESULT.json (regions in colour, starting contacts marked) "
+                                            "into a PNG with matplotlib")
+    p.add_argument("result", help="RESULT.json of `certgrasp icr` (or the JSON of `certgrasp grasp --json`)")
     p.add_argument("--png", required=True, help="output PNG")
-    p.add_argument("--elev", type=float, help="camera elevation, degrees")
-    p.add_argument("--azim", type=float, help="camera azimuth, degrees")
+    p.add_argument("--elev", type=float, help="camera elevation of the first view, degrees")
+    p.add_argument("--azim", type=float, help="camera azimuth of the first view, degrees")
     p.add_argument("--size", default="800x600", help="WIDTHxHEIGHT in pixels")
-    p.add_argument("--title", help="title (default: the scene's)")
-    p.add_argument("--no-legend", action="store_true", help="no legend")
     p.add_argument("--views", choices=("auto", "1", "2"), default="auto", help="pictures side by side")
+    p.add_argument("--regions", choices=("certified", "nominal", "maximal"), default="certified",
+                   help="which regions")
+    group = p.add_mutually_exclusive_group()
+    group.add_argument("--mesh", help="the object mesh (default: the path in RESULT.json)")
+    group.add_argument("--cloud", help="the object point cloud (default: the path in RESULT.json)")
+    p.add_argument("--title", help="title line (default: object, model, mu, Q_s and Q_r)")
+    p.add_argument("--no-legend", action="store_true", help="no legend")
+    p.add_argument("--quiet", "-q", action="store_true", help="no summary on stderr")
     args = p.parse_args(argv)
     try:
-        _import_plotting()
-    except ImportError as e:
-        print(f"certgrasp: error: render: {e}", file=sys.stderr)
-        return EXIT_MISSING
-    try:
-        with open(args.scene) as f:
-            scene = json.load(f)
-        views = None if args.views == "auto" else int(args.views)
-        angles = render_scene(scene, args.png, args.elev, args.azim, _parse_size(args.size), args.title,
-                              not args.no_legend, views)
-    except (SceneError, OSError, json.JSONDecodeError, KeyError, TypeError) as e:
-        print(f"certgrasp: error: render: {e}", file=sys.stderr)
-        return EXIT_INPUT
-    print(json.dumps({"views": [{"elev": e, "azim": a} for e, a in angles]}))
+        try:
+            _import_plotting()
+            import certgrasp
+        except ImportError as e:
+            return _error(f"render: {e}", EXIT_MISSING)
+        try:
+            scene = scene_from_result(args.result, args.regions, args.mesh, args.cloud)
+            views = None if args.views == "auto" else int(args.views)
+            angles = render_scene(scene, args.png, args.elev, args.azim, _parse_size(args.size), args.title,
+                                  not args.no_legend, views)
+        except (certgrasp.Error, SceneError, OSError) as e:
+            return _error(e, EXIT_INPUT)
+    except KeyboardInterrupt:
+        return _error("interrupted by a signal; unfinished output files removed", 128 + signal.SIGINT)
+    except _Terminated as t:
+        return _error("interrupted by a signal; unfinished output files removed", 128 + t.sig)
+    if not args.quiet:
+        width, height = _parse_size(args.size)
+        seen = "".join(f", view --elev {e:g} --azim {a:g}" for e, a in angles)
+        print(f"certgrasp render: wrote {args.png} ({width}x{height} pixels, {len(scene['regions'])} regions, "
+              f"{len(scene['contacts'])} contacts{seen})", file=sys.stderr)
     return 0
 
 
