@@ -4,13 +4,19 @@ project(certgrasp VERSION 0.1.0 LANGUAGES C CXX)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE)
+# Release by default when certgrasp is the top-level project of a single-configuration build and
+# no build type was given; a project that adds certgrasp as a subdirectory keeps its own (possibly
+# empty) build type.
+get_property(_certgrasp_multi_config GLOBAL PROPERTY GENERATOR_IS_MULTI_CONFIG)
+if(PROJECT_IS_TOP_LEVEL AND NOT _certgrasp_multi_config AND NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+unset(_certgrasp_multi_config)
 
-option(CERTGRASP_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(CERTGRASP_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
-option(CERTGRASP_BUILD_PAPERS "Build the programs of papers/ (the linearisation study)" ON)
+# Tests, benchmarks and the papers' programs by default only when certgrasp is the top-level project.
+option(CERTGRASP_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(CERTGRASP_BUILD_BENCHMARKS "Build the Google Benchmark suites" ${PROJECT_IS_TOP_LEVEL})
+option(CERTGRASP_BUILD_PAPERS "Build the programs of papers/ (the linearisation study)" ${PROJECT_IS_TOP_LEVEL})
 
 find_package(CGAL 5.5 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -19,8 +25,11 @@ find_package(Qhull CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
-find_library(GMPXX_LIBRARY gmpxx REQUIRED)
-find_library(GMP_LIBRARY gmp REQUIRED)
+# GMP's C++ interface through a pkg-config imported target (Debian libgmp-dev ships gmpxx.pc, which
+# requires gmp.pc: PkgConfig::GMPXX links both), so that the exported link interface names a
+# target, not absolute paths.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)
 # Python module (python/): pybind11 for Debian's /usr/bin/python3 unless -DPython_EXECUTABLE=...
 include(cmake/certgrasp-python.cmake)
 option(CERTGRASP_BUILD_PYTHON "Build the Python module certgrasp (python/)" ${CERTGRASP_PYBIND11_FOUND})
@@ -37,6 +46,7 @@ endif()
 file(GLOB_RECURSE CERTGRASP_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(FILTER CERTGRASP_LIB_SOURCES EXCLUDE REGEX "/src/cli/")
 add_library(certgrasp ${CERTGRASP_LIB_SOURCES})
+add_library(certgrasp::certgrasp ALIAS certgrasp)  # the same name as the installed package's target
 target_include_directories(certgrasp PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
@@ -44,7 +54,7 @@ target_include_directories(certgrasp PUBLIC
 target_include_directories(certgrasp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(certgrasp PRIVATE -Wall -Wextra)
 target_link_libraries(certgrasp
-  PUBLIC ${GMPXX_LIBRARY} ${GMP_LIBRARY} Threads::Threads
+  PUBLIC PkgConfig::GMPXX Threads::Threads
   PRIVATE CGAL::CGAL CGAL::Eigen3_support Qhull::qhull_r)
 # C++20 for consumers of the installed package; PIC so the Python module can link the library.
 target_compile_features(certgrasp PUBLIC cxx_std_20)

@@ -20,3 +20,11 @@ add_test(NAME install_consumer
                  "-DPYTHON_INSTALL_DIR=${_certgrasp_python_dir}"
                  -P "${CMAKE_CURRENT_SOURCE_DIR}/run_install_test.cmake")
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300 LABELS install)
+
+# certgrasp as a subdirectory of another project (configure only: tests/install/subdirectory).
+add_test(NAME install_subdirectory
+         COMMAND "${CMAKE_COMMAND}" --fresh -S "${CMAKE_CURRENT_SOURCE_DIR}/subdirectory"
+                 -B "${CMAKE_CURRENT_BINARY_DIR}/subdirectory-test" -G "${CMAKE_GENERATOR}"
+                 "-DCMAKE_MAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}" "-DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}"
+                 "-DCERTGRASP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+set_tests_properties(install_subdirectory PROPERTIES TIMEOUT 300 LABELS install)

@@ -43,6 +43,19 @@ foreach(f include/certgrasp/quality/closure.hpp include/certgrasp/grasp_object.h
 endforeach()
 run_step("installed CLI --version" "${prefix}/bin/certgrasp" --version)
 
+# The exported link interface names imported targets (PkgConfig::GMPXX, Threads::Threads, ...),
+# never absolute library paths of the machine that built the package.
+file(GLOB_RECURSE targets_file "${prefix}/*/certgrasp-targets.cmake")
+if(NOT targets_file)
+  message(FATAL_ERROR "install test: no certgrasp-targets.cmake installed under ${prefix}")
+endif()
+file(READ "${targets_file}" targets_text)
+if(targets_text MATCHES "INTERFACE_LINK_LIBRARIES \"([^\"]*[;:>])?/[^\"]*\"")
+  message(FATAL_ERROR "install test: an absolute path in the exported link interface of ${targets_file}:\n"
+                      "${CMAKE_MATCH_0}")
+endif()
+message(STATUS "install test: exported link interface without absolute paths: ok")
+
 # 3. Configure and build the consumer against the prefix only.
 set(configure_args -S "${CONSUMER_SOURCE_DIR}" -B "${consumer_build}" -G "${GENERATOR}"
     "-DCMAKE_PREFIX_PATH=${prefix}" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
