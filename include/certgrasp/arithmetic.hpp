@@ -1,13 +1,14 @@
 #pragma once
-// The closed set of arithmetic modes (design.md section 5) and exact rational parsing/printing
-// (design.md section 8).
-//
-//   Exact = mpq_class  every decision in GMP rationals; the certified path, no tolerance.
-//   Float = double     the same algorithms in double; qhull-class speed, no certificate.
-// The `filtered` mode computes Exact values: each sign is first evaluated in double with a
-// proven error bound and only decided in rationals when that bound does not settle it.
-//
-// Algorithms are templates over the scalar type T with explicit instantiations for both in src/.
+/// @file
+/// The closed set of arithmetic modes (design.md section 5) and exact rational parsing/printing
+/// (design.md section 8).
+///
+///   Exact = mpq_class  every decision in GMP rationals; the certified path, no tolerance.
+///   Float = double     the same algorithms in double; qhull-class speed, no certificate.
+/// The `filtered` mode computes Exact values: each sign is first evaluated in double with a
+/// proven error bound and only decided in rationals when that bound does not settle it.
+///
+/// Algorithms are templates over the scalar type T with explicit instantiations for both in src/.
 
 #include <gmpxx.h>
 

@@ -1,7 +1,8 @@
 #pragma once
-// What the `filtered` arithmetic mode did (design.md section 5): how many sign decisions the
-// double filter proved, how many fell back to exact rationals, and whether a whole convex hull
-// fell back to the exact engine because the double hull could not be certified.
+/// @file
+/// What the `filtered` arithmetic mode did (design.md section 5): how many sign decisions the
+/// double filter proved, how many fell back to exact rationals, and whether a whole convex hull
+/// fell back to the exact engine because the double hull could not be certified.
 
 #include <cstddef>
 #include <string>

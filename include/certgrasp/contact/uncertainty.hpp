@@ -1,6 +1,7 @@
 #pragma once
-// Friction and normal-direction uncertainty as pseudo friction coefficients (paper eqs. 3, 12,
-// 13; design.md section 7), with certified rational bounds.
+/// @file
+/// Friction and normal-direction uncertainty as pseudo friction coefficients (paper eqs. 3, 12,
+/// 13; design.md section 7), with certified rational bounds.
 
 #include <optional>
 #include <string>

@@ -1,17 +1,18 @@
 #pragma once
-// The convex hull CH(W) of a set of 6D wrenches (design.md section 3): its affine rank and, when
-// the rank is 6, its distinct facet hyperplanes with the wrenches lying on each.
-//
-// Exact (T = Exact): CGAL dD triangulation with exact predicates for the combinatorics, facet
-// hyperplanes recomputed from the input by fraction-free integer elimination, coplanar simplices
-// merged, incidence decided exactly, every input re-checked against every facet (a certificate).
-// Filtered (T = Exact, filtered_convex_hull): qhull in double proposes a triangulated boundary,
-// which is certified in exact arithmetic (every simplex on an exact supporting hyperplane, the
-// simplices an oriented cycle whose non-degenerate members all face outwards, hence covering the
-// boundary); the exact engine rebuilds the hull when that certificate fails. Same result as the
-// exact engine, facet for facet.
-// Float (T = Float): qhull in double with its default facet merging; qhull errors are reported,
-// never hidden.
+/// @file
+/// The convex hull CH(W) of a set of 6D wrenches (design.md section 3): its affine rank and, when
+/// the rank is 6, its distinct facet hyperplanes with the wrenches lying on each.
+///
+/// Exact (T = Exact): CGAL dD triangulation with exact predicates for the combinatorics, facet
+/// hyperplanes recomputed from the input by fraction-free integer elimination, coplanar simplices
+/// merged, incidence decided exactly, every input re-checked against every facet (a certificate).
+/// Filtered (T = Exact, filtered_convex_hull): qhull in double proposes a triangulated boundary,
+/// which is certified in exact arithmetic (every simplex on an exact supporting hyperplane, the
+/// simplices an oriented cycle whose non-degenerate members all face outwards, hence covering the
+/// boundary); the exact engine rebuilds the hull when that certificate fails. Same result as the
+/// exact engine, facet for facet.
+/// Float (T = Float): qhull in double with its default facet merging; qhull errors are reported,
+/// never hidden.
 
 #include <cstddef>
 #include <vector>

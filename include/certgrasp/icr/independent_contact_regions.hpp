@@ -1,7 +1,8 @@
 #pragma once
-// Independent contact regions, Algorithm 1 end to end (paper section II-C, III, IV; design.md
-// section 4): nominal regions, and under uncertainty certified minimal regions and (normal
-// uncertainty) optimistic maximal regions.
+/// @file
+/// Independent contact regions, Algorithm 1 end to end (paper section II-C, III, IV; design.md
+/// section 4): nominal regions, and under uncertainty certified minimal regions and (normal
+/// uncertainty) optimistic maximal regions.
 
 #include <optional>
 #include <string>

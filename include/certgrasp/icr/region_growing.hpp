@@ -1,6 +1,7 @@
 #pragma once
-// Region growing of Algorithm 1 (paper step 4b-4d): breadth-first search from the starting
-// contact over the object's neighbour graph, keeping the points that pass the inclusion rule.
+/// @file
+/// Region growing of Algorithm 1 (paper step 4b-4d): breadth-first search from the starting
+/// contact over the object's neighbour graph, keeping the points that pass the inclusion rule.
 
 #include <cstddef>
 #include <vector>

@@ -1,11 +1,12 @@
 #pragma once
-// Search zones of Algorithm 1 (paper step 4a, design.md section 4) and the exact zone tests.
-//
-// A facet k of CH(W) is a . x = b with a pointing out of the hull; its zone half-space is
-// H_k = {x : a . x > Q_r |a|}, decided without roots as a . x > 0 and (a . x)^2 > Q_r^2 |a|^2.
-// Under position uncertainty dp the robust half-space is
-// {x : a . x - (dp |f| / rho) |a_tau| > Q_r |a|}, f the force part of x and a_tau the torque part
-// of a, decided exactly as A > sqrt(X) + sqrt(Y) <=> A > 0, D = A^2 - X - Y > 0, D^2 > 4 X Y.
+/// @file
+/// Search zones of Algorithm 1 (paper step 4a, design.md section 4) and the exact zone tests.
+///
+/// A facet k of CH(W) is a . x = b with a pointing out of the hull; its zone half-space is
+/// H_k = {x : a . x > Q_r |a|}, decided without roots as a . x > 0 and (a . x)^2 > Q_r^2 |a|^2.
+/// Under position uncertainty dp the robust half-space is
+/// {x : a . x - (dp |f| / rho) |a_tau| > Q_r |a|}, f the force part of x and a_tau the torque part
+/// of a, decided exactly as A > sqrt(X) + sqrt(Y) <=> A > 0, D = A^2 - X - Y > 0, D^2 > 4 X Y.
 
 #include <string>
 #include <string_view>

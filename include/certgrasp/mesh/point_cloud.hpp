@@ -76,7 +76,7 @@ struct CloudOptions {
 /// Orientation check: with c = cloud_centroid(cloud) (exact; signs decided exactly, a double
 /// filter with exact fallback), a point is "away" when its inward normal n has n . (c - p) < 0.
 /// If more than half of the points are away, throws GeometryError (the normals look like the
-/// opposite orientation: use the other --cloud-normals value). Otherwise, if some are, a note
+/// opposite orientation: give the other CloudNormals value). Otherwise, if some are, a note
 /// gives their count (expected on non-convex objects).
 ///
 /// Appends to *notes (when not null) that cloud normals are taken as given (not exact) and the
@@ -93,7 +93,7 @@ ContactPointSet<T> cloud_contact_points(const PointCloud& cloud, const CloudOpti
 /// The paper (and design.md section 1, for meshes) uses the object's centre of mass. A cloud has
 /// no solid, hence no centre of mass; the mean of the sample points is the substitute (it equals
 /// the centre of mass only for suitably uniform samples of suitably symmetric objects). Users
-/// who know the centre of mass should give it explicitly (--center). Throws GeometryError for an
+/// who know the centre of mass should give it (ObjectOptions::center). Throws GeometryError for an
 /// empty cloud and InputError for a non-finite coordinate.
 Vec3<Exact> cloud_centroid(const PointCloud& cloud);
 

@@ -1,5 +1,6 @@
 #pragma once
-// Force-closure status and Ferrari-Canny quality (design.md section 3).
+/// @file
+/// Force-closure status and Ferrari-Canny quality (design.md section 3).
 
 #include <cstddef>
 #include <string>

@@ -1,6 +1,7 @@
 #pragma once
-// Runs the exact and the float path on the same wrenches and reports where they disagree:
-// the float path sees the wrenches rounded to double, as every double-precision tool does.
+/// @file
+/// Runs the exact and the float path on the same wrenches and reports where they disagree:
+/// the float path sees the wrenches rounded to double, as every double-precision tool does.
 
 #include <string>
 #include <vector>
