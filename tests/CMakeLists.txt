@@ -2,10 +2,12 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test file per public header (tests/<path>_test.cpp mirrors include/certgrasp/<path>.hpp),
-# plus oracle helpers in tests/oracle/ (independent implementations used only as references).
+# plus oracle helpers in tests/oracle/ (independent implementations used only as references) and
+# shared fixtures in tests/support/ (scratch directories, the CLI runner, wrench sets).
 file(GLOB_RECURSE CERTGRASP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 file(GLOB_RECURSE CERTGRASP_ORACLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/oracle/*.cpp)
-add_executable(certgrasp_tests ${CERTGRASP_TEST_SOURCES} ${CERTGRASP_ORACLE_SOURCES})
+file(GLOB CERTGRASP_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_executable(certgrasp_tests ${CERTGRASP_TEST_SOURCES} ${CERTGRASP_ORACLE_SOURCES} ${CERTGRASP_TEST_SUPPORT_SOURCES})
 target_include_directories(certgrasp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)  # tests of internal headers
 # cddlib in GMP rationals (Debian libcdd-dev: libcddgmp + cddlib/cdd.h), for the oracle in
 # tests/oracle/cdd_hull.cpp only. Only libcddgmp is linked: libcdd (double) exports the same dd_*

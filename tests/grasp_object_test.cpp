@@ -16,6 +16,7 @@
 
 #include "certgrasp/errors.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
+#include "support/temp_dir.hpp"
 
 namespace certgrasp {
 namespace {
@@ -44,21 +45,7 @@ std::string off_text(const std::string& vertices, int nv, const std::vector<std:
   return s;
 }
 
-class GraspObjectTest : public ::testing::Test {
-protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/certgrasp-grasp-object-XXXXXX";
-    ASSERT_NE(mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    const std::string path = (dir_ / name).string();
-    std::ofstream(path) << text;
-    return path;
-  }
-  fs::path dir_;
-};
+using GraspObjectTest = test_support::TempDirTest;
 
 TEST(GraspObject, CubeCentreIsExactlyZeroAndRhoDefaultsToOne) {
   const GraspObject g = GraspObject::from_mesh(read_mesh(kCube));

@@ -17,52 +17,22 @@
 #include <string>
 #include <vector>
 
+#include "support/cli_runner.hpp"
+#include "support/temp_dir.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
 const std::vector<std::string> kSubcommands = {"quality", "icr", "grasp", "render"};
 
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using certgrasp::test_support::CliRun;
+using certgrasp::test_support::slurp;
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-class CliManners : public ::testing::Test {
+class CliManners : public certgrasp::test_support::TempDirTest {
 protected:
-  void SetUp() override {
-    const std::string tmpl_text = (fs::temp_directory_path() / "certgrasp-cli-manners-XXXXXX").string();
-    std::vector<char> tmpl(tmpl_text.begin(), tmpl_text.end());
-    tmpl.push_back('\0');
-    ASSERT_NE(::mkdtemp(tmpl.data()), nullptr);
-    dir_ = tmpl.data();
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string path(const std::string& name) const { return dir_ + "/" + name; }
-
   /// Runs `certgrasp ARGS` in the source tree (so data/ paths work).
-  CliRun cli(const std::string& args) const {
-    const std::string cmd = std::string("cd '") + CERTGRASP_SOURCE_DIR + "' && '" + CERTGRASP_CLI + "' " + args +
-                            " > '" + path("out") + "' 2> '" + path("err") + "' < /dev/null";
-    const int status = std::system(cmd.c_str());
-    CliRun r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(path("out"));
-    r.err = slurp(path("err"));
-    return r;
-  }
-
-  std::string dir_;
+  CliRun cli(const std::string& args) const { return certgrasp::test_support::run_cli(args, CERTGRASP_SOURCE_DIR); }
 };
 
 int count_lines(const std::string& s) {

@@ -7,45 +7,16 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "certgrasp/mesh/mesh_io.hpp"
 #include "certgrasp/synthesis/grasp_search.hpp"
+#include "support/cli_runner.hpp"
 
 namespace certgrasp {
 namespace {
 
-struct GraspRun {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-GraspRun run_cli(const std::string& args) {
-  static int counter = 0;
-  const std::string base =
-      (std::filesystem::path(testing::TempDir()) / ("grasp_cli_" + std::to_string(getpid()) + "_" + std::to_string(counter++))).string();
-  const std::string cmd = std::string("'") + CERTGRASP_CLI + "' " + args + " >'" + base +
-                          ".out' 2>'" + base + ".err'";
-  const int status = std::system(cmd.c_str());
-  GraspRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(base + ".out");
-  r.err = slurp(base + ".err");
-  return r;
-}
+using test_support::run_cli;
 
 std::string cube() { return std::string(CERTGRASP_SOURCE_DIR) + "/data/cube.off"; }
 
@@ -58,7 +29,7 @@ protected:
 };
 
 TEST_F(GraspCli, JsonOnStdoutProgressOnStderrAgreesWithLibrary) {
-  const GraspRun r = run_cli("grasp --mesh '" + cube() +
+  const test_support::CliRun r = run_cli("grasp --mesh '" + cube() +
                         "' --fingers 3 --model hard --mu 1/2 -m 4 --seed 7 --restarts 4 --best 2 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   nlohmann::json j;
@@ -89,13 +60,13 @@ TEST_F(GraspCli, JsonOnStdoutProgressOnStderrAgreesWithLibrary) {
 }
 
 TEST_F(GraspCli, QuietSilencesProgressAndHumanOutputIsReadable) {
-  const GraspRun q = run_cli("grasp --mesh '" + cube() + "' --fingers 3 --mu 1/2 -m 4 --restarts 2 --quiet");
+  const test_support::CliRun q = run_cli("grasp --mesh '" + cube() + "' --fingers 3 --mu 1/2 -m 4 --restarts 2 --quiet");
   ASSERT_EQ(q.code, 0) << q.err;
   EXPECT_EQ(q.err, "");
   EXPECT_NE(q.out.find("grasp 1: contacts "), std::string::npos) << q.out;
   EXPECT_NE(q.out.find("Q^2 = "), std::string::npos) << q.out;
   EXPECT_NE(q.out.find("local optimum (verified exactly)"), std::string::npos) << q.out;
-  const GraspRun jq = run_cli("grasp --mesh '" + cube() + "' --fingers 3 --mu 1/2 -m 4 --restarts 2 --quiet --json");
+  const test_support::CliRun jq = run_cli("grasp --mesh '" + cube() + "' --fingers 3 --mu 1/2 -m 4 --restarts 2 --quiet --json");
   ASSERT_EQ(jq.code, 0);
   EXPECT_EQ(jq.err, "");
   nlohmann::json j;
@@ -104,7 +75,7 @@ TEST_F(GraspCli, QuietSilencesProgressAndHumanOutputIsReadable) {
 
 TEST_F(GraspCli, NoForceClosureExitsThreeWithMessage) {
   // Two hard fingers: the primitive wrenches never span R^6.
-  const GraspRun r = run_cli("grasp --mesh '" + cube() + "' --fingers 2 --mu 1/1000 --restarts 3 --json --quiet");
+  const test_support::CliRun r = run_cli("grasp --mesh '" + cube() + "' --fingers 2 --mu 1/1000 --restarts 3 --json --quiet");
   EXPECT_EQ(r.code, 3);
   EXPECT_NE(r.err.find("no force-closure grasp"), std::string::npos) << r.err;
   nlohmann::json j;
@@ -120,7 +91,7 @@ TEST_F(GraspCli, BadInputExitsTwo) {
   EXPECT_EQ(run_cli("grasp --mesh '" + cube() + "' --fingers 3 --mu 1/2 --seed -4 --quiet").code, 2);
   EXPECT_EQ(run_cli("grasp --mesh '" + cube() + "' --fingers 3 --mu 1/2 --initial 0,1 --quiet").code, 2);
   EXPECT_EQ(run_cli("grasp --mesh '" + cube() + "' --fingers 3 --quiet").code, 2);  // no --mu
-  const GraspRun no_mesh = run_cli("grasp --fingers 3 --mu 1/2");
+  const test_support::CliRun no_mesh = run_cli("grasp --fingers 3 --mu 1/2");
   EXPECT_NE(no_mesh.code, 0);
   EXPECT_NE(no_mesh.err.find("mesh"), std::string::npos) << no_mesh.err;
   EXPECT_EQ(run_cli("grasp --mesh '" + cube() + "' --mu 1/2 --quiet").code, 1);  // no --fingers

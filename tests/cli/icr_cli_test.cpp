@@ -25,6 +25,8 @@
 #include "certgrasp/icr/region_growing.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
 #include "icr/icr_test_support.hpp"
+#include "support/cli_runner.hpp"
+#include "support/temp_dir.hpp"
 
 namespace certgrasp {
 namespace {
@@ -44,28 +46,13 @@ Exact q(const Json& v) {
   return r;
 }
 
-class IcrCli : public ::testing::Test {
+class IcrCli : public test_support::TempDirTest {
 protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/certgrasp-icr-cli-XXXXXX";
-    ASSERT_NE(::mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string path(const std::string& name) const { return dir_ + "/" + name; }
-
   /// Runs `certgrasp icr ARGS`; returns the exit code, stderr in err_.
   int icr(const std::string& args) {
-    const std::string cmd = std::string("'") + CERTGRASP_CLI + "' icr " + args + " 2> '" + path("stderr") + "'";
-    const int status = std::system(cmd.c_str());
-    std::ifstream in(path("stderr"));
-    std::stringstream ss;
-    ss << in.rdbuf();
-    err_ = ss.str();
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    const test_support::CliRun r = test_support::run_cli("icr " + args);
+    err_ = r.err;
+    return r.code;
   }
   Json read_json(const std::string& name) const {
     std::ifstream in(path(name));
@@ -73,7 +60,7 @@ protected:
     return Json::parse(in);
   }
 
-  std::string dir_, err_;
+  std::string err_;
 };
 
 /// Face adjacency computed here: faces sharing an (undirected) edge.

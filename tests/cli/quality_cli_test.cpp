@@ -4,7 +4,7 @@
 // against design.md with normals and centroids computed here from the OFF file, and every bad
 // input (non-zero exit, one-line stderr message "certgrasp: error: ...").
 //
-// All files (inputs, captured stdout/stderr, dumps) live in a fresh directory under /tmp; the
+// All files (inputs, dumps) live in a fresh scratch directory (tests/support/temp_dir.hpp); the
 // CLI runs with that directory as its working directory.
 
 #include <gtest/gtest.h>
@@ -28,6 +28,8 @@
 #include "certgrasp/io/wrench_file.hpp"
 #include "certgrasp/vec3.hpp"
 #include "oracle/brute_force_hull.hpp"
+#include "support/cli_runner.hpp"
+#include "support/temp_dir.hpp"
 
 namespace certgrasp {
 namespace {
@@ -54,23 +56,7 @@ bool is_nearest_sqrt(double d, const Exact& q) {
   return lo * lo <= q && q <= hi * hi;
 }
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test_support::CliRun;
 
 /// A minimal independent OFF reader (ASCII, triangles, '#' comments) for data/cube.off.
 struct OffMesh {
@@ -106,33 +92,10 @@ OffMesh read_off(const std::string& path) {
   return m;
 }
 
-class QualityCli : public ::testing::Test {
+class QualityCli : public test_support::TempDirTest {
 protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/certgrasp-cli-XXXXXX";
-    ASSERT_NE(mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  std::string write(const std::string& name, const std::string& text) {
-    std::ofstream(path(name)) << text;
-    return path(name);
-  }
-
-  CliRun run(const std::vector<std::string>& args) {
-    std::string cmd = "cd " + quote(dir_.string()) + " && " + quote(CERTGRASP_CLI);
-    for (const auto& a : args) cmd += " " + quote(a);
-    cmd += " >" + quote(path("stdout.txt")) + " 2>" + quote(path("stderr.txt"));
-    const int status = std::system(cmd.c_str());
-    CliRun r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.out = slurp(path("stdout.txt"));
-    r.err = slurp(path("stderr.txt"));
-    return r;
-  }
+  /// certgrasp ARGS, run in dir_.
+  CliRun run(const std::vector<std::string>& args) { return test_support::run_cli(args, dir_.string()); }
 
   Json run_json(const std::vector<std::string>& args) {
     std::vector<std::string> a = args;
@@ -172,8 +135,6 @@ protected:
     }
     return write(name, text);
   }
-
-  fs::path dir_;
 };
 
 Wrench<Exact> zero6() {

@@ -13,6 +13,8 @@
 #include <sstream>
 #include <string>
 
+#include "support/temp_dir.hpp"
+
 #define main certgrasp_tutorial_main
 // [tutorial]
 #include <array>
@@ -87,10 +89,8 @@ TEST(Tutorial, CppSnippetIsTheTutorials) {
 }
 
 TEST(Tutorial, CppSnippetRunsAndPrintsWhatTheTutorialSays) {
-  const std::string tmpl_text = (fs::temp_directory_path() / "certgrasp-tutorial-XXXXXX").string();
-  std::string tmpl = tmpl_text;
-  ASSERT_NE(::mkdtemp(tmpl.data()), nullptr);
-  const fs::path dir = tmpl;
+  const certgrasp::test_support::TempDirectory scratch("certgrasp-tutorial");
+  const fs::path& dir = scratch.path();
   fs::create_directory_symlink(fs::path(CERTGRASP_SOURCE_DIR) / "data", dir / "data");
   const fs::path old = fs::current_path();
   fs::current_path(dir);
@@ -99,8 +99,6 @@ TEST(Tutorial, CppSnippetRunsAndPrintsWhatTheTutorialSays) {
   const std::string out = testing::internal::GetCapturedStdout();
   const bool ply = fs::is_regular_file(dir / "regions.ply");
   fs::current_path(old);
-  std::error_code ec;
-  fs::remove_all(dir, ec);
   EXPECT_EQ(code, 0);
   EXPECT_TRUE(ply);
   // The values the tutorial states; Q and Q_r to 1e-12 (their last bits may move with the generator).

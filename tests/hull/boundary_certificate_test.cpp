@@ -15,22 +15,13 @@
 #include <string>
 #include <vector>
 
+#include "support/wrench_fixtures.hpp"
+
 namespace certgrasp {
 namespace {
 
 using internal::ProposedSimplex;
-
-/// The 12 points +-e_i of the cross-polytope: 64 facets, each the simplex of one sign pattern.
-std::vector<Wrench<Exact>> cross_polytope() {
-  std::vector<Wrench<Exact>> p;
-  for (int i = 0; i < 6; ++i)
-    for (int s : {1, -1}) {
-      Wrench<Exact> w{0, 0, 0, 0, 0, 0};
-      w[i] = s;
-      p.push_back(w);
-    }
-  return p;
-}
+using test_support::cross_polytope;
 
 /// Its boundary, written from the definition: for every sign pattern, the points s_i e_i.
 std::vector<ProposedSimplex> cross_polytope_boundary() {

@@ -33,27 +33,17 @@
 #include "certgrasp/mesh/mesh_io.hpp"
 #include "oracle/brute_force_hull.hpp"
 #include "oracle/cdd_hull.hpp"
+#include "support/wrench_fixtures.hpp"
 
 namespace certgrasp {
 namespace {
 
-using Points = std::vector<Wrench<Exact>>;
+using test_support::Points;
+using test_support::rat;
+using test_support::zero6;
 using oracle::CddHull;
 
-/// p/q in canonical form.
-Exact rat(long p, long q = 1) {
-  Exact r{mpz_class(p), mpz_class(q)};
-  r.canonicalize();
-  return r;
-}
-
 int pick(std::mt19937& g, int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(g); }
-
-Wrench<Exact> zero6() {
-  Wrench<Exact> w;
-  for (auto& x : w) x = 0;
-  return w;
-}
 
 Exact dot(const Wrench<Exact>& a, const Wrench<Exact>& b) {
   Exact s = 0;

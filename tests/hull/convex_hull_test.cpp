@@ -19,18 +19,12 @@
 
 #include "certgrasp/errors.hpp"
 #include "oracle/brute_force_hull.hpp"
+#include "support/wrench_fixtures.hpp"
 
 namespace certgrasp {
 namespace {
 
-using Points = std::vector<Wrench<Exact>>;
-
-/// p/q in canonical form (mpq_class(p, q) alone does not reduce).
-Exact rat(long p, long q) {
-  Exact r{mpz_class(p), mpz_class(q)};
-  r.canonicalize();
-  return r;
-}
+using namespace test_support;  // Points, rat, zero6, cross_polytope, as<T>, ... (wrench_fixtures.hpp)
 
 Exact pow2(unsigned e) {
   Exact r(1);
@@ -41,80 +35,10 @@ Exact pow2(unsigned e) {
 // ----------------------------------------------------------------------------------------------
 // Point sets (all built exactly; converted to T where a test runs in float).
 
-Wrench<Exact> zero6() {
-  Wrench<Exact> w;
-  for (auto& x : w) x = 0;
-  return w;
-}
-
-/// {+e_i, -e_i}: index 2i is +e_i, 2i+1 is -e_i.
-Points cross_polytope() {
-  Points pts;
-  for (int i = 0; i < 6; ++i)
-    for (int s : {1, -1}) {
-      Wrench<Exact> w = zero6();
-      w[i] = s;
-      pts.push_back(w);
-    }
-  return pts;
-}
-
-/// {-1, 1}^6: bit i of the index m set <=> coordinate i is +1.
-Points hypercube() {
-  Points pts;
-  for (int m = 0; m < 64; ++m) {
-    Wrench<Exact> w;
-    for (int i = 0; i < 6; ++i) w[i] = (m >> i & 1) ? 1 : -1;
-    pts.push_back(w);
-  }
-  return pts;
-}
-
-/// e_1..e_6 and -(1,...,1).
-Points simplex() {
-  Points pts;
-  for (int i = 0; i < 6; ++i) {
-    Wrench<Exact> w = zero6();
-    w[i] = 1;
-    pts.push_back(w);
-  }
-  Wrench<Exact> w;
-  for (auto& x : w) x = -1;
-  pts.push_back(w);
-  return pts;
-}
-
 Points shifted(Points pts, const Wrench<Exact>& t) {
   for (auto& p : pts)
     for (int i = 0; i < 6; ++i) p[i] += t[i];
   return pts;
-}
-
-template <class T>
-std::vector<Wrench<T>> as(const Points& pts) {
-  std::vector<Wrench<T>> out;
-  for (const auto& p : pts) {
-    Wrench<T> w;
-    for (int i = 0; i < 6; ++i) w[i] = from_exact<T>(p[i]);
-    out.push_back(w);
-  }
-  return out;
-}
-
-/// Exact values of the rounded points (what a double engine actually sees).
-Points rounded(const Points& pts) {
-  Points out;
-  for (const auto& p : pts) {
-    Wrench<Exact> w;
-    for (int i = 0; i < 6; ++i) w[i] = Exact(to_double(p[i]));
-    out.push_back(w);
-  }
-  return out;
-}
-
-/// A small portable integer in [lo, hi] (no std distributions: their output is unspecified).
-int pick(std::mt19937& g, int lo, int hi) {
-  return lo + static_cast<int>(g() % static_cast<std::uint32_t>(hi - lo + 1));
 }
 
 /// Dyadic coordinates p/q, |p| <= 16, q in {1, 2, 4, 8}: exactly representable in double.

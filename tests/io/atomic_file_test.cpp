@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "certgrasp/errors.hpp"
+#include "support/temp_dir.hpp"
 
 namespace certgrasp {
 namespace {
@@ -28,14 +29,8 @@ struct WriterFailure : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-class AtomicFile : public ::testing::Test {
+class AtomicFile : public test_support::TempDirTest {
 protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/certgrasp-atomic-XXXXXX";
-    ASSERT_NE(mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
 
   std::string slurp(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
@@ -49,7 +44,6 @@ protected:
     std::sort(out.begin(), out.end());
     return out;
   }
-  fs::path dir_;
 };
 
 TEST_F(AtomicFile, WritesNewFile) {

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "certgrasp/errors.hpp"
+#include "support/temp_dir.hpp"
 
 namespace certgrasp {
 namespace {
@@ -46,21 +47,7 @@ FileError parse_error(const std::string& text) {
   return FileError("?", -1, "none");
 }
 
-class WrenchFileDir : public ::testing::Test {
-protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/certgrasp-wrench-file-XXXXXX";
-    ASSERT_NE(mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    const std::string path = (dir_ / name).string();
-    std::ofstream(path) << text;
-    return path;
-  }
-  fs::path dir_;
-};
+using WrenchFileDir = test_support::TempDirTest;
 
 TEST(WrenchFile, ParsesCommentsBlankLinesAndRationalsExactly) {
   const std::string text =

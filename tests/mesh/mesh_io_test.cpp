@@ -20,6 +20,7 @@
 #include "certgrasp/errors.hpp"
 #include "certgrasp/mesh/mass_properties.hpp"
 #include "certgrasp/mesh/mesh.hpp"
+#include "support/temp_dir.hpp"
 
 namespace certgrasp {
 namespace {
@@ -40,26 +41,7 @@ std::string real_mesh(const std::string& name) {
   return path;
 }
 
-class TempDir : public ::testing::Test {
-protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/certgrasp-mesh-io-XXXXXX";
-    ASSERT_NE(::mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string path(const std::string& name) const { return dir_ + "/" + name; }
-  std::string write(const std::string& name, const std::string& content) const {
-    const std::string p = path(name);
-    std::ofstream out(p, std::ios::binary);
-    out << content;
-    return p;
-  }
-  std::string dir_;
-};
+using TempDir = test_support::TempDirTest;
 
 // Reference geometry: a cube with float-exact, non-trivial coordinates.
 struct Soup {
@@ -287,7 +269,7 @@ TEST_F(MeshIo, MissingFile) {
     EXPECT_EQ(e.path(), path("nope.off"));
     EXPECT_NE(std::string(e.what()).find("no such file"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(read_mesh(dir_ + "/sub.off/"), FileError);
+  EXPECT_THROW(read_mesh(dir_.string() + "/sub.off/"), FileError);
   fs::create_directory(path("dir.off"));
   EXPECT_THROW(read_mesh(path("dir.off")), FileError);
 }
@@ -462,7 +444,7 @@ TEST_F(MeshIo, WritePlyRoundTripsExactly) {
     EXPECT_EQ(e.path().filename(), "out.ply");
   }
   EXPECT_EQ(entries, 1);
-  EXPECT_THROW(write_ply(dir_ + "/no/such/dir/out.ply", m), FileError);
+  EXPECT_THROW(write_ply(dir_.string() + "/no/such/dir/out.ply", m), FileError);
   std::vector<std::array<unsigned char, 3>> wrong(2);
   EXPECT_THROW(write_ply(p, m, &wrong), InternalError);
 }

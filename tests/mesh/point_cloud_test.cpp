@@ -26,6 +26,7 @@
 #include "certgrasp/mesh/contact_points.hpp"
 #include "certgrasp/mesh/mesh.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
+#include "support/temp_dir.hpp"
 
 namespace certgrasp {
 namespace {
@@ -46,24 +47,8 @@ Vec3<Exact> exact3(const Vec3<double>& v) {
   return {exact_from_double(v[0]), exact_from_double(v[1]), exact_from_double(v[2])};
 }
 
-class CloudFiles : public ::testing::Test {
+class CloudFiles : public test_support::TempDirTest {
 protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/certgrasp-point-cloud-XXXXXX";
-    ASSERT_NE(::mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string path(const std::string& name) const { return dir_ + "/" + name; }
-  std::string write(const std::string& name, const std::string& content) const {
-    const std::string p = path(name);
-    std::ofstream out(p, std::ios::binary);
-    out << content;
-    return p;
-  }
   // Expects read_point_cloud to throw FileError at `line` with `part` in the message.
   void expect_error(const std::string& file, int line, const std::string& part) const {
     try {
@@ -75,7 +60,6 @@ protected:
       EXPECT_EQ(e.path(), file);
     }
   }
-  std::string dir_;
 };
 
 // A small reference cloud with awkward values (not float-exact, subnormal, negative zero).
@@ -674,7 +658,7 @@ TEST_F(CloudFiles, WritePointsPly) {
     EXPECT_EQ(e.path().filename(), "pts.ply");
   }
   EXPECT_EQ(entries, 1) << "no temporary file left";
-  EXPECT_THROW(write_points_ply(dir_ + "/no/such/dir/p.ply", ref.points, colors), FileError);
+  EXPECT_THROW(write_points_ply(dir_.string() + "/no/such/dir/p.ply", ref.points, colors), FileError);
   std::vector<std::array<unsigned char, 3>> wrong(3);
   EXPECT_THROW(write_points_ply(p, ref.points, wrong), InternalError);
   write_points_ply(p, {}, {});

@@ -19,62 +19,18 @@
 #include "certgrasp/grasp_object.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
 #include "oracle/brute_force_hull.hpp"
+#include "support/wrench_fixtures.hpp"
 
 namespace certgrasp {
 namespace {
 
-using Points = std::vector<Wrench<Exact>>;
-
-/// p/q in canonical form (mpq_class(p, q) alone does not reduce).
-Exact rat(long p, long q) {
-  Exact r{mpz_class(p), mpz_class(q)};
-  r.canonicalize();
-  return r;
-}
-
-Wrench<Exact> zero6() {
-  Wrench<Exact> w;
-  for (auto& x : w) x = 0;
-  return w;
-}
+using namespace test_support;  // Points, rat, zero6, cross_polytope, as<T>, ... (wrench_fixtures.hpp)
 
 Wrench<Exact> make(std::initializer_list<Exact> v) {
   Wrench<Exact> w = zero6();
   int i = 0;
   for (const auto& x : v) w[i++] = x;
   return w;
-}
-
-Points cross_polytope() {
-  Points pts;
-  for (int i = 0; i < 6; ++i)
-    for (int s : {1, -1}) {
-      Wrench<Exact> w = zero6();
-      w[i] = s;
-      pts.push_back(w);
-    }
-  return pts;
-}
-
-Points hypercube() {
-  Points pts;
-  for (int m = 0; m < 64; ++m) {
-    Wrench<Exact> w;
-    for (int i = 0; i < 6; ++i) w[i] = (m >> i & 1) ? 1 : -1;
-    pts.push_back(w);
-  }
-  return pts;
-}
-
-Points simplex() {
-  Points pts;
-  for (int i = 0; i < 6; ++i) {
-    Wrench<Exact> w = zero6();
-    w[i] = 1;
-    pts.push_back(w);
-  }
-  pts.push_back(make({-1, -1, -1, -1, -1, -1}));
-  return pts;
 }
 
 Points affine(Points pts, const Exact& scale, const Wrench<Exact>& shift) {
@@ -84,23 +40,8 @@ Points affine(Points pts, const Exact& scale, const Wrench<Exact>& shift) {
 }
 
 template <class T>
-std::vector<Wrench<T>> as(const Points& pts) {
-  std::vector<Wrench<T>> out;
-  for (const auto& p : pts) {
-    Wrench<T> w;
-    for (int i = 0; i < 6; ++i) w[i] = from_exact<T>(p[i]);
-    out.push_back(w);
-  }
-  return out;
-}
-
-template <class T>
 ClosureResult<T> closure_of(const Points& pts) {
   return evaluate_closure(convex_hull<T>(as<T>(pts)));
-}
-
-int pick(std::mt19937& g, int lo, int hi) {
-  return lo + static_cast<int>(g() % static_cast<std::uint32_t>(hi - lo + 1));
 }
 
 /// Q^2 within a relative 1e-12 in float, exactly in exact mode.
@@ -473,16 +414,6 @@ Points cyclic_facet_through_origin(const Exact& v1, const Exact& v2) {
     pts.push_back(w);
   }
   return pts;
-}
-
-Points rounded(const Points& pts) {
-  Points out;
-  for (const auto& p : pts) {
-    Wrench<Exact> w;
-    for (int i = 0; i < 6; ++i) w[i] = Exact(to_double(p[i]));
-    out.push_back(w);
-  }
-  return out;
 }
 
 TEST(Closure, RoundingAFacetThroughTheOriginMakesItOutside) {

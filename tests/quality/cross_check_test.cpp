@@ -18,23 +18,14 @@
 
 #include "certgrasp/errors.hpp"
 #include "oracle/brute_force_hull.hpp"
+#include "support/wrench_fixtures.hpp"
 
 namespace certgrasp {
 namespace {
 
-using Points = std::vector<Wrench<Exact>>;
-
-Exact rat(long p, long q) {
-  Exact r{mpz_class(p), mpz_class(q)};
-  r.canonicalize();
-  return r;
-}
-
-Wrench<Exact> zero6() {
-  Wrench<Exact> w;
-  for (auto& x : w) x = 0;
-  return w;
-}
+using test_support::Points;
+using test_support::rat;
+using test_support::zero6;
 
 Points random_integer_set(std::mt19937_64& rng, int n) {
   Points pts;

@@ -48,6 +48,7 @@
 #include "certgrasp/hull/convex_hull.hpp"
 #include "certgrasp/mesh/mesh.hpp"
 #include "oracle/brute_force_hull.hpp"
+#include "support/temp_dir.hpp"
 
 namespace certgrasp {
 namespace {
@@ -407,8 +408,8 @@ TEST(DegenerateGeometry, SqrtNearestOverTheWholeRange) {
 TEST(DegenerateGeometry, QualityBeyondTheDoubleRange) {
   for (const char* scale : {"1e200", "1e-200", "1e400"}) {
     SCOPED_TRACE(scale);
-    const std::string base = "/tmp/certgrasp-cross-polytope-" + std::to_string(::getpid()) + "-" + scale;
-    const std::string file = base + ".txt", out = base + ".json";
+    const test_support::TempDirectory scratch("certgrasp-cross-polytope");
+    const std::string file = scratch.file("wrenches.txt"), out = scratch.file("quality.json");
     {
       std::ofstream o(file);
       for (int i = 0; i < 6; ++i)
@@ -435,8 +436,6 @@ TEST(DegenerateGeometry, QualityBeyondTheDoubleRange) {
       EXPECT_EQ(j["quality"].get<double>(), sqrt_nearest(q2));
       expect_nearest_sqrt(q2);
     }
-    std::remove(file.c_str());
-    std::remove(out.c_str());
   }
 }
 

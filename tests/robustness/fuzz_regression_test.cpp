@@ -21,39 +21,21 @@
 #include "certgrasp/errors.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
 #include "certgrasp/mesh/point_cloud.hpp"
+#include "support/cli_runner.hpp"
+#include "support/temp_dir.hpp"
 
 namespace certgrasp {
 namespace {
 
 namespace fs = std::filesystem;
 
-class FuzzRegression : public ::testing::Test {
+class FuzzRegression : public test_support::TempDirTest {
 protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/certgrasp-fuzz-regression-XXXXXX";
-    ASSERT_NE(::mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string write(const std::string& name, const std::string& content) const {
-    const std::string p = (dir_ / name).string();
-    std::ofstream(p, std::ios::binary) << content;
-    return p;
-  }
   /// Exit code of `certgrasp quality --mesh FILE --contacts 0 --mu 1/2` (128 + signal on a crash)
   /// and its stderr.
   std::pair<int, std::string> cli(const std::string& mesh) const {
-    const std::string err = (dir_ / "stderr.txt").string();
-    const std::string cmd = std::string("'") + CERTGRASP_CLI + "' quality --mesh '" + mesh +
-                            "' --contacts 0 --mu 1/2 >/dev/null 2>'" + err + "'";
-    const int status = std::system(cmd.c_str());
-    std::ifstream in(err);
-    std::stringstream s;
-    s << in.rdbuf();
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), s.str()};
+    const test_support::CliRun r = test_support::run_cli({"quality", "--mesh", mesh, "--contacts", "0", "--mu", "1/2"});
+    return {r.code, r.err};
   }
   /// read_mesh refuses the file with a FileError quickly (well under the seconds and gigabytes
   /// the unfixed reader took) and the CLI exits 2.
@@ -77,7 +59,6 @@ protected:
   static std::string raw(const std::vector<T>& v) {
     return std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
-  fs::path dir_;
 };
 
 // Finding 1 (fixed in src/mesh/mesh_io.cpp, check_ply_header): a PLY header with a `property`

@@ -206,17 +206,19 @@ constexpr double kSlowInputSeconds = 30;
 /// Runs one input; a finding is a test failure (the first few with their input).
 void run_one(const fuzz::Target& t, const std::string& input, const std::string& origin, Stats& st) {
   // CERTGRASP_FUZZ_SMOKE_TRACE=1: every input is written first to
-  // /tmp/certgrasp-fuzz-current-<target>, so a crash (which no test can catch) leaves it there.
+  // /tmp/certgrasp-fuzz-current-<target>, so a crash (which no test can catch) leaves it there,
+  // and the slowest input (over 0.5 s) to /tmp/certgrasp-fuzz-slowest-<target>.
   static const bool trace = std::getenv("CERTGRASP_FUZZ_SMOKE_TRACE") != nullptr;
   if (trace) std::ofstream("/tmp/certgrasp-fuzz-current-" + std::string(t.name), std::ios::binary) << input;
   std::string message;
   const auto start = std::chrono::steady_clock::now();
   Outcome o = fuzz::run_guarded(t, reinterpret_cast<const std::uint8_t*>(input.data()), input.size(), &message);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (seconds > st.slowest) {  // kept for inspection: /tmp/certgrasp-fuzz-slowest-<target>
+  if (seconds > st.slowest) {  // with the trace: kept for inspection in /tmp/certgrasp-fuzz-slowest-<target>
     st.slowest = seconds;
     st.slowest_origin = origin;
-    if (seconds > 0.5) std::ofstream("/tmp/certgrasp-fuzz-slowest-" + std::string(t.name), std::ios::binary) << input;
+    if (trace && seconds > 0.5)
+      std::ofstream("/tmp/certgrasp-fuzz-slowest-" + std::string(t.name), std::ios::binary) << input;
   }
   if (seconds > kSlowInputSeconds && o != Outcome::finding) {
     o = Outcome::finding;

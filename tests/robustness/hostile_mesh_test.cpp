@@ -38,6 +38,8 @@
 #include "certgrasp/mesh/mass_properties.hpp"
 #include "certgrasp/mesh/mesh.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
+#include "support/cli_runner.hpp"
+#include "support/temp_dir.hpp"
 
 namespace certgrasp {
 namespace {
@@ -87,18 +89,7 @@ std::string off_text(const Mesh& m) {
   return s;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using test_support::shell_quote;
 
 /// Real meshes from CGAL's demo data (Debian libcgal-demo), fetched once.
 std::string real_mesh(const std::string& name) {
@@ -112,9 +103,7 @@ std::string real_mesh(const std::string& name) {
   return path;
 }
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
+struct CliRun : test_support::CliRun {
   Json json() const {
     try {
       return Json::parse(out);
@@ -143,35 +132,13 @@ bool has_note(const GraspObject& g, const std::string& part) {
   return false;
 }
 
-class HostileMesh : public ::testing::Test {
+class HostileMesh : public test_support::TempDirTest {
 protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/certgrasp-hostile-XXXXXX";
-    ASSERT_NE(::mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string write(const std::string& name, const std::string& content) const {
-    std::ofstream(path(name), std::ios::binary) << content;
-    return path(name);
-  }
+  using TempDirTest::write;
   std::string write(const std::string& name, const Mesh& m) const { return write(name, off_text(m)); }
 
-  CliRun run(const std::vector<std::string>& args) const {
-    std::string cmd = "cd " + shell_quote(dir_.string()) + " && " + shell_quote(CERTGRASP_CLI);
-    for (const auto& a : args) cmd += " " + shell_quote(a);
-    cmd += " >" + shell_quote(path("stdout.txt")) + " 2>" + shell_quote(path("stderr.txt"));
-    const int status = std::system(cmd.c_str());
-    CliRun r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.out = slurp(path("stdout.txt"));
-    r.err = slurp(path("stderr.txt"));
-    return r;
-  }
+  /// certgrasp ARGS, run in dir_.
+  CliRun run(const std::vector<std::string>& args) const { return {test_support::run_cli(args, dir_.string())}; }
   /// certgrasp quality --mesh FILE --contacts C --mu 1/2 --json [extra...]
   CliRun quality_cli(const std::string& mesh, const std::string& contacts, std::vector<std::string> extra = {}) const {
     std::vector<std::string> a = {"quality", "--mesh", mesh, "--contacts", contacts, "--mu", "1/2", "--json"};
@@ -186,8 +153,6 @@ protected:
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_NE(r.err.find(part), std::string::npos) << "expected '" << part << "' in: " << r.err;
   }
-
-  fs::path dir_;
 };
 
 // The reference: the clean cube, centroid 0, kGrasp force closure.

@@ -23,44 +23,23 @@
 #include "certgrasp/io/wrench_file.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
 #include "certgrasp/mesh/point_cloud.hpp"
+#include "support/cli_runner.hpp"
+#include "support/temp_dir.hpp"
 
 namespace certgrasp {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using test_support::shell_quote;
 
-class InputLimits : public ::testing::Test {
+class InputLimits : public test_support::TempDirTest {
 protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/certgrasp-limits-XXXXXX";
-    ASSERT_NE(::mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string write(const std::string& name, const std::string& content) const {
-    const std::string p = (dir_ / name).string();
-    std::ofstream(p, std::ios::binary) << content;
-    return p;
-  }
   /// Runs the CLI; returns the exit code, stderr in `err`.
   int cli(const std::string& args, std::string& err) const {
-    const std::string e = (dir_ / "stderr.txt").string();
-    const std::string cmd = shell_quote(CERTGRASP_CLI) + " " + args + " >/dev/null 2>" + shell_quote(e);
-    const int status = std::system(cmd.c_str());
-    std::ifstream in(e);
-    std::ostringstream s;
-    s << in.rdbuf();
-    err = s.str();
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    const test_support::CliRun r = test_support::run_cli(args);
+    err = r.err;
+    return r.code;
   }
   /// A FileError whose message contains `part`, from the library and exit 2 + one line from the CLI.
   void expect_refused_mesh(const std::string& file, const std::string& part) const {
@@ -76,7 +55,6 @@ protected:
     EXPECT_NE(err.find(part), std::string::npos) << err;
     EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
   }
-  fs::path dir_;
 };
 
 TEST_F(InputLimits, AnnouncedMeshCountsBeyondTheLimit) {

@@ -28,6 +28,7 @@
 #include "certgrasp/errors.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
+#include "support/temp_dir.hpp"
 
 namespace certgrasp {
 namespace {
@@ -117,19 +118,19 @@ Tri cylinder(int segments) {
   return m;
 }
 
-std::string write_off(const Tri& m, const std::string& name) {
-  // Per-process names: ctest runs the tests of this binary as parallel processes.
-  const std::string path =
-      (std::filesystem::path(testing::TempDir()) / (std::to_string(getpid()) + "_" + name)).string();
+GraspObject object_of(const std::string& path) { return GraspObject::from_mesh(read_mesh(path)); }
+
+/// The object of `m`, read back from an OFF file written in a scratch directory (removed here).
+GraspObject object_of(const Tri& m, const std::string& name) {
+  const test_support::TempDirectory scratch("certgrasp-synthesis");
+  const std::string path = scratch.file(name);
   std::FILE* f = std::fopen(path.c_str(), "w");
   std::fprintf(f, "OFF\n%zu %zu 0\n", m.v.size(), m.f.size());
   for (const auto& x : m.v) std::fprintf(f, "%.17g %.17g %.17g\n", x[0], x[1], x[2]);
   for (const auto& t : m.f) std::fprintf(f, "3 %d %d %d\n", t[0], t[1], t[2]);
   std::fclose(f);
-  return path;
+  return object_of(path);
 }
-
-GraspObject object_of(const std::string& path) { return GraspObject::from_mesh(read_mesh(path)); }
 
 // ---- independent quality references
 
@@ -317,7 +318,7 @@ TEST(Synthesis, CubeFourFingersReachesBruteForceOptimum) {
 }
 
 TEST(Synthesis, IcosahedronThreeFingersReachesBruteForceOptimum) {
-  const GraspObject ico = object_of(write_off(icosphere(0), "synth_icosahedron.off"));
+  const GraspObject ico = object_of(icosphere(0), "synth_icosahedron.off");
   ASSERT_EQ(ico.num_points(), 20u);
   const ContactModel model = hard(1, 2, 4);
   const BruteForce bf = brute_force(ico, model, 3);
@@ -363,7 +364,7 @@ int hausdorff_hops(const GraspObject& obj, const std::vector<int>& a, const std:
 }
 
 TEST(Synthesis, IcosphereFourFingersLocalOptimaAndSpacing) {
-  const GraspObject sphere = object_of(write_off(icosphere(1), "synth_icosphere1.off"));
+  const GraspObject sphere = object_of(icosphere(1), "synth_icosphere1.off");
   ASSERT_EQ(sphere.num_points(), 80u);
   const ContactModel model = hard(1, 2, 4);
   SynthesisSettings s{model, 4};
@@ -380,7 +381,7 @@ TEST(Synthesis, IcosphereFourFingersLocalOptimaAndSpacing) {
 }
 
 TEST(Synthesis, CylinderSoftFingerLocalOptimum) {
-  const GraspObject cyl = object_of(write_off(cylinder(8), "synth_cylinder8.off"));
+  const GraspObject cyl = object_of(cylinder(8), "synth_cylinder8.off");
   ASSERT_EQ(cyl.num_points(), 32u);
   const ContactModel model = ContactModel::sfl(Exact(3, 10), Exact(1, 10), 4);
   SynthesisSettings s{model, 3};
@@ -393,7 +394,7 @@ TEST(Synthesis, CylinderSoftFingerLocalOptimum) {
 // ---- determinism
 
 TEST(Synthesis, SameSeedSameResultDifferentSeedsValid) {
-  const GraspObject sphere = object_of(write_off(icosphere(1), "synth_icosphere1_det.off"));
+  const GraspObject sphere = object_of(icosphere(1), "synth_icosphere1_det.off");
   const ContactModel model = hard(1, 2, 4);
   SynthesisSettings s{model, 3};
   s.restarts = 3;
@@ -426,7 +427,7 @@ TEST(Synthesis, SameSeedSameResultDifferentSeedsValid) {
 }
 
 TEST(Synthesis, InitialGraspIsImprovedNotWorsened) {
-  const GraspObject sphere = object_of(write_off(icosphere(1), "synth_icosphere1_init.off"));
+  const GraspObject sphere = object_of(icosphere(1), "synth_icosphere1_init.off");
   const ContactModel model = hard(1, 2, 4);
   // A poor but valid start: the force-closure triple of lowest float quality among 200 random
   // triples.
@@ -470,7 +471,7 @@ TEST(Synthesis, InitialGraspIsImprovedNotWorsened) {
 // ---- no force closure, budgets, progress
 
 TEST(Synthesis, NoForceClosureGivesMessageQuickly) {
-  const GraspObject sphere = object_of(write_off(icosphere(1), "synth_icosphere1_nofc.off"));
+  const GraspObject sphere = object_of(icosphere(1), "synth_icosphere1_nofc.off");
   SynthesisSettings s{hard(1, 1000, 8), 2};
   s.restarts = 20;
   const auto t0 = Clock::now();
