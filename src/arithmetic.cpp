@@ -12,22 +12,6 @@
 
 namespace certgrasp {
 
-std::string to_string(Arithmetic a) {
-  switch (a) {
-    case Arithmetic::exact: return "exact";
-    case Arithmetic::filtered: return "filtered";
-    case Arithmetic::floating: return "float";
-  }
-  return "?";
-}
-
-Arithmetic parse_arithmetic(std::string_view text) {
-  if (text == "exact") return Arithmetic::exact;
-  if (text == "filtered") return Arithmetic::filtered;
-  if (text == "float") return Arithmetic::floating;
-  throw InputError("arith", std::string(text), "expected 'exact', 'filtered' or 'float'");
-}
-
 namespace {
 
 bool all_digits(std::string_view s) {

@@ -17,6 +17,8 @@
 #include <string_view>
 #include <type_traits>
 
+#include "certgrasp/enum_names.hpp"
+
 namespace certgrasp {
 
 using Exact = mpq_class;
@@ -24,10 +26,15 @@ using Float = double;
 
 enum class Arithmetic { exact, filtered, floating };
 
-/// "exact", "filtered" or "float".
-std::string to_string(Arithmetic a);
+/// Names "exact", "filtered" and "float" (to_string(Arithmetic)).
+template <>
+struct EnumNames<Arithmetic> {
+  static constexpr std::string_view field = "arith";
+  static constexpr std::array<EnumName<Arithmetic>, 3> names{{
+      {Arithmetic::exact, "exact"}, {Arithmetic::filtered, "filtered"}, {Arithmetic::floating, "float"}}};
+};
 /// Parses "exact", "filtered" or "float"; throws InputError otherwise.
-Arithmetic parse_arithmetic(std::string_view text);
+inline Arithmetic parse_arithmetic(std::string_view text) { return parse_enum<Arithmetic>(text); }
 /// True for the modes whose answers are certified (exact and filtered: Exact values).
 inline bool is_certified(Arithmetic a) { return a != Arithmetic::floating; }
 

@@ -7,30 +7,6 @@
 
 namespace certgrasp {
 
-std::string to_string(ContactType t) {
-  switch (t) {
-    case ContactType::hard: return "hard";
-    case ContactType::sfl: return "sfl";
-    case ContactType::sfe: return "sfe";
-  }
-  return "?";
-}
-
-std::string to_string(Linearisation l) { return l == Linearisation::inner ? "inner" : "outer"; }
-
-ContactType parse_contact_type(std::string_view text) {
-  if (text == "hard") return ContactType::hard;
-  if (text == "sfl") return ContactType::sfl;
-  if (text == "sfe") return ContactType::sfe;
-  throw InputError("model", std::string(text), "expected 'hard', 'sfl' or 'sfe'");
-}
-
-Linearisation parse_linearisation(std::string_view text) {
-  if (text == "inner") return Linearisation::inner;
-  if (text == "outer") return Linearisation::outer;
-  throw InputError("linearisation", std::string(text), "expected 'inner' or 'outer'");
-}
-
 namespace {
 
 void require_positive(const Exact& x, const char* field) {

@@ -8,14 +8,6 @@
 
 namespace certgrasp {
 
-std::string to_string(InclusionRule r) { return r == InclusionRule::primitive ? "primitive" : "paper"; }
-
-InclusionRule parse_inclusion_rule(std::string_view text) {
-  if (text == "primitive") return InclusionRule::primitive;
-  if (text == "paper") return InclusionRule::paper;
-  throw InputError("rule", std::string(text), "expected 'primitive' or 'paper'");
-}
-
 template <class T>
 SearchZones<T> search_zones(const ConvexHull<T>& hull, const WrenchSet<T>& w, const Exact& qr_squared,
                             InclusionRule rule, const Exact& dp_over_rho) {

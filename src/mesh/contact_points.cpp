@@ -5,22 +5,6 @@
 
 namespace certgrasp {
 
-PointKind parse_point_kind(std::string_view text) {
-  if (text == "faces") return PointKind::faces;
-  if (text == "vertices") return PointKind::vertices;
-  if (text == "cloud") return PointKind::cloud;
-  throw InputError("points", std::string(text), "expected 'faces' or 'vertices' (or 'cloud')");
-}
-
-std::string to_string(PointKind kind) {
-  switch (kind) {
-    case PointKind::faces: return "faces";
-    case PointKind::vertices: return "vertices";
-    case PointKind::cloud: return "cloud";
-  }
-  return "?";
-}
-
 namespace {
 
 void check_topology(const Mesh& mesh, const MeshTopology& topo) {

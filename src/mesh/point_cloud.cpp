@@ -659,20 +659,6 @@ PointCloud read_point_cloud(const std::string& path) {
   return cloud;
 }
 
-CloudNormals parse_cloud_normals(std::string_view text) {
-  if (text == "inward") return CloudNormals::inward;
-  if (text == "outward") return CloudNormals::outward;
-  throw InputError("cloud-normals", std::string(text), "expected 'inward' or 'outward'");
-}
-
-std::string to_string(CloudNormals normals) {
-  switch (normals) {
-    case CloudNormals::inward: return "inward";
-    case CloudNormals::outward: return "outward";
-  }
-  return "?";
-}
-
 Vec3<Exact> cloud_centroid(const PointCloud& cloud) {
   if (cloud.points.empty()) throw GeometryError("the point cloud is empty: it has no centroid");
   // Exact sum on integers times a common power of two, as for meshes.

@@ -9,16 +9,6 @@
 
 namespace certgrasp {
 
-std::string to_string(ClosureStatus s) {
-  switch (s) {
-    case ClosureStatus::interior: return "interior";
-    case ClosureStatus::boundary: return "boundary";
-    case ClosureStatus::outside: return "outside";
-    case ClosureStatus::degenerate: return "degenerate";
-  }
-  return "?";
-}
-
 double sqrt_nearest(const Exact& q) {
   if (sgn(q) < 0) throw InputError("sqrt", to_string(q), "negative argument");
   if (sgn(q) == 0) return 0.0;

@@ -5,15 +5,6 @@
 
 namespace certgrasp {
 
-std::string to_string(Certifies c) {
-  switch (c) {
-    case Certifies::force_closure: return "force_closure";
-    case Certifies::not_force_closure: return "not_force_closure";
-    case Certifies::nothing: return "nothing";
-  }
-  return "?";
-}
-
 Certifies certifies(ClosureStatus status, Linearisation lin, Arithmetic mode) {
   if (!is_certified(mode)) return Certifies::nothing;
   const bool interior = status == ClosureStatus::interior;
@@ -26,22 +17,6 @@ Certifies certifies(ClosureStatus status, Linearisation lin, Arithmetic mode) {
 Certifies certifies_wrench_set(ClosureStatus status, Arithmetic mode) {
   if (!is_certified(mode)) return Certifies::nothing;
   return status == ClosureStatus::interior ? Certifies::force_closure : Certifies::not_force_closure;
-}
-
-std::string to_string(QualityLinearisation l) {
-  switch (l) {
-    case QualityLinearisation::inner: return "inner";
-    case QualityLinearisation::outer: return "outer";
-    case QualityLinearisation::sandwich: return "sandwich";
-  }
-  return "?";
-}
-
-QualityLinearisation parse_quality_linearisation(std::string_view text) {
-  if (text == "inner") return QualityLinearisation::inner;
-  if (text == "outer") return QualityLinearisation::outer;
-  if (text == "sandwich") return QualityLinearisation::sandwich;
-  throw InputError("linearisation", std::string(text), "expected 'inner', 'outer' or 'sandwich'");
 }
 
 ClosureStatus QualitySide::status() const {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "certgrasp/arithmetic.hpp"
+#include "certgrasp/enum_names.hpp"
 
 namespace certgrasp {
 
@@ -24,14 +25,24 @@ enum class Linearisation {
   outer   ///< the primitives' hull contains the ideal set truncated at f.n <= 1
 };
 
-/// "hard", "sfl" or "sfe".
-std::string to_string(ContactType t);
-/// "inner" or "outer".
-std::string to_string(Linearisation l);
+/// Names "hard", "sfl" and "sfe" (to_string(ContactType)).
+template <>
+struct EnumNames<ContactType> {
+  static constexpr std::string_view field = "model";
+  static constexpr std::array<EnumName<ContactType>, 3> names{{
+      {ContactType::hard, "hard"}, {ContactType::sfl, "sfl"}, {ContactType::sfe, "sfe"}}};
+};
+/// Names "inner" and "outer" (to_string(Linearisation)).
+template <>
+struct EnumNames<Linearisation> {
+  static constexpr std::string_view field = "linearisation";
+  static constexpr std::array<EnumName<Linearisation>, 2> names{{
+      {Linearisation::inner, "inner"}, {Linearisation::outer, "outer"}}};
+};
 /// Parses "hard", "sfl" or "sfe"; throws InputError otherwise.
-ContactType parse_contact_type(std::string_view text);
+inline ContactType parse_contact_type(std::string_view text) { return parse_enum<ContactType>(text); }
 /// Parses "inner" or "outer"; throws InputError otherwise.
-Linearisation parse_linearisation(std::string_view text);
+inline Linearisation parse_linearisation(std::string_view text) { return parse_enum<Linearisation>(text); }
 
 /// Validated settings of one contact model; immutable once built. The coefficients are exact and
 /// dimensionless (mu: tangential over normal force; mu_l, mu_e: torsion over normal force, in the

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "certgrasp/enum_names.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
 #include "certgrasp/wrench.hpp"
 
@@ -21,8 +22,15 @@ enum class InclusionRule {
   primitive,  ///< every primitive zone S_ij holds a wrench of the point (default, larger regions)
   paper       ///< one wrench of the point in S_i = intersection of H_k over F(i) (Algorithm 1, 4d)
 };
-std::string to_string(InclusionRule r);
-InclusionRule parse_inclusion_rule(std::string_view text);
+/// Names "primitive" and "paper" (to_string(InclusionRule)).
+template <>
+struct EnumNames<InclusionRule> {
+  static constexpr std::string_view field = "rule";
+  static constexpr std::array<EnumName<InclusionRule>, 2> names{{
+      {InclusionRule::primitive, "primitive"}, {InclusionRule::paper, "paper"}}};
+};
+/// Parses "primitive" or "paper"; throws InputError otherwise.
+inline InclusionRule parse_inclusion_rule(std::string_view text) { return parse_enum<InclusionRule>(text); }
 
 /// The zones of one contact i: F(i) as indices into SearchZones::facets, and one primitive zone
 /// per primitive wrench of contact i on the hull boundary, as indices into `facets` (local).

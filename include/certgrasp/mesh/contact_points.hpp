@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "certgrasp/arithmetic.hpp"
+#include "certgrasp/enum_names.hpp"
 #include "certgrasp/mesh/mesh.hpp"
 #include "certgrasp/vec3.hpp"
 
@@ -23,10 +24,16 @@ enum class PointKind {
             ///< k nearest neighbours (cloud_contact_points in point_cloud.hpp, not contact_points)
 };
 
+/// Names "faces", "vertices" and "cloud" (to_string(PointKind)); meshes give the first two.
+template <>
+struct EnumNames<PointKind> {
+  static constexpr std::string_view field = "points";
+  static constexpr std::string_view expected = "expected 'faces' or 'vertices' (or 'cloud')";
+  static constexpr std::array<EnumName<PointKind>, 3> names{{
+      {PointKind::faces, "faces"}, {PointKind::vertices, "vertices"}, {PointKind::cloud, "cloud"}}};
+};
 /// Parses "faces", "vertices" or "cloud"; throws InputError otherwise.
-PointKind parse_point_kind(std::string_view text);
-/// "faces", "vertices" or "cloud".
-std::string to_string(PointKind kind);
+inline PointKind parse_point_kind(std::string_view text) { return parse_enum<PointKind>(text); }
 
 /// The contact points of a mesh. Point i is points[i] (file units) with normal normals[i].
 template <class T>

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "certgrasp/arithmetic.hpp"
+#include "certgrasp/enum_names.hpp"
 #include "certgrasp/mesh/contact_points.hpp"
 #include "certgrasp/vec3.hpp"
 
@@ -52,10 +53,15 @@ enum class CloudNormals {
   outward  ///< normals point out of the object (the usual convention): negated
 };
 
+/// Names "inward" and "outward" (to_string(CloudNormals)).
+template <>
+struct EnumNames<CloudNormals> {
+  static constexpr std::string_view field = "cloud-normals";
+  static constexpr std::array<EnumName<CloudNormals>, 2> names{{
+      {CloudNormals::inward, "inward"}, {CloudNormals::outward, "outward"}}};
+};
 /// Parses "inward" or "outward"; throws InputError otherwise.
-CloudNormals parse_cloud_normals(std::string_view text);
-/// "inward" or "outward".
-std::string to_string(CloudNormals normals);
+inline CloudNormals parse_cloud_normals(std::string_view text) { return parse_enum<CloudNormals>(text); }
 
 struct CloudOptions {
   int neighbours = 8;                          ///< k of the k-nearest-neighbour graph, [1, 64]

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <string>
 
+#include "certgrasp/enum_names.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
 #include "certgrasp/wrench.hpp"
 
@@ -18,7 +19,16 @@ enum class ClosureStatus {
   degenerate  ///< affine rank of W < 6 (see ClosureResult::rank)
 };
 
-std::string to_string(ClosureStatus s);
+/// Names "interior", "boundary", "outside" and "degenerate" (to_string(ClosureStatus)).
+template <>
+struct EnumNames<ClosureStatus> {
+  static constexpr std::string_view field = "status";
+  static constexpr std::array<EnumName<ClosureStatus>, 4> names{{
+      {ClosureStatus::interior, "interior"},
+      {ClosureStatus::boundary, "boundary"},
+      {ClosureStatus::outside, "outside"},
+      {ClosureStatus::degenerate, "degenerate"}}};
+};
 
 template <class T>
 struct ClosureResult {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "certgrasp/contact/primitive_wrenches.hpp"
+#include "certgrasp/enum_names.hpp"
 #include "certgrasp/quality/closure.hpp"
 #include "certgrasp/contact/uncertainty.hpp"
 #include "certgrasp/grasp_object.hpp"
@@ -25,8 +26,15 @@ enum class Certifies {
   not_force_closure,  ///< outer linearisation, origin not interior, certified arithmetic
   nothing             ///< anything else (and every float result)
 };
-/// "force_closure", "not_force_closure" or "nothing".
-std::string to_string(Certifies c);
+/// Names "force_closure", "not_force_closure" and "nothing" (to_string(Certifies)).
+template <>
+struct EnumNames<Certifies> {
+  static constexpr std::string_view field = "certifies";
+  static constexpr std::array<EnumName<Certifies>, 3> names{{
+      {Certifies::force_closure, "force_closure"},
+      {Certifies::not_force_closure, "not_force_closure"},
+      {Certifies::nothing, "nothing"}}};
+};
 
 /// What the status of CH(W) of primitives of linearisation `lin`, decided in `mode`, proves.
 Certifies certifies(ClosureStatus status, Linearisation lin, Arithmetic mode);
@@ -36,9 +44,19 @@ Certifies certifies_wrench_set(ClosureStatus status, Arithmetic mode);
 
 /// Which linearisation(s) a quality computation uses.
 enum class QualityLinearisation { inner, outer, sandwich };
-std::string to_string(QualityLinearisation l);
+/// Names "inner", "outer" and "sandwich" (to_string(QualityLinearisation)).
+template <>
+struct EnumNames<QualityLinearisation> {
+  static constexpr std::string_view field = "linearisation";
+  static constexpr std::array<EnumName<QualityLinearisation>, 3> names{{
+      {QualityLinearisation::inner, "inner"},
+      {QualityLinearisation::outer, "outer"},
+      {QualityLinearisation::sandwich, "sandwich"}}};
+};
 /// Parses "inner", "outer" or "sandwich"; throws InputError otherwise.
-QualityLinearisation parse_quality_linearisation(std::string_view text);
+inline QualityLinearisation parse_quality_linearisation(std::string_view text) {
+  return parse_enum<QualityLinearisation>(text);
+}
 
 /// Immutable input of grasp_quality.
 struct GraspQualitySettings {
