@@ -74,7 +74,7 @@ const Scene& scene(int level) {
   static const Mesh base = read_mesh(base_mesh_path());
   static const std::vector<int> base_start = [] {
     const GraspObject object = GraspObject::from_mesh(base);
-    SynthesisSettings s{model(), 4};
+    SynthesisSettings s{.model = model(), .fingers = 4};
     s.restarts = 4;
     const SynthesisResult r = synthesize(object, s);
     if (r.grasps.empty()) throw GeometryError("no force-closure start grasp on the benchmark mesh");
@@ -93,7 +93,7 @@ const Scene& scene(int level) {
 template <class T>
 void grow(benchmark::State& state, Arithmetic mode) {
   const Scene& sc = scene(static_cast<int>(state.range(0)));
-  IcrSettings s{model(), sc.start, Exact(1, 2), {}, InclusionRule::primitive, {}};
+  IcrSettings s{.model = model(), .contacts = sc.start, .alpha = Exact(1, 2), .rule = InclusionRule::primitive};
   s.arithmetic = mode;
   s.threads = static_cast<int>(state.range(1));
   std::size_t tested = 0, zone_tests = 0, exact_points = 0, zone_exact = 0, region_points = 0;

@@ -36,7 +36,7 @@ const GraspObject& box() {
 ContactModel model() { return ContactModel::hard(Exact(1, 2), 8); }
 
 SynthesisSettings settings() {
-  SynthesisSettings s{model(), 4};
+  SynthesisSettings s{.model = model(), .fingers = 4};
   s.seed = 1;
   s.restarts = 1;
   s.verify_local_optimum = false;

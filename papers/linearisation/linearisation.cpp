@@ -155,7 +155,7 @@ std::vector<Object> load_objects(const Options& opt) {
       o.face_area.push_back(0.5 * std::sqrt(cx * cx + cy * cy + cz * cz));
     }
     // The grasp: synthesized for the inner hard cone, m = 8, mu = 1/2 (deterministic seed).
-    SynthesisSettings ss{ContactModel::hard(kMu, 8), 4};
+    SynthesisSettings ss{.model = ContactModel::hard(kMu, 8), .fingers = 4};
     ss.seed = 1;
     ss.restarts = opt.quick ? 2 : 6;
     ss.verify_local_optimum = false;
@@ -300,7 +300,7 @@ void part_disagree(const Options& opt, const std::vector<Object>& objs) {
 template <class T>
 void icr_row(std::ofstream& csv, const Object& o, int m, const Exact& qr, Linearisation lin,
              const char* arith) {
-  IcrSettings s{ContactModel::hard(kMu, m, lin), o.grasp};
+  IcrSettings s{.model = ContactModel::hard(kMu, m, lin), .contacts = o.grasp};
   s.qr = qr;
   const auto t0 = Clock::now();
   std::string status = "ok";

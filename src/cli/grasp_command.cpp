@@ -75,7 +75,7 @@ int run(const GraspOptions& o) {
   if (o.fingers.empty()) throw InputError("fingers", "", "--fingers N is required");
   const ContactModel model = o.model.contact_model();
   const GraspObject object = o.model.object();
-  SynthesisSettings s{model, parse_int(o.fingers, "fingers", 2, 1000000)};
+  SynthesisSettings s{.model = model, .fingers = parse_int(o.fingers, "fingers", 2, 1000000)};
   s.seed = parse_seed(o.seed);
   s.restarts = parse_int(o.restarts, "restarts", 1, 100000000);
   s.max_iterations = parse_int(o.iterations, "iterations", 0, 100000000);

@@ -40,7 +40,7 @@ TEST_F(GraspCli, JsonOnStdoutProgressOnStderrAgreesWithLibrary) {
   ASSERT_GE(j["grasps"].size(), 1u);
   EXPECT_EQ(j["seed"].get<std::uint64_t>(), 7u);
 
-  SynthesisSettings s{ContactModel::hard(Exact(1, 2), 4), 3};
+  SynthesisSettings s{.model = ContactModel::hard(Exact(1, 2), 4), .fingers = 3};
   s.seed = 7;
   s.restarts = 4;
   s.best = 2;

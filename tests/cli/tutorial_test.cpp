@@ -34,7 +34,7 @@ int main() {
   const GraspObject object = GraspObject::from_mesh(read_mesh("data/box.off"));
   const ContactModel model = ContactModel::hard(parse_rational("1/2"), 8);
 
-  const SynthesisSettings search{model, 4};  // 4 fingers, seed 1, 8 restarts
+  const SynthesisSettings search{.model = model, .fingers = 4};  // 4 fingers, seed 1, 8 restarts
   const std::vector<int> contacts = synthesize(object, search).grasps.at(0).contacts;
 
   const WrenchSet<Exact> w = primitive_wrenches(object.contacts<Exact>(contacts), model,
@@ -43,7 +43,7 @@ int main() {
   std::cout << to_string(q.status) << ", Q = " << format_double(q.quality)
             << ", Q^2 = " << to_string(q.quality_squared) << "\n";
 
-  IcrSettings settings{model, contacts};
+  IcrSettings settings{.model = model, .contacts = contacts};
   settings.alpha = parse_rational("1/5");
   const IcrResult<Exact> icr = independent_contact_regions<Exact>(object, settings);
   std::cout << "Q_r = " << format_double(icr.qr) << ", faces per region:";

@@ -193,7 +193,7 @@ TEST(NormalUncertainty, SoftFingersKeepOnlyTheForcePrimitivesUnderTheta) {
 // the test above lie in the true set of every admissible normal.
 TEST(NormalUncertainty, MinimalRegionsUseTheScaledModelAndHoldQr) {
   const GraspObject& box = icr_test::box();
-  IcrSettings s{ContactModel::hard(rat(1, 2), 6), {2140, 2212, 2408, 2646}, rat(1, 2), std::nullopt};
+  IcrSettings s{.model = ContactModel::hard(rat(1, 2), 6), .contacts = {2140, 2212, 2408, 2646}, .alpha = rat(1, 2)};
   s.uncertainty.theta_degrees = 4;
   const IcrResult<Exact> r = independent_contact_regions<Exact>(box, s);
   ASSERT_TRUE(r.minimal.has_value());

@@ -178,7 +178,7 @@ inline std::vector<int> find_nontrivial_paper_grasp(const GraspObject& object, c
     if (std::set<int>(grasp.begin(), grasp.end()).size() != grasp.size()) continue;
     if (float_quality(object, model, grasp) <= 0) continue;
     if (!exact_closure(object, model, grasp).force_closure()) continue;
-    IcrSettings s{model, grasp, alpha, {}, InclusionRule::paper, {}};
+    IcrSettings s{.model = model, .contacts = grasp, .alpha = alpha, .rule = InclusionRule::paper};
     const IcrResult<Exact> r = independent_contact_regions<Exact>(object, s);
     for (const auto& reg : r.nominal.regions)
       if (reg.size() >= 2) return grasp;

@@ -210,7 +210,7 @@ std::string sizes_string(const std::vector<std::vector<int>>& regions) {
 
 IcrSettings settings_for(const ContactModel& m, const std::vector<int>& start, InclusionRule rule,
                          const Exact& alpha = rat(1, 2)) {
-  IcrSettings s{m, start, alpha, {}, rule, {}};
+  IcrSettings s{.model = m, .contacts = start, .alpha = alpha, .rule = rule};
   return s;
 }
 
@@ -336,7 +336,7 @@ TEST(IcrCertification, AbsoluteQrWithGivenCenterAndRho) {
   ASSERT_TRUE(s0.force_closure());
   const Exact qr = rat(1, 20);
   ASSERT_LT(qr * qr, s0.quality_squared);
-  IcrSettings s{m, kBoxStart, {}, qr, InclusionRule::primitive, {}};
+  IcrSettings s{.model = m, .contacts = kBoxStart, .qr = qr, .rule = InclusionRule::primitive};
   const IcrResult<Exact> r = independent_contact_regions<Exact>(object, s);
   EXPECT_EQ(r.qr_squared, rat(1, 400));
   EXPECT_EQ(r.qs_squared, s0.quality_squared);
@@ -578,7 +578,7 @@ TEST(IcrSettingsErrors, RejectsBadQualityAndUncertainty) {
   EXPECT_THROW(run(settings_for(m, kBoxStart, InclusionRule::primitive, rat(3, 2))), InputError);
   EXPECT_THROW(run(settings_for(m, kBoxStart, InclusionRule::primitive, rat(-1, 2))), InputError);
   {
-    IcrSettings s{m, kBoxStart, {}, Exact(10), InclusionRule::primitive, {}};  // Q_r > Q_s
+    IcrSettings s{.model = m, .contacts = kBoxStart, .qr = Exact(10), .rule = InclusionRule::primitive};  // Q_r > Q_s
     EXPECT_THROW(run(s), InputError);
     s.qr = Exact(0);
     EXPECT_THROW(run(s), InputError);

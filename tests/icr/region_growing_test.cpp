@@ -49,7 +49,7 @@ const std::vector<int>& start_of(const GraspObject& object) {
 
 IcrSettings settings(const ContactModel& m, const std::vector<int>& start, InclusionRule rule, const Exact& alpha,
                      const Uncertainty& u = {}) {
-  IcrSettings s{m, start, alpha, {}, rule, u};
+  IcrSettings s{.model = m, .contacts = start, .alpha = alpha, .rule = rule, .uncertainty = u};
   return s;
 }
 

@@ -47,6 +47,9 @@ Vec3<Exact> exact3(const Vec3<double>& v) {
   return {exact_from_double(v[0]), exact_from_double(v[1]), exact_from_double(v[2])};
 }
 
+/// k nearest neighbours, the file's normals taken as inward.
+CloudOptions inward_options(int k) { return {.neighbours = k, .given = CloudNormals::inward}; }
+
 class CloudFiles : public test_support::TempDirTest {
 protected:
   // Expects read_point_cloud to throw FileError at `line` with `part` in the message.
@@ -383,7 +386,7 @@ TEST(CloudContactPoints, KnnGraphMatchesBruteForce) {
     const PointCloud c = random_cloud(rng, n);
     for (int k : {1, 2, 3, 8, 17, 64}) {
       if (static_cast<std::size_t>(k) >= n) continue;
-      const CloudOptions opt{k, CloudNormals::inward};
+      const CloudOptions opt = inward_options(k);
       const auto s = cloud_contact_points<double>(c, opt, nullptr);
       EXPECT_EQ(graph_of(s), brute_force_graph(c.points, k)) << "n " << n << " k " << k;
       check_knn_graph(s, c.points, k);
@@ -408,7 +411,7 @@ TEST(CloudContactPoints, KnnGraphWithDuplicatesAndTies) {
   for (const auto& p : c.points) c.normals.push_back({2.0 - p[0], 2.0 - p[1], 1.5 - p[2]});
   c.normals[0] = {1, 0, 0};
   for (int k : {1, 4, 8, 29, 30, 31, 64}) {
-    const auto s = cloud_contact_points<Exact>(c, CloudOptions{k, CloudNormals::inward}, nullptr);
+    const auto s = cloud_contact_points<Exact>(c, inward_options(k), nullptr);
     check_knn_graph(s, c.points, k);
     if (k == 29) {
       // Each copy's 29 nearest are exactly the other copies (distance 0).
@@ -422,7 +425,7 @@ TEST(CloudContactPoints, KnnGraphWithDuplicatesAndTies) {
   PointCloud two;
   two.points = {{1, 2, 3}, {1, 2, 3}};
   two.normals = {{1, 0, 0}, {-1, 0, 0}};
-  const auto s = cloud_contact_points<double>(two, CloudOptions{1, CloudNormals::inward}, nullptr);
+  const auto s = cloud_contact_points<double>(two, inward_options(1), nullptr);
   EXPECT_EQ(s.neighbours, (std::vector<int>{1, 0}));
   EXPECT_EQ(s.neighbour_offsets, (std::vector<int>{0, 1, 2}));
 }
@@ -431,14 +434,14 @@ TEST(CloudContactPoints, NeighbourCountValidated) {
   std::mt19937_64 rng(7);
   const PointCloud c = random_cloud(rng, 10);
   for (int k : {0, -1, 65, 1000}) {
-    EXPECT_THROW(cloud_contact_points<Exact>(c, CloudOptions{k, CloudNormals::inward}, nullptr), InputError) << k;
-    EXPECT_THROW(cloud_contact_points<double>(c, CloudOptions{k, CloudNormals::inward}, nullptr), InputError) << k;
+    EXPECT_THROW(cloud_contact_points<Exact>(c, inward_options(k), nullptr), InputError) << k;
+    EXPECT_THROW(cloud_contact_points<double>(c, inward_options(k), nullptr), InputError) << k;
   }
-  EXPECT_THROW(cloud_contact_points<double>(c, CloudOptions{10, CloudNormals::inward}, nullptr), InputError);
-  EXPECT_THROW(cloud_contact_points<double>(c, CloudOptions{11, CloudNormals::inward}, nullptr), InputError);
-  EXPECT_NO_THROW(cloud_contact_points<double>(c, CloudOptions{9, CloudNormals::inward}, nullptr));
+  EXPECT_THROW(cloud_contact_points<double>(c, inward_options(10), nullptr), InputError);
+  EXPECT_THROW(cloud_contact_points<double>(c, inward_options(11), nullptr), InputError);
+  EXPECT_NO_THROW(cloud_contact_points<double>(c, inward_options(9), nullptr));
   try {
-    cloud_contact_points<double>(c, CloudOptions{10, CloudNormals::inward}, nullptr);
+    cloud_contact_points<double>(c, inward_options(10), nullptr);
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "neighbours");
     EXPECT_TRUE(contains(e.what(), "smaller than the number of points (10)")) << e.what();
@@ -446,24 +449,24 @@ TEST(CloudContactPoints, NeighbourCountValidated) {
   const std::mt19937_64::result_type seed = 8;
   std::mt19937_64 rng2(seed);
   const PointCloud big = random_cloud(rng2, 100);
-  EXPECT_NO_THROW(cloud_contact_points<double>(big, CloudOptions{64, CloudNormals::inward}, nullptr));
-  EXPECT_THROW(cloud_contact_points<double>(big, CloudOptions{65, CloudNormals::inward}, nullptr), InputError);
+  EXPECT_NO_THROW(cloud_contact_points<double>(big, inward_options(64), nullptr));
+  EXPECT_THROW(cloud_contact_points<double>(big, inward_options(65), nullptr), InputError);
 }
 
 TEST(CloudContactPoints, MalformedCloudRejected) {
   PointCloud c = reference_cloud();
   for (auto& p : c.points) p = {p[0] * 1e-300, 1, 1};
   c.normals.pop_back();
-  EXPECT_THROW(cloud_contact_points<Exact>(c, CloudOptions{1, CloudNormals::inward}, nullptr), InputError);
+  EXPECT_THROW(cloud_contact_points<Exact>(c, inward_options(1), nullptr), InputError);
   PointCloud z;
   z.points = {{0, 0, 1}, {0, 0, -1}, {1, 0, 0}};
   z.normals = {{0, 0, -1}, {0, 0, 0}, {-1, 0, 0}};
-  EXPECT_THROW(cloud_contact_points<double>(z, CloudOptions{1, CloudNormals::inward}, nullptr), InputError);
+  EXPECT_THROW(cloud_contact_points<double>(z, inward_options(1), nullptr), InputError);
   z.normals[1] = {0, 0, std::numeric_limits<double>::infinity()};
-  EXPECT_THROW(cloud_contact_points<double>(z, CloudOptions{1, CloudNormals::inward}, nullptr), InputError);
+  EXPECT_THROW(cloud_contact_points<double>(z, inward_options(1), nullptr), InputError);
   z.normals[1] = {0, 0, 1};
   z.points[2][0] = std::nan("");
-  EXPECT_THROW(cloud_contact_points<double>(z, CloudOptions{1, CloudNormals::inward}, nullptr), InputError);
+  EXPECT_THROW(cloud_contact_points<double>(z, inward_options(1), nullptr), InputError);
 }
 
 TEST(CloudContactPoints, SphereCloudNormalsPointToTheCentroid) {
@@ -518,9 +521,9 @@ TEST(CloudContactPoints, OutwardTakenForInwardThrows) {
   for (const bool exact : {true, false}) {
     try {
       if (exact)
-        cloud_contact_points<Exact>(cloud, CloudOptions{8, CloudNormals::inward}, nullptr);
+        cloud_contact_points<Exact>(cloud, inward_options(8), nullptr);
       else
-        cloud_contact_points<double>(cloud, CloudOptions{8, CloudNormals::inward}, nullptr);
+        cloud_contact_points<double>(cloud, inward_options(8), nullptr);
       ADD_FAILURE() << "outward normals taken as inward were accepted";
     } catch (const GeometryError& e) {
       EXPECT_TRUE(contains(e.what(), "2000 of 2000")) << e.what();
@@ -531,13 +534,13 @@ TEST(CloudContactPoints, OutwardTakenForInwardThrows) {
   PointCloud inward = cloud;
   for (auto& n : inward.normals) n = {-n[0], -n[1], -n[2]};
   try {
-    cloud_contact_points<double>(inward, CloudOptions{8, CloudNormals::outward}, nullptr);
+    cloud_contact_points<double>(inward, CloudOptions{.neighbours = 8, .given = CloudNormals::outward}, nullptr);
     ADD_FAILURE() << "inward normals taken as outward were accepted";
   } catch (const GeometryError& e) {
     EXPECT_TRUE(contains(e.what(), "declare them inward")) << e.what();
   }
   std::vector<std::string> notes;
-  const auto s = cloud_contact_points<double>(inward, CloudOptions{8, CloudNormals::inward}, &notes);
+  const auto s = cloud_contact_points<double>(inward, inward_options(8), &notes);
   EXPECT_EQ(s.normals, inward.normals);
   EXPECT_EQ(notes.size(), 1u);
 }
@@ -573,9 +576,9 @@ TEST(CloudContactPoints, OrientationDecidedExactlyNearTangent) {
     auto run = [&](std::vector<std::string>& notes) {
       notes.clear();
       if (exact)
-        cloud_contact_points<Exact>(c, CloudOptions{1, CloudNormals::inward}, &notes);
+        cloud_contact_points<Exact>(c, inward_options(1), &notes);
       else
-        cloud_contact_points<double>(c, CloudOptions{1, CloudNormals::inward}, &notes);
+        cloud_contact_points<double>(c, inward_options(1), &notes);
     };
     std::vector<std::string> notes;
     c.normals[4] = {3, -1, 0};  // tangent: not "away"

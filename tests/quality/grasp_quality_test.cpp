@@ -43,7 +43,7 @@ TEST(Certifies, OnlyInnerInteriorAndOuterNonInteriorProveAnything) {
 
 GraspQuality quality(const GraspObject& object, const std::vector<int>& contacts, const ContactModel& model,
                      QualityLinearisation lin, Arithmetic mode = Arithmetic::filtered) {
-  GraspQualitySettings s{model, lin, {}, mode};
+  GraspQualitySettings s{.model = model, .linearisation = lin, .arithmetic = mode};
   return grasp_quality(object, contacts, s);
 }
 
@@ -142,7 +142,9 @@ TEST(GraspQuality, ExactFilteredAndFloatAgreeAndFloatCertifiesNothing) {
 }
 
 TEST(GraspQuality, UncertaintyOnlyWithTheInnerLinearisation) {
-  GraspQualitySettings s{ContactModel::hard(rat(1, 2), 8), QualityLinearisation::sandwich, {}, Arithmetic::filtered};
+  GraspQualitySettings s{.model = ContactModel::hard(rat(1, 2), 8),
+                         .linearisation = QualityLinearisation::sandwich,
+                         .arithmetic = Arithmetic::filtered};
   s.uncertainty.theta_degrees = 5;
   EXPECT_THROW(grasp_quality(box(), {2140, 2212, 2408, 2646}, s), InputError);
   s.linearisation = QualityLinearisation::inner;
@@ -159,7 +161,7 @@ TEST(GraspQuality, UncertaintyOnlyWithTheInnerLinearisation) {
 TEST(GraspQuality, NormalUncertaintyScalesTheMinimalModel) {
   const ContactModel m = ContactModel::hard(rat(1, 2), 8);
   const std::vector<int> grasp{2140, 2212, 2408, 2646};
-  GraspQualitySettings s{m, QualityLinearisation::inner, {}, Arithmetic::filtered};
+  GraspQualitySettings s{.model = m, .linearisation = QualityLinearisation::inner, .arithmetic = Arithmetic::filtered};
   s.uncertainty.theta_degrees = 10;
   const GraspQuality g = grasp_quality(box(), grasp, s);
   const ContactModel& used = g.inner->model;

@@ -246,7 +246,7 @@ TEST(Synthesis, RejectsInvalidSettings) {
   const GraspObject cube = object_of(data("cube.off"));
   const ContactModel model = hard(1, 2, 4);
   auto with = [&](auto change) {
-    SynthesisSettings s{model, 3};
+    SynthesisSettings s{.model = model, .fingers = 3};
     change(s);
     return s;
   };
@@ -262,7 +262,7 @@ TEST(Synthesis, RejectsInvalidSettings) {
   EXPECT_THROW(synthesize(cube, with([](auto& s) { s.initial = {0, 1, 1}; })), InputError);
   EXPECT_THROW(synthesize(cube, with([](auto& s) { s.initial = {0, 1, 12}; })), InputError);
   // All 12 points is allowed (one grasp exists).
-  SynthesisSettings all{model, 12};
+  SynthesisSettings all{.model = model, .fingers = 12};
   all.restarts = 2;
   const auto r = synthesize(cube, all);
   ASSERT_EQ(r.grasps.size(), 1u) << r.message;
@@ -279,7 +279,7 @@ TEST(Synthesis, CubeThreeFingersReachesBruteForceOptimum) {
   const BruteForce bf = brute_force(cube, model, 3);
   ASSERT_GT(bf.force_closure, 0u);
   ASSERT_GT(bf.best_q2, 0);
-  SynthesisSettings s{model, 3};
+  SynthesisSettings s{.model = model, .fingers = 3};
   s.restarts = 16;
   const SynthesisResult r = synthesize(cube, s);
   expect_certified_local_optima(cube, model, r, 3);
@@ -290,7 +290,7 @@ TEST(Synthesis, CubeThreeFingersReachesBruteForceOptimum) {
   // the climb must lead them there).
   int found = 0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    SynthesisSettings one{model, 3};
+    SynthesisSettings one{.model = model, .fingers = 3};
     one.restarts = 1;
     one.seed = seed;
     const SynthesisResult r1 = synthesize(cube, one);
@@ -307,7 +307,7 @@ TEST(Synthesis, CubeFourFingersReachesBruteForceOptimum) {
   const ContactModel model = hard(1, 2, 4);
   const BruteForce bf = brute_force(cube, model, 4);
   ASSERT_GT(bf.best_q2, 0);
-  SynthesisSettings s{model, 4};
+  SynthesisSettings s{.model = model, .fingers = 4};
   s.restarts = 16;
   s.seed = 3;
   const SynthesisResult r = synthesize(cube, s);
@@ -323,7 +323,7 @@ TEST(Synthesis, IcosahedronThreeFingersReachesBruteForceOptimum) {
   const ContactModel model = hard(1, 2, 4);
   const BruteForce bf = brute_force(ico, model, 3);
   ASSERT_GT(bf.best_q2, 0);
-  SynthesisSettings s{model, 3};
+  SynthesisSettings s{.model = model, .fingers = 3};
   s.restarts = 16;
   s.seed = 11;
   const SynthesisResult r = synthesize(ico, s);
@@ -331,7 +331,7 @@ TEST(Synthesis, IcosahedronThreeFingersReachesBruteForceOptimum) {
   EXPECT_EQ(r.grasps[0].exact.quality_squared, bf.best_q2);
   // Every returned grasp with one restart is at most the optimum, and a local optimum.
   for (std::uint64_t seed : {21u, 22u, 23u}) {
-    SynthesisSettings one{model, 3};
+    SynthesisSettings one{.model = model, .fingers = 3};
     one.restarts = 1;
     one.seed = seed;
     const SynthesisResult r1 = synthesize(ico, one);
@@ -367,7 +367,7 @@ TEST(Synthesis, IcosphereFourFingersLocalOptimaAndSpacing) {
   const GraspObject sphere = object_of(icosphere(1), "synth_icosphere1.off");
   ASSERT_EQ(sphere.num_points(), 80u);
   const ContactModel model = hard(1, 2, 4);
-  SynthesisSettings s{model, 4};
+  SynthesisSettings s{.model = model, .fingers = 4};
   s.restarts = 6;
   s.best = 2;
   s.min_spacing = 2;
@@ -384,7 +384,7 @@ TEST(Synthesis, CylinderSoftFingerLocalOptimum) {
   const GraspObject cyl = object_of(cylinder(8), "synth_cylinder8.off");
   ASSERT_EQ(cyl.num_points(), 32u);
   const ContactModel model = ContactModel::sfl(Exact(3, 10), Exact(1, 10), 4);
-  SynthesisSettings s{model, 3};
+  SynthesisSettings s{.model = model, .fingers = 3};
   s.restarts = 4;
   s.seed = 5;
   const SynthesisResult r = synthesize(cyl, s);
@@ -396,7 +396,7 @@ TEST(Synthesis, CylinderSoftFingerLocalOptimum) {
 TEST(Synthesis, SameSeedSameResultDifferentSeedsValid) {
   const GraspObject sphere = object_of(icosphere(1), "synth_icosphere1_det.off");
   const ContactModel model = hard(1, 2, 4);
-  SynthesisSettings s{model, 3};
+  SynthesisSettings s{.model = model, .fingers = 3};
   s.restarts = 3;
   s.seed = 42;
   s.best = 2;
@@ -415,7 +415,7 @@ TEST(Synthesis, SameSeedSameResultDifferentSeedsValid) {
 
   std::set<std::vector<int>> distinct;
   for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
-    SynthesisSettings t{model, 3};
+    SynthesisSettings t{.model = model, .fingers = 3};
     t.restarts = 1;
     t.seed = seed;
     const SynthesisResult r = synthesize(sphere, t);
@@ -444,7 +444,7 @@ TEST(Synthesis, InitialGraspIsImprovedNotWorsened) {
     if (q > 0 && (start.empty() || q < start_q)) start = c, start_q = q;
   }
   ASSERT_FALSE(start.empty());
-  SynthesisSettings s{model, 3};
+  SynthesisSettings s{.model = model, .fingers = 3};
   s.restarts = 1;
   s.initial = start;
   const SynthesisResult r = synthesize(sphere, s);
@@ -472,7 +472,7 @@ TEST(Synthesis, InitialGraspIsImprovedNotWorsened) {
 
 TEST(Synthesis, NoForceClosureGivesMessageQuickly) {
   const GraspObject sphere = object_of(icosphere(1), "synth_icosphere1_nofc.off");
-  SynthesisSettings s{hard(1, 1000, 8), 2};
+  SynthesisSettings s{.model = hard(1, 1000, 8), .fingers = 2};
   s.restarts = 20;
   const auto t0 = Clock::now();
   const SynthesisResult r = synthesize(sphere, s);
@@ -487,7 +487,7 @@ TEST(Synthesis, NoForceClosureGivesMessageQuickly) {
 
 TEST(Synthesis, TimeBudgetBoundsTheSearch) {
   const GraspObject box = object_of(data("box.off"));
-  SynthesisSettings s{hard(1, 2, 8), 4};
+  SynthesisSettings s{.model = hard(1, 2, 8), .fingers = 4};
   s.restarts = 100000;
   s.max_iterations = 100000;
   s.time_budget_seconds = 0.5;
@@ -506,7 +506,7 @@ TEST(Synthesis, TimeBudgetBoundsTheSearch) {
 // restarts, as without a budget, instead of reporting an overflowed deadline as exhausted.
 TEST(Synthesis, HugeTimeBudgetIsNoLimit) {
   const GraspObject cube = object_of(data("cube.off"));
-  SynthesisSettings s{hard(1, 2, 4), 3};
+  SynthesisSettings s{.model = hard(1, 2, 4), .fingers = 3};
   s.restarts = 2;
   for (double budget : {1e10, 1e300}) {
     s.time_budget_seconds = budget;
@@ -519,7 +519,7 @@ TEST(Synthesis, HugeTimeBudgetIsNoLimit) {
 
 TEST(Synthesis, ProgressIsReported) {
   const GraspObject cube = object_of(data("cube.off"));
-  SynthesisSettings s{hard(1, 2, 4), 3};
+  SynthesisSettings s{.model = hard(1, 2, 4), .fingers = 3};
   s.restarts = 4;
   std::vector<std::array<double, 3>> calls;
   const SynthesisResult r = synthesize(cube, s, [&](int restart, int iteration, double best) {
