@@ -1,13 +1,14 @@
 #pragma once
-// The closed set of arithmetic modes (design.md section 5) and exact rational parsing/printing
-// (design.md section 8).
-//
-//   Exact = mpq_class  every decision in GMP rationals; the certified path, no tolerance.
-//   Float = double     the same algorithms in double; qhull-class speed, no certificate.
-// The `filtered` mode computes Exact values: each sign is first evaluated in double with a
-// proven error bound and only decided in rationals when that bound does not settle it.
-//
-// Algorithms are templates over the scalar type T with explicit instantiations for both in src/.
+/// @file
+/// The closed set of arithmetic modes (design.md section 5) and exact rational parsing/printing
+/// (design.md section 8).
+///
+///   Exact = mpq_class  every decision in GMP rationals; the certified path, no tolerance.
+///   Float = double     the same algorithms in double; qhull-class speed, no certificate.
+/// The `filtered` mode computes Exact values: each sign is first evaluated in double with a
+/// proven error bound and only decided in rationals when that bound does not settle it.
+///
+/// Algorithms are templates over the scalar type T with explicit instantiations for both in src/.
 
 #include <gmpxx.h>
 
@@ -16,6 +17,8 @@
 #include <string_view>
 #include <type_traits>
 
+#include "certgrasp/enum_names.hpp"
+
 namespace certgrasp {
 
 using Exact = mpq_class;
@@ -23,10 +26,15 @@ using Float = double;
 
 enum class Arithmetic { exact, filtered, floating };
 
-/// "exact", "filtered" or "float".
-std::string to_string(Arithmetic a);
+/// Names "exact", "filtered" and "float" (to_string(Arithmetic)).
+template <>
+struct EnumNames<Arithmetic> {
+  static constexpr std::string_view field = "arith";
+  static constexpr std::array<EnumName<Arithmetic>, 3> names{{
+      {Arithmetic::exact, "exact"}, {Arithmetic::filtered, "filtered"}, {Arithmetic::floating, "float"}}};
+};
 /// Parses "exact", "filtered" or "float"; throws InputError otherwise.
-Arithmetic parse_arithmetic(std::string_view text);
+inline Arithmetic parse_arithmetic(std::string_view text) { return parse_enum<Arithmetic>(text); }
 /// True for the modes whose answers are certified (exact and filtered: Exact values).
 inline bool is_certified(Arithmetic a) { return a != Arithmetic::floating; }
 

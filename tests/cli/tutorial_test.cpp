@@ -13,6 +13,8 @@
 #include <sstream>
 #include <string>
 
+#include "support/temp_dir.hpp"
+
 #define main certgrasp_tutorial_main
 // [tutorial]
 #include <iostream>
@@ -32,7 +34,7 @@ int main() {
   const GraspObject object = GraspObject::from_mesh(read_mesh("data/box.off"));
   const ContactModel model = ContactModel::hard(parse_rational("1/2"), 8);
 
-  const SynthesisSettings search{model, 4};  // 4 fingers, seed 1, 8 restarts
+  const SynthesisSettings search{.model = model, .fingers = 4};  // 4 fingers, seed 1, 8 restarts
   const std::vector<int> contacts = synthesize(object, search).grasps.at(0).contacts;
 
   const WrenchSet<Exact> w = primitive_wrenches(object.contacts<Exact>(contacts), model,
@@ -41,7 +43,7 @@ int main() {
   std::cout << to_string(q.status) << ", Q = " << format_double(q.quality)
             << ", Q^2 = " << to_string(q.quality_squared) << "\n";
 
-  IcrSettings settings{model, contacts};
+  IcrSettings settings{.model = model, .contacts = contacts};
   settings.alpha = parse_rational("1/5");
   const IcrResult<Exact> icr = independent_contact_regions<Exact>(object, settings);
   std::cout << "Q_r = " << format_double(icr.qr) << ", faces per region:";
@@ -82,10 +84,8 @@ TEST(Tutorial, CppSnippetIsTheTutorials) {
 }
 
 TEST(Tutorial, CppSnippetRunsAndPrintsWhatTheTutorialSays) {
-  const std::string tmpl_text = (fs::temp_directory_path() / "certgrasp-tutorial-XXXXXX").string();
-  std::string tmpl = tmpl_text;
-  ASSERT_NE(::mkdtemp(tmpl.data()), nullptr);
-  const fs::path dir = tmpl;
+  const certgrasp::test_support::TempDirectory scratch("certgrasp-tutorial");
+  const fs::path& dir = scratch.path();
   fs::create_directory_symlink(fs::path(CERTGRASP_SOURCE_DIR) / "data", dir / "data");
   const fs::path old = fs::current_path();
   fs::current_path(dir);
@@ -94,8 +94,6 @@ TEST(Tutorial, CppSnippetRunsAndPrintsWhatTheTutorialSays) {
   const std::string out = testing::internal::GetCapturedStdout();
   const bool ply = fs::is_regular_file(dir / "regions.ply");
   fs::current_path(old);
-  std::error_code ec;
-  fs::remove_all(dir, ec);
   EXPECT_EQ(code, 0);
   EXPECT_TRUE(ply);
   // The values the tutorial states; Q and Q_r to 1e-12 (their last bits may move with the generator).

@@ -1,16 +1,18 @@
 #pragma once
-// Search zones of Algorithm 1 (paper step 4a, design.md section 4) and the exact zone tests.
-//
-// A facet k of CH(W) is a . x = b with a pointing out of the hull; its zone half-space is
-// H_k = {x : a . x > Q_r |a|}, decided without roots as a . x > 0 and (a . x)^2 > Q_r^2 |a|^2.
-// Under position uncertainty dp the robust half-space is
-// {x : a . x - (dp |f| / rho) |a_tau| > Q_r |a|}, f the force part of x and a_tau the torque part
-// of a, decided exactly as A > sqrt(X) + sqrt(Y) <=> A > 0, D = A^2 - X - Y > 0, D^2 > 4 X Y.
+/// @file
+/// Search zones of Algorithm 1 (paper step 4a, design.md section 4) and the exact zone tests.
+///
+/// A facet k of CH(W) is a . x = b with a pointing out of the hull; its zone half-space is
+/// H_k = {x : a . x > Q_r |a|}, decided without roots as a . x > 0 and (a . x)^2 > Q_r^2 |a|^2.
+/// Under position uncertainty dp the robust half-space is
+/// {x : a . x - (dp |f| / rho) |a_tau| > Q_r |a|}, f the force part of x and a_tau the torque part
+/// of a, decided exactly as A > sqrt(X) + sqrt(Y) <=> A > 0, D = A^2 - X - Y > 0, D^2 > 4 X Y.
 
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "certgrasp/enum_names.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
 #include "certgrasp/wrench.hpp"
 
@@ -20,8 +22,15 @@ enum class InclusionRule {
   primitive,  ///< every primitive zone S_ij holds a wrench of the point (default, larger regions)
   paper       ///< one wrench of the point in S_i = intersection of H_k over F(i) (Algorithm 1, 4d)
 };
-std::string to_string(InclusionRule r);
-InclusionRule parse_inclusion_rule(std::string_view text);
+/// Names "primitive" and "paper" (to_string(InclusionRule)).
+template <>
+struct EnumNames<InclusionRule> {
+  static constexpr std::string_view field = "rule";
+  static constexpr std::array<EnumName<InclusionRule>, 2> names{{
+      {InclusionRule::primitive, "primitive"}, {InclusionRule::paper, "paper"}}};
+};
+/// Parses "primitive" or "paper"; throws InputError otherwise.
+inline InclusionRule parse_inclusion_rule(std::string_view text) { return parse_enum<InclusionRule>(text); }
 
 /// The zones of one contact i: F(i) as indices into SearchZones::facets, and one primitive zone
 /// per primitive wrench of contact i on the hull boundary, as indices into `facets` (local).

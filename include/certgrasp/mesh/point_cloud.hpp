@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "certgrasp/arithmetic.hpp"
+#include "certgrasp/enum_names.hpp"
 #include "certgrasp/mesh/contact_points.hpp"
 #include "certgrasp/vec3.hpp"
 
@@ -52,10 +53,15 @@ enum class CloudNormals {
   outward  ///< normals point out of the object (the usual convention): negated
 };
 
+/// Names "inward" and "outward" (to_string(CloudNormals)).
+template <>
+struct EnumNames<CloudNormals> {
+  static constexpr std::string_view field = "cloud-normals";
+  static constexpr std::array<EnumName<CloudNormals>, 2> names{{
+      {CloudNormals::inward, "inward"}, {CloudNormals::outward, "outward"}}};
+};
 /// Parses "inward" or "outward"; throws InputError otherwise.
-CloudNormals parse_cloud_normals(std::string_view text);
-/// "inward" or "outward".
-std::string to_string(CloudNormals normals);
+inline CloudNormals parse_cloud_normals(std::string_view text) { return parse_enum<CloudNormals>(text); }
 
 struct CloudOptions {
   int neighbours = 8;                          ///< k of the k-nearest-neighbour graph, [1, 64]
@@ -76,7 +82,7 @@ struct CloudOptions {
 /// Orientation check: with c = cloud_centroid(cloud) (exact; signs decided exactly, a double
 /// filter with exact fallback), a point is "away" when its inward normal n has n . (c - p) < 0.
 /// If more than half of the points are away, throws GeometryError (the normals look like the
-/// opposite orientation: use the other --cloud-normals value). Otherwise, if some are, a note
+/// opposite orientation: give the other CloudNormals value). Otherwise, if some are, a note
 /// gives their count (expected on non-convex objects).
 ///
 /// Appends to *notes (when not null) that cloud normals are taken as given (not exact) and the
@@ -93,7 +99,7 @@ ContactPointSet<T> cloud_contact_points(const PointCloud& cloud, const CloudOpti
 /// The paper (and design.md section 1, for meshes) uses the object's centre of mass. A cloud has
 /// no solid, hence no centre of mass; the mean of the sample points is the substitute (it equals
 /// the centre of mass only for suitably uniform samples of suitably symmetric objects). Users
-/// who know the centre of mass should give it explicitly (--center). Throws GeometryError for an
+/// who know the centre of mass should give it (ObjectOptions::center). Throws GeometryError for an
 /// empty cloud and InputError for a non-finite coordinate.
 Vec3<Exact> cloud_centroid(const PointCloud& cloud);
 
