@@ -4,7 +4,6 @@
 #include "certgrasp/report/region_ply.hpp"
 
 #include <gtest/gtest.h>
-#include <stdlib.h>
 
 #include <filesystem>
 #include <fstream>
@@ -14,26 +13,14 @@
 #include "certgrasp/errors.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
 #include "certgrasp/mesh/point_cloud.hpp"
+#include "support/temp_dir.hpp"
 
 namespace certgrasp::report {
 namespace {
 
 namespace fs = std::filesystem;
 
-class RegionPly : public ::testing::Test {
-protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/certgrasp-region-ply-XXXXXX";
-    ASSERT_NE(::mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string path(const std::string& name) const { return dir_ + "/" + name; }
-  std::string dir_;
-};
+using RegionPly = test_support::TempDirTest;
 
 /// The colours of the records of `element` (the last three integers of each record line).
 std::vector<Rgb> element_colors(const std::string& file, const std::string& element) {

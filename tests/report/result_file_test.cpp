@@ -3,13 +3,13 @@
 #include "certgrasp/report/result_file.hpp"
 
 #include <gtest/gtest.h>
-#include <stdlib.h>
 
 #include <filesystem>
 #include <fstream>
 
 #include "certgrasp/errors.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
+#include "support/temp_dir.hpp"
 
 namespace certgrasp::report {
 namespace {
@@ -108,27 +108,10 @@ TEST(ResultFile, MalformedFieldsAreRefused) {
   expect_refused({{"command", "grasp"}, {"grasps", {{{"contacts", "1"}}}}}, "grasps[0].contacts");
 }
 
-class ResultFileOnDisk : public ::testing::Test {
-protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/certgrasp-result-file-XXXXXX";
-    ASSERT_NE(::mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string write(const std::string& name, const std::string& text) const {
-    const std::string p = dir_ + "/" + name;
-    std::ofstream(p) << text;
-    return p;
-  }
-  std::string dir_;
-};
+using ResultFileOnDisk = test_support::TempDirTest;
 
 TEST_F(ResultFileOnDisk, UnreadableOrNotJson) {
-  EXPECT_THROW(read_result_file(dir_ + "/missing.json"), FileError);
+  EXPECT_THROW(read_result_file(path("missing.json")), FileError);
   const std::string p = write("garbage.json", "{\"command\": ");
   try {
     read_result_file(p);
@@ -147,10 +130,10 @@ TEST_F(ResultFileOnDisk, ObjectIsRebuiltAsComputedAndChecked) {
   EXPECT_EQ(object.center(), *r.center);
 
   // A relative object path is found beside the result file.
-  fs::copy_file(kBox, dir_ + "/box.off");
+  fs::copy_file(kBox, path("box.off"));
   Json relative = document();
   relative["mesh"] = "box.off";
-  EXPECT_EQ(read_result_file(write("rel.json", relative.dump())).resolved_object_path(), dir_ + "/box.off");
+  EXPECT_EQ(read_result_file(write("rel.json", relative.dump())).resolved_object_path(), path("box.off"));
 
   Json wrong_size = document();
   wrong_size["num_points"] = 5;
