@@ -2,29 +2,25 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <type_traits>
+#include <utility>
 
 #include "certgrasp/errors.hpp"
+#include "contact/generator.hpp"
 
 namespace certgrasp {
 
-namespace {
+namespace internal {
 
-// k = 1 / max_i |N_i|, exact: k N has largest |component| exactly 1, so |k N|^2 lies in [1, 3]
-// and the double roundings below stay in range for any mesh scale. k scales exactly with the
-// mesh (N -> s^2 N gives k N unchanged), so the primitives of a scaled mesh are those of the
-// unscaled one for every scale s, not only powers of two. The direction is unchanged.
-Exact unit_max_factor(const Vec3<Exact>& n) {
-  Exact m = abs(n[0]);
-  for (int i = 1; i < 3; ++i)
-    if (abs(n[i]) > m) m = abs(n[i]);
-  return Exact(1) / m;
-}
+Interval enclose(const Exact& q) { return Interval(round_down(q), round_up(q)); }
+
+namespace {
 
 inline Exact magnitude(const Exact& x) { return abs(x); }
 inline double magnitude(double x) { return std::fabs(x); }
 
 template <class T>
-int smallest_axis(const Vec3<T>& n) {
+int first_smallest_axis(const Vec3<T>& n) {
   int a = 0;
   for (int i = 1; i < 3; ++i)
     if (magnitude(n[i]) < magnitude(n[a])) a = i;
@@ -32,6 +28,125 @@ int smallest_axis(const Vec3<T>& n) {
 }
 
 }  // namespace
+
+// k = 1 / max_i |N_i|, exact: k N has largest |component| exactly 1, so |k N|^2 lies in [1, 3]
+// and the double roundings stay in range for any mesh scale. k scales exactly with the mesh
+// (N -> s^2 N gives k N unchanged), so the primitives of a scaled mesh are those of the unscaled
+// one for every scale s, not only powers of two. The direction is unchanged.
+std::optional<Exact> ExactRoots::range_factor(const Vec3<Exact>& normal) {
+  if (sgn(squared_norm(normal)) == 0) throw GeometryError("contact normal is zero (degenerate face)");
+  Exact m = abs(normal[0]);
+  for (int i = 1; i < 3; ++i)
+    if (abs(normal[i]) > m) m = abs(normal[i]);
+  return Exact(1) / m;
+}
+
+std::optional<int> ExactRoots::smallest_axis(const Vec3<Exact>& N) { return first_smallest_axis(N); }
+
+std::optional<double> FloatRoots::range_factor(const Vec3<double>& normal) {
+  if (!(squared_norm(normal) > 0)) throw GeometryError("contact normal is zero (degenerate face)");
+  return 1.0;
+}
+
+std::optional<int> FloatRoots::smallest_axis(const Vec3<double>& N) { return first_smallest_axis(N); }
+
+std::optional<Interval> IntervalRoots::range_factor(const Vec3<Interval>& normal) {
+  Interval m = CGAL::abs(normal[0]);
+  for (int i = 1; i < 3; ++i) m = CGAL::max(m, CGAL::abs(normal[i]));
+  if (!(m.inf() > 0)) return std::nullopt;
+  return 1 / m;
+}
+
+std::optional<int> IntervalRoots::smallest_axis(const Vec3<Interval>& N) {
+  // The exact choice is the first index of the smallest |N_i|: certified when the candidate is
+  // strictly below every earlier index and at most every later one, for the whole intervals.
+  int axis = 0;
+  for (int i = 1; i < 3; ++i)
+    if (CGAL::abs(N[i]).sup() < CGAL::abs(N[axis]).inf()) axis = i;
+  for (int i = 0; i < 3; ++i) {
+    if (i == axis) continue;
+    const Interval ai = CGAL::abs(N[axis]), bi = CGAL::abs(N[i]);
+    const bool ok = i < axis ? ai.sup() < bi.inf() : ai.sup() <= bi.inf();
+    if (!ok) return std::nullopt;
+  }
+  return axis;
+}
+
+template <class P>
+std::optional<GeneratedPrimitives<typename P::Scalar>> generate_primitives(
+    const Vec3<typename P::Scalar>& normal, [[maybe_unused]] const ContactModel& model,
+    const GeneratorTerms<typename P::Scalar>& terms) {
+  using S = typename P::Scalar;
+  const std::optional<S> k = P::range_factor(normal);
+  if (!k) return std::nullopt;
+  const Vec3<S> N = *k * normal;
+  const S s = squared_norm(N);
+  const bool inner = terms.inner;
+
+  // n = q N: q <= 1/|N| (inner: f.n_hat <= 1) or q >= 1/|N| (outer: height h >= 1).
+  const S q = inner ? P::inv_sqrt_down(s) : P::inv_sqrt_up(s);
+  const S h2 = P::height_squared(q, s);  // h^2, h = n . n_hat
+  const Vec3<S> n = q * N;
+
+  const std::optional<int> axis = P::smallest_axis(N);
+  if (!axis) return std::nullopt;
+  Vec3<S> e{S(0), S(0), S(0)};
+  e[*axis] = S(1);
+  const Vec3<S> T1 = cross(N, e);
+  const Vec3<S> T2 = cross(N, T1);
+  const S t1s = squared_norm(T1), t2s = squared_norm(T2);
+  // inner: |u_i| <= 1; outer: |u_i| >= h, i.e. q_i^2 |T_i|^2 / h^2 >= 1.
+  const S q1 = inner ? P::inv_sqrt_down(t1s) : P::inv_sqrt_up(t1s / h2);
+  const S q2 = inner ? P::inv_sqrt_down(t2s) : P::inv_sqrt_up(t2s / h2);
+  const Vec3<S> u1 = q1 * T1, u2 = q2 * T2;
+
+  // inner: lambda^2 <= h^2 gives every model's inequality (design.md section 2);
+  // outer: the model's proven growth factor Lambda.
+  const S scale = inner ? P::sqrt_down(h2) : terms.outer_scale;
+  // Normal uncertainty: every primitive shrunk by the model's force scale s <= 1, so that
+  // f.n' <= 1 for every admissible true normal n' (design.md section 7).
+  const S& shrink = terms.shrink;
+  if constexpr (P::proves) {
+    CERTGRASP_ASSERT(dot(u1, N) == 0 && dot(u2, N) == 0 && dot(u1, u2) == 0, "frame not orthogonal");
+    if (inner) {
+      CERTGRASP_ASSERT(h2 <= 1 && q1 * q1 * t1s <= 1 && q2 * q2 * t2s <= 1 && scale * scale <= h2,
+                       "inner frame bounds");
+    } else {
+      CERTGRASP_ASSERT(h2 >= 1 && q1 * q1 * t1s >= h2 && q2 * q2 * t2s >= h2 && scale >= 1,
+                       "outer frame bounds");
+    }
+    CERTGRASP_ASSERT(sgn(shrink) > 0 && shrink <= 1 && (inner || shrink == 1), "force scale");
+  }
+
+  GeneratedPrimitives<S> out;
+  const S tangential = terms.mu * scale;
+  const S torsional = terms.mu_t * scale * q;
+  out.forces.reserve(terms.sphere.size());
+  out.torsion.reserve(terms.sphere.size());
+  for (const auto& sp : terms.sphere) {
+    const Vec3<S> f = shrink * (n + tangential * (sp[0] * u1 + sp[1] * u2));
+    const S t = shrink * torsional * sp[2];
+    if constexpr (P::proves) {
+      if (inner) {
+        CERTGRASP_ASSERT(primitive_inside_ideal_set(N, f, t, model),
+                         "inner primitive outside the ideal contact set");
+      }
+    }
+    out.forces.push_back(f);
+    out.torsion.push_back(S(t * *k));  // t N = (t k) normal
+  }
+  out.mu_scale = scale;
+  return out;
+}
+
+template std::optional<GeneratedPrimitives<Exact>> generate_primitives<ExactRoots>(
+    const Vec3<Exact>&, const ContactModel&, const GeneratorTerms<Exact>&);
+template std::optional<GeneratedPrimitives<double>> generate_primitives<FloatRoots>(
+    const Vec3<double>&, const ContactModel&, const GeneratorTerms<double>&);
+template std::optional<GeneratedPrimitives<Interval>> generate_primitives<IntervalRoots>(
+    const Vec3<Interval>&, const ContactModel&, const GeneratorTerms<Interval>&);
+
+}  // namespace internal
 
 bool primitive_inside_ideal_set(const Vec3<Exact>& normal, const Vec3<Exact>& force,
                                 const Exact& torsion_factor, const ContactModel& model) {
@@ -59,91 +174,30 @@ bool primitive_inside_ideal_set(const Vec3<Exact>& normal, const Vec3<Exact>& fo
   return false;
 }
 
-template <>
-ContactPrimitives<Exact> contact_primitives<Exact>(const Vec3<Exact>& normal,
-                                                   const ContactModel& model) {
-  if (sgn(squared_norm(normal)) == 0) throw GeometryError("contact normal is zero (degenerate face)");
-  const Exact k = unit_max_factor(normal);
-  const Vec3<Exact> N = k * normal;
-  const Exact s = squared_norm(N);
-  const bool inner = model.linearisation() == Linearisation::inner;
+namespace {
 
-  // n = q N: q <= 1/|N| (inner: f.n_hat <= 1) or q >= 1/|N| (outer: height h >= 1).
-  const Exact q = inner ? inv_sqrt_down(s) : inv_sqrt_up(s);
-  const Exact h2 = q * q * s;  // h^2, h = n . n_hat
-  const Vec3<Exact> n = q * N;
-
-  Vec3<Exact> axis{0, 0, 0};
-  axis[smallest_axis(N)] = 1;
-  const Vec3<Exact> T1 = cross(N, axis);
-  const Vec3<Exact> T2 = cross(N, T1);
-  const Exact t1s = squared_norm(T1), t2s = squared_norm(T2);
-  // inner: |u_i| <= 1; outer: |u_i| >= h.
-  const Exact q1 = inner ? inv_sqrt_down(t1s) : sqrt_up(h2 / t1s);
-  const Exact q2 = inner ? inv_sqrt_down(t2s) : sqrt_up(h2 / t2s);
-  const Vec3<Exact> u1 = q1 * T1, u2 = q2 * T2;
-  CERTGRASP_ASSERT(dot(u1, N) == 0 && dot(u2, N) == 0 && dot(u1, u2) == 0, "frame not orthogonal");
-
-  // inner: lambda^2 <= h^2 gives every model's inequality (design.md section 2);
-  // outer: the model's proven growth factor Lambda.
-  const Exact scale = inner ? sqrt_down(h2) : model.outer_scale();
-  if (inner) {
-    CERTGRASP_ASSERT(h2 <= 1 && q1 * q1 * t1s <= 1 && q2 * q2 * t2s <= 1 && scale * scale <= h2,
-                     "inner frame bounds");
-  } else {
-    CERTGRASP_ASSERT(h2 >= 1 && q1 * q1 * t1s >= h2 && q2 * q2 * t2s >= h2 && scale >= 1,
-                     "outer frame bounds");
-  }
-
-  ContactPrimitives<Exact> out;
-  const Exact tangential = model.mu() * scale;
-  const Exact torsional = model.mu_torsion() * scale * q;
-  // Normal uncertainty: every primitive shrunk by the model's force scale s <= 1, so that
-  // f.n' <= 1 for every admissible true normal n' (design.md section 7).
-  const Exact& shrink = model.force_scale();
-  CERTGRASP_ASSERT(sgn(shrink) > 0 && shrink <= 1 && (inner || shrink == 1), "force scale");
-  for (const auto& sp : model.sphere_points()) {
-    Vec3<Exact> f = n + tangential * (sp[0] * u1 + sp[1] * u2);
-    Exact t = torsional * sp[2];
-    if (shrink != 1) {
-      f = shrink * f;
-      t *= shrink;
-    }
-    if (inner) {
-      CERTGRASP_ASSERT(primitive_inside_ideal_set(N, f, t, model),
-                       "inner primitive outside the ideal contact set");
-    }
-    out.forces.push_back(f);
-    out.torsion.push_back(Exact(t * k));  // t N = (t k) normal
-  }
-  out.mu_scale = scale;
+/// The public shape of the generator's output for T = Exact or Float.
+template <class P>
+ContactPrimitives<typename P::Scalar> public_primitives(const Vec3<typename P::Scalar>& normal,
+                                                        const ContactModel& model,
+                                                        const internal::GeneratorTerms<typename P::Scalar>& terms) {
+  auto g = internal::generate_primitives<P>(normal, model, terms);
+  CERTGRASP_ASSERT(g.has_value(), "exact and float generators always decide");
+  ContactPrimitives<typename P::Scalar> out;
+  out.forces = std::move(g->forces);
+  out.torsion = std::move(g->torsion);
+  out.mu_scale = Exact(g->mu_scale);
   return out;
 }
 
-template <>
-ContactPrimitives<Float> contact_primitives<Float>(const Vec3<Float>& N, const ContactModel& model) {
-  const double s = squared_norm(N);
-  if (!(s > 0)) throw GeometryError("contact normal is zero (degenerate face)");
-  const bool inner = model.linearisation() == Linearisation::inner;
-  const double q = 1.0 / std::sqrt(s);
-  const Vec3<double> n = q * N;
-  Vec3<double> axis{0, 0, 0};
-  axis[smallest_axis(N)] = 1;
-  const Vec3<double> T1 = cross(N, axis);
-  const Vec3<double> T2 = cross(N, T1);
-  const Vec3<double> u1 = (1.0 / std::sqrt(squared_norm(T1))) * T1;
-  const Vec3<double> u2 = (1.0 / std::sqrt(squared_norm(T2))) * T2;
-  const double scale = inner ? 1.0 : to_double(model.outer_scale());
-  const double tangential = to_double(model.mu()) * scale;
-  const double torsional = to_double(model.mu_torsion()) * scale * q;
-  const double shrink = to_double(model.force_scale());
-  ContactPrimitives<Float> out;
-  for (const auto& sp : model.sphere_points()) {
-    out.forces.push_back(shrink * (n + tangential * (to_double(sp[0]) * u1 + to_double(sp[1]) * u2)));
-    out.torsion.push_back(shrink * torsional * to_double(sp[2]));
-  }
-  out.mu_scale = exact_from_double(scale);
-  return out;
+template <class T>
+using RootsOf = std::conditional_t<is_exact_v<T>, internal::ExactRoots, internal::FloatRoots>;
+
+}  // namespace
+
+template <class T>
+ContactPrimitives<T> contact_primitives(const Vec3<T>& normal, const ContactModel& model) {
+  return public_primitives<RootsOf<T>>(normal, model, internal::generator_terms<RootsOf<T>>(model));
 }
 
 template <class T>
@@ -151,17 +205,8 @@ void append_contact_wrenches(const Contact<T>& contact, const ContactPrimitives<
                              const TorqueFrame<T>& frame, int contact_index, WrenchSet<T>& out) {
   const Vec3<T> r = contact.point - frame.center;
   const T inv_rho = T(1) / frame.rho;
-  for (std::size_t j = 0; j < prims.forces.size(); ++j) {
-    const Vec3<T>& f = prims.forces[j];
-    Vec3<T> tau = cross(r, f);
-    if (sign_of(prims.torsion[j]) != 0) tau = tau + prims.torsion[j] * contact.normal;
-    Wrench<T> w;
-    for (int i = 0; i < 3; ++i) {
-      w[i] = f[i];
-      w[3 + i] = tau[i] * inv_rho;
-    }
-    out.add(w, contact_index);
-  }
+  for (std::size_t j = 0; j < prims.forces.size(); ++j)
+    out.add(internal::contact_wrench(r, prims.forces[j], prims.torsion[j], contact.normal, inv_rho), contact_index);
 }
 
 template <class T>
@@ -171,8 +216,9 @@ WrenchSet<T> primitive_wrenches(const std::vector<Contact<T>>& contacts, const C
   WrenchSet<T> out;
   out.wrenches.reserve(contacts.size() * model.primitives_per_contact());
   if (report) report->mu_scale.clear();
+  const auto terms = internal::generator_terms<RootsOf<T>>(model);
   for (std::size_t c = 0; c < contacts.size(); ++c) {
-    ContactPrimitives<T> prims = contact_primitives<T>(contacts[c].normal, model);
+    ContactPrimitives<T> prims = public_primitives<RootsOf<T>>(contacts[c].normal, model, terms);
     append_contact_wrenches(contacts[c], prims, frame, static_cast<int>(c), out);
     if (report) report->mu_scale.push_back(prims.mu_scale);
   }
@@ -187,6 +233,8 @@ WrenchSet<T> primitive_wrenches(const std::vector<Contact<T>>& contacts, const C
   return out;
 }
 
+template ContactPrimitives<Exact> contact_primitives<Exact>(const Vec3<Exact>&, const ContactModel&);
+template ContactPrimitives<Float> contact_primitives<Float>(const Vec3<Float>&, const ContactModel&);
 template void append_contact_wrenches<Exact>(const Contact<Exact>&, const ContactPrimitives<Exact>&,
                                              const TorqueFrame<Exact>&, int, WrenchSet<Exact>&);
 template void append_contact_wrenches<Float>(const Contact<Float>&, const ContactPrimitives<Float>&,

@@ -1,14 +1,13 @@
 #include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/icr/region_growing.hpp"
 
-#include <CGAL/Interval_nt.h>
-
 #include <array>
 #include <cmath>
 #include <deque>
 #include <optional>
 
 #include "certgrasp/errors.hpp"
+#include "contact/generator.hpp"
 
 namespace certgrasp {
 
@@ -25,38 +24,22 @@ namespace {
 // ----------------------------------------------------------------------------------------------
 // Interval filter of the exact zone tests (T = Exact, zones without position uncertainty).
 //
-// The exact path builds each point's certified primitives in rationals (contact_primitives<Exact>)
-// and tests them exactly. Here the same formulas run in interval arithmetic (CGAL::Interval_nt,
-// upward rounding) on enclosures of the exact inputs; each certified rounding of the generator
-// (inv_sqrt_down and friends: the nearest double on a known side of a square root) is enclosed
-// by the root times [1 - 2^-51, 1] or [1, 1 + 2^-51]. The intervals therefore contain the exact
-// primitive wrenches, and a zone test whose interval decides is the exact answer. The rule is
-// evaluated in three-valued logic; a point the intervals cannot settle is decided by the exact
-// path, so the region is the exact one.
+// The exact path builds each point's certified primitives in rationals and tests them exactly.
+// Here the same generator (contact/generator.hpp, IntervalRoots) runs in interval arithmetic
+// (CGAL::Interval_nt, upward rounding) on enclosures of the exact inputs, so the intervals
+// contain the exact primitive wrenches, and a zone test whose interval decides is the exact
+// answer. The rule is evaluated in three-valued logic; a point the intervals cannot settle is
+// decided by the exact path, so the region is the exact one.
 
-using Interval = CGAL::Interval_nt<false>;
+using internal::Interval;
+using internal::enclose;
+using IVec3 = Vec3<Interval>;
 
-Interval enclose(const Exact& q) { return Interval(round_down(q), round_up(q)); }
-
-Interval below_root(const Interval& root) { return root * Interval(1 - 0x1p-51, 1); }
-Interval above_root(const Interval& root) { return root * Interval(1, 1 + 0x1p-51); }
-
-using IVec3 = std::array<Interval, 3>;
-
-IVec3 cross(const IVec3& a, const IVec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-Interval squared(const IVec3& a) { return CGAL::square(a[0]) + CGAL::square(a[1]) + CGAL::square(a[2]); }
-
-/// Enclosures of the per-region constants: model coefficients, sphere points, frame, facets.
+/// Enclosures of the per-region constants: model terms, frame, facets.
 struct IntervalZones {
   IntervalZones(const GraspObject& object, const ContactModel& model, const SearchZones<Exact>& zones, int contact)
-      : inner(model.linearisation() == Linearisation::inner), cz(zones.contacts[contact]), rule(zones.rule) {
-    mu = enclose(model.mu());
-    mu_t = enclose(model.mu_torsion());
-    outer_scale = enclose(model.outer_scale());
-    shrink = enclose(model.force_scale());
-    for (const auto& sp : model.sphere_points()) sphere.push_back({enclose(sp[0]), enclose(sp[1]), enclose(sp[2])});
+      : model(model), terms(internal::generator_terms<internal::IntervalRoots>(model)), cz(zones.contacts[contact]),
+        rule(zones.rule) {
     const TorqueFrame<Exact> frame = object.torque_frame<Exact>();
     for (int i = 0; i < 3; ++i) center[i] = enclose(frame.center[i]);
     inv_rho = enclose(Exact(1) / frame.rho);
@@ -80,66 +63,29 @@ struct IntervalZones {
       thresholds.push_back(around(t.get_d()));
     }
   }
-  bool inner;
+  const ContactModel& model;
+  internal::GeneratorTerms<Interval> terms;
   const ContactZones& cz;
   InclusionRule rule;
-  Interval mu, mu_t, outer_scale, shrink, inv_rho;
-  std::vector<std::array<Interval, 3>> sphere;
+  Interval inv_rho;
   IVec3 center;
   std::vector<std::array<Interval, 6>> normals;  ///< facets of F(i), scaled by 2^-bits
   std::vector<Interval> thresholds;             ///< Q_r^2 |a|^2 scaled by 2^-2 bits
 };
 
 /// Enclosures of the exact primitive wrenches of the contact with enclosed `point` and `normal`
-/// (contact_primitives<Exact> followed by append_contact_wrenches, formula for formula); nothing
-/// when a choice of the exact generator (the smallest axis of N) cannot be certified.
+/// (the generator and the wrench map of the exact path, on intervals); nothing when a choice of
+/// the exact generator (the smallest axis of N) cannot be certified.
 /// The caller holds CGAL::Protect_FPU_rounding (enclose() must run outside it).
-std::optional<std::vector<std::array<Interval, 6>>> interval_wrenches(const IVec3& point, const IVec3& normal,
-                                                                     const IntervalZones& z) {
-  // N = normal / max |normal_i| (unit_max_factor).
-  Interval m = CGAL::abs(normal[0]);
-  for (int i = 1; i < 3; ++i) m = CGAL::max(m, CGAL::abs(normal[i]));
-  if (!(m.inf() > 0)) return std::nullopt;
-  IVec3 N;
-  for (int i = 0; i < 3; ++i) N[i] = normal[i] / m;
-  // smallest_axis(N): the first index of the smallest |N_i|, certified.
-  int axis = 0;
-  for (int i = 1; i < 3; ++i)
-    if (CGAL::abs(N[i]).sup() < CGAL::abs(N[axis]).inf()) axis = i;
-  for (int i = 0; i < 3; ++i) {
-    if (i == axis) continue;
-    const Interval ai = CGAL::abs(N[axis]), bi = CGAL::abs(N[i]);
-    const bool ok = i < axis ? ai.sup() < bi.inf() : ai.sup() <= bi.inf();
-    if (!ok) return std::nullopt;
-  }
-  const Interval s = squared(N);
-  const Interval q = z.inner ? below_root(1 / CGAL::sqrt(s)) : above_root(1 / CGAL::sqrt(s));
-  const Interval h2 = CGAL::square(q) * s;
-  IVec3 n, e{Interval(0), Interval(0), Interval(0)};
-  for (int i = 0; i < 3; ++i) n[i] = q * N[i];
-  e[axis] = Interval(1);
-  const IVec3 T1 = cross(N, e), T2 = cross(N, T1);
-  const Interval t1s = squared(T1), t2s = squared(T2);
-  const Interval q1 = z.inner ? below_root(1 / CGAL::sqrt(t1s)) : above_root(CGAL::sqrt(h2 / t1s));
-  const Interval q2 = z.inner ? below_root(1 / CGAL::sqrt(t2s)) : above_root(CGAL::sqrt(h2 / t2s));
-  const Interval scale = z.inner ? below_root(CGAL::sqrt(h2)) : z.outer_scale;
-  const Interval tangential = z.mu * scale, torsional = z.mu_t * scale * q;
-  const Interval k = 1 / m;
-  IVec3 r;
-  for (int i = 0; i < 3; ++i) r[i] = point[i] - z.center[i];
-  std::vector<std::array<Interval, 6>> out;
-  out.reserve(z.sphere.size());
-  for (const auto& sp : z.sphere) {
-    IVec3 f;
-    for (int i = 0; i < 3; ++i) f[i] = z.shrink * (n[i] + tangential * (sp[0] * q1 * T1[i] + sp[1] * q2 * T2[i]));
-    IVec3 tau = cross(r, f);
-    const Interval t = z.shrink * torsional * sp[2] * k;  // the generator stores t k, applied to the normal
-    if (!(sp[2].inf() == 0 && sp[2].sup() == 0))
-      for (int i = 0; i < 3; ++i) tau[i] += t * normal[i];
-    std::array<Interval, 6> w;
-    for (int i = 0; i < 3; ++i) w[i] = f[i], w[3 + i] = tau[i] * z.inv_rho;
-    out.push_back(w);
-  }
+std::optional<std::vector<Wrench<Interval>>> interval_wrenches(const IVec3& point, const IVec3& normal,
+                                                               const IntervalZones& z) {
+  const auto prims = internal::generate_primitives<internal::IntervalRoots>(normal, z.model, z.terms);
+  if (!prims) return std::nullopt;
+  const IVec3 r = point - z.center;
+  std::vector<Wrench<Interval>> out;
+  out.reserve(prims->forces.size());
+  for (std::size_t j = 0; j < prims->forces.size(); ++j)
+    out.push_back(internal::contact_wrench(r, prims->forces[j], prims->torsion[j], normal, z.inv_rho));
   return out;
 }
 
