@@ -124,8 +124,8 @@ MUTANTS = [
         file="src/hull/boundary_certificate.cpp",
         desc="filtered_side trusts the double value of a.w - b with no relative error bound "
              "(16 u -> 0)",
-        old="const double bound = 16 * kUnit * magnitude + 0x1p-1000 * coords;",
-        new="const double bound = 0 * kUnit * magnitude + 0x1p-1000 * coords;  // MUTANT filtered-side-bound",
+        old="const double bound = 16 * kUnit * magnitude + (0x1p-1000 + 2 * kScaledFlush) * coords;",
+        new="const double bound = 0 * kUnit * magnitude + (0x1p-1000 + 2 * kScaledFlush) * coords;  // MUTANT filtered-side-bound",
         filter=HULL + ":" + ZONES,
     ),
     # --- closure (src/quality/closure.cpp) -----------------------------------------------------------

@@ -12,11 +12,13 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "certgrasp/errors.hpp"
 #include "hull/integer_hyperplane.hpp"
+#include "numeric/scaled_double.hpp"
 
 namespace certgrasp::internal {
 
@@ -77,20 +79,15 @@ int interval_determinant_sign(std::array<std::array<Interval, 6>, 6>& m) {
 }
 
 /// An exact hyperplane a.x = b scaled by 2^-E (E = the bit length of the largest normal entry) and
-/// truncated to double: |a_i| < 1 and each entry within 2 ulps of the scaled exact value.
+/// truncated to double (numeric/scaled_double.hpp): |a_i| < 1, each entry within 2u relatively
+/// plus kScaledFlush of the scaled exact value; unusable when b 2^-E is outside the scaled range.
 struct ScaledPlane {
   explicit ScaledPlane(const IntegerHyperplane& h) {
-    long bits = 0;
-    for (const auto& a : h.normal) bits = std::max<long>(bits, static_cast<long>(mpz_sizeinbase(a.get_mpz_t(), 2)));
-    const long obits = static_cast<long>(mpz_sizeinbase(h.offset.get_mpz_t(), 2));
-    usable = obits - bits < 800;
-    for (int i = 0; i < 6; ++i) a[i] = scaled(h.normal[i], bits);
-    b = usable ? scaled(h.offset, bits) : 0.0;
-  }
-  static double scaled(const mpz_class& v, long bits) {
-    long e = 0;
-    const double m = mpz_get_d_2exp(&e, v.get_mpz_t());  // v = m 2^e, 0.5 <= |m| < 1, truncated
-    return std::ldexp(m, static_cast<int>(e - bits));
+    const internal::ScaledVector<6> s(h.normal);
+    a = s.value;
+    const std::optional<double> ob = internal::scaled_double(h.offset.get_mpz_t(), s.bits);
+    usable = ob.has_value();
+    b = ob.value_or(0.0);
   }
   std::array<double, 6> a{};
   double b = 0;
@@ -100,7 +97,7 @@ struct ScaledPlane {
 /// Sign of a.w - b for wrench p: the double value when its error bound proves the sign, else
 /// the exact integer test. Bound: inputs within 2 ulps (plane) and 1/2 ulp (wrench), a 7-term
 /// dot product (gamma_7), all below 16 u of the sum of magnitudes, plus an absolute term for
-/// scaled entries that underflowed.
+/// scaled entries flushed to zero or underflowed.
 int filtered_side(const IntegerPoints& ipts, const DoublePoints& dpts, std::size_t p, const IntegerHyperplane& h,
                   const ScaledPlane& s, bool use_filters, FilterStats& stats) {
   if (!use_filters) return internal::side(ipts, p, h);
@@ -112,7 +109,7 @@ int filtered_side(const IntegerPoints& ipts, const DoublePoints& dpts, std::size
       magnitude += std::abs(s.a[i] * w[i]);
       coords += std::abs(w[i]);
     }
-    const double bound = 16 * kUnit * magnitude + 0x1p-1000 * coords;
+    const double bound = 16 * kUnit * magnitude + (0x1p-1000 + 2 * kScaledFlush) * coords;
     if (value > bound || value < -bound) {
       ++stats.filtered;
       return value > 0 ? 1 : -1;

@@ -8,6 +8,7 @@
 
 #include "certgrasp/errors.hpp"
 #include "contact/generator.hpp"
+#include "numeric/scaled_double.hpp"
 
 namespace certgrasp {
 
@@ -43,24 +44,20 @@ struct IntervalZones {
     const TorqueFrame<Exact> frame = object.torque_frame<Exact>();
     for (int i = 0; i < 3; ++i) center[i] = enclose(frame.center[i]);
     inv_rho = enclose(Exact(1) / frame.rho);
-    // Facet data scaled by 2^-bits (|a_i| <= 1) and truncated or rounded to double: the exact
-    // scaled value lies within one ulp, so [prev, next] encloses it.
+    // Facet data scaled by 2^-bits (|a_i| <= 1; numeric/scaled_double.hpp) and truncated: the
+    // exact scaled value lies within one ulp, so [prev, next] encloses it; a flushed entry lies
+    // in [-kScaledFlush, kScaledFlush]; a threshold outside the scaled range in [0, inf).
     auto around = [](double d) { return Interval(std::nextafter(d, -HUGE_VAL), std::nextafter(d, HUGE_VAL)); };
+    const Interval flushed(-internal::kScaledFlush, internal::kScaledFlush);
     for (int k : cz.facets) {
       const ZoneFacet<Exact>& f = zones.facets[k];
-      long bits = 0;
-      for (const auto& x : f.normal)
-        bits = std::max<long>(bits, static_cast<long>(mpz_sizeinbase(x.get_num_mpz_t(), 2)));
+      const internal::ScaledVector<6> scaled(f.normal);
       std::array<Interval, 6> a;
-      for (int i = 0; i < 6; ++i) {
-        long e = 0;
-        const double m = mpz_get_d_2exp(&e, f.normal[i].get_num_mpz_t());
-        a[i] = around(std::ldexp(m, static_cast<int>(std::max<long>(e - bits, -2000))));
-      }
-      Exact t = f.threshold;
-      mpq_div_2exp(t.get_mpq_t(), t.get_mpq_t(), static_cast<unsigned long>(2 * bits));
+      for (int i = 0; i < 6; ++i)
+        a[i] = scaled.value[i] == 0 && sgn(f.normal[i]) != 0 ? flushed : around(scaled.value[i]);
+      const std::optional<double> t = internal::scaled_double(f.threshold, 2 * scaled.bits, 2);
       normals.push_back(a);
-      thresholds.push_back(around(t.get_d()));
+      thresholds.push_back(t ? around(*t) : Interval(0, HUGE_VAL));
     }
   }
   const ContactModel& model;

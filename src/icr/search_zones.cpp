@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "certgrasp/errors.hpp"
+#include "numeric/scaled_double.hpp"
 
 namespace certgrasp {
 
@@ -37,23 +39,13 @@ SearchZones<T> search_zones(const ConvexHull<T>& hull, const WrenchSet<T>& w, co
     zf.torque_norm_sq = f.normal[3] * f.normal[3] + f.normal[4] * f.normal[4] + f.normal[5] * f.normal[5];
     if constexpr (is_exact_v<T>) {
       zf.threshold = qr_squared * norm_sq;
-      // Filter data: a 2^-e with |a_i| < 1 (a has integer entries), threshold scaled by 2^-2e.
-      long bits = 0;
-      for (int i = 0; i < 6; ++i)
-        bits = std::max<long>(bits, static_cast<long>(mpz_sizeinbase(f.normal[i].get_num_mpz_t(), 2)));
-      CERTGRASP_ASSERT(f.normal[0].get_den() == 1, "exact facet normals are integers");
-      bool ok = bits < 900;
-      for (int i = 0; i < 6 && ok; ++i) {
-        Exact scaled = f.normal[i];
-        mpq_div_2exp(scaled.get_mpq_t(), scaled.get_mpq_t(), static_cast<unsigned long>(bits));
-        zf.filter_normal[i] = scaled.get_d();
-      }
-      Exact t = zf.threshold;
-      mpq_div_2exp(t.get_mpq_t(), t.get_mpq_t(), static_cast<unsigned long>(2 * bits));
-      const double td = t.get_d();
-      zf.filter_root_threshold = std::sqrt(td);
-      // A threshold near the bottom of the double range has lost its relative precision.
-      zf.filter_usable = ok && std::isfinite(td) && (sgn(t) == 0 || td >= 0x1p-900);
+      // Filter data (numeric/scaled_double.hpp): a 2^-e with |a_i| < 1 at any bit length e,
+      // the threshold Q_r^2 |a|^2 scaled by 2^-2e (degree 2); out of range: decided exactly.
+      const internal::ScaledVector<6> scaled(f.normal);
+      zf.filter_normal = scaled.value;
+      const std::optional<double> td = internal::scaled_double(zf.threshold, 2 * scaled.bits, 2);
+      zf.filter_root_threshold = td ? std::sqrt(*td) : 0.0;
+      zf.filter_usable = td.has_value();
     } else {
       zf.threshold = qr * std::sqrt(norm_sq);
     }
@@ -88,23 +80,26 @@ SearchZones<T> search_zones(const ConvexHull<T>& hull, const WrenchSet<T>& w, co
 namespace {
 
 // The semi-static filter for the exact, non-robust zone test a.x > Q_r |a|, on x rounded to
-// double (xd). Inputs: filter_normal = fl(a 2^-e) and xd = fl(x), each with relative error at
-// most 2u (u = 2^-53; mpq_get_d truncates); the dot product of 6 terms adds at most 6u of
-// S = sum |a_i x_i| (gamma_6). So |fl(a.x 2^-e) - a.x 2^-e| <= 11u S (1 + O(u)) and the rounded
-// root threshold is within 2u of the true one. The margins below (32u S and 8u t) are generous.
+// double (xd). Inputs: filter_normal = fl(a 2^-e) (numeric/scaled_double.hpp: relative error at
+// most 2u, u = 2^-53, plus kScaledFlush for entries flushed to 0) and xd = fl(x) (relative error
+// at most 2u; mpq_get_d truncates); the dot product of 6 terms adds at most 6u of
+// S = sum |a_i x_i| (gamma_6). So |fl(a.x 2^-e) - a.x 2^-e| <= 11u S (1 + O(u)) + kScaledFlush
+// sum |x_i| and the rounded root threshold is within 2u of the true one. The margins below
+// (32u S and 8u t) are generous.
 // Returns +1 (surely inside), -1 (surely outside) or 0 (undecided: go exact).
 int filter_zone_test(const ZoneFacet<Exact>& f, const std::array<double, 6>& xd) {
   if (!f.filter_usable) return 0;
-  double a = 0, s = 0;
+  double a = 0, s = 0, xs = 0;
   for (int i = 0; i < 6; ++i) {
     const double p = f.filter_normal[i] * xd[i];
     a += p;
     s += std::fabs(p);
+    xs += std::fabs(xd[i]);
   }
   constexpr double u = 0x1p-53;
-  const double err = 32 * u * s + 0x1p-1000;
+  const double err = 32 * u * s + 0x1p-1000 + 2 * internal::kScaledFlush * xs;
   const double t = f.filter_root_threshold;
-  if (!std::isfinite(a) || !std::isfinite(s)) return 0;
+  if (!std::isfinite(a) || !std::isfinite(s) || !std::isfinite(xs)) return 0;
   if (a - err > t * (1 + 8 * u) + 0x1p-1000) return 1;
   if (a + err < t * (1 - 8 * u)) return -1;
   return 0;

@@ -3,9 +3,11 @@
 #include <cmath>
 #include <algorithm>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "certgrasp/errors.hpp"
+#include "numeric/scaled_double.hpp"
 
 namespace certgrasp {
 
@@ -112,30 +114,17 @@ ClosureResult<T> evaluate_closure(const ConvexHull<T>& hull) {
 
 namespace {
 
-/// b^2 / |a|^2 for integer a, b, in double, within 32 u relatively (entries scaled by the bit
-/// length of a, truncated to double; squares, a 6-term sum and one division), or NaN when a
-/// scaled value is outside the normal double range (then it is decided exactly).
+/// b^2 / |a|^2 for integer a, b, in double, within 32 u relatively (a and b scaled by the bit
+/// length of a, numeric/scaled_double.hpp: truncations, squares, a 6-term sum and one division;
+/// normal entries flushed below 2^-400 change |a|^2 >= 1/4 by less than 2^-796 relatively), or
+/// NaN when b is outside the scaled range (then it is decided exactly).
 double approximate_quality_squared(const HullFacet<Exact>& f) {
-  long bits = 0;
-  for (const auto& a : f.normal) bits = std::max<long>(bits, static_cast<long>(mpz_sizeinbase(a.get_num_mpz_t(), 2)));
-  // v 2^-bits as a double: v = m 2^e with 0.5 <= |m| < 1 (truncated); NaN when far out of range.
-  auto scaled = [bits](const mpz_class& v, bool drop_tiny) {
-    long e = 0;
-    const double m = mpz_get_d_2exp(&e, v.get_mpz_t());
-    if (m == 0) return 0.0;
-    const long shift = e - bits;
-    if (shift < -400) return drop_tiny ? 0.0 : std::nan("");
-    if (shift > 400) return std::nan("");
-    return std::ldexp(m, static_cast<int>(shift));
-  };
-  const double b = scaled(f.offset.get_num(), false);
+  const internal::ScaledVector<6> a(f.normal);
+  const std::optional<double> b = internal::scaled_double(internal::integer_of(f.offset), a.bits);
+  if (!b) return std::nan("");
   double n2 = 0;
-  // A normal entry below 2^-400 of the largest changes |a|^2 by less than 2^-800 relatively.
-  for (const auto& a : f.normal) {
-    const double x = scaled(a.get_num(), true);
-    n2 += x * x;
-  }
-  return b * b / n2;
+  for (double x : a.value) n2 += x * x;
+  return *b * *b / n2;
 }
 
 }  // namespace
