@@ -21,6 +21,7 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_library(GMPXX_LIBRARY gmpxx REQUIRED)
 find_library(GMP_LIBRARY gmp REQUIRED)
+find_library(MPFR_LIBRARY mpfr REQUIRED)
 # Python module (python/): pybind11 for Debian's /usr/bin/python3 unless -DPython_EXECUTABLE=...
 include(cmake/certgrasp-python.cmake)
 option(CERTGRASP_BUILD_PYTHON "Build the Python module certgrasp (python/)" ${CERTGRASP_PYBIND11_FOUND})
@@ -45,7 +46,7 @@ target_include_directories(certgrasp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(certgrasp PRIVATE -Wall -Wextra)
 target_link_libraries(certgrasp
   PUBLIC ${GMPXX_LIBRARY} ${GMP_LIBRARY} Threads::Threads
-  PRIVATE CGAL::CGAL CGAL::Eigen3_support Qhull::qhull_r)
+  PRIVATE ${MPFR_LIBRARY} CGAL::CGAL CGAL::Eigen3_support Qhull::qhull_r)
 # C++20 for consumers of the installed package; PIC so the Python module can link the library.
 target_compile_features(certgrasp PUBLIC cxx_std_20)
 set_target_properties(certgrasp PROPERTIES POSITION_INDEPENDENT_CODE ON)

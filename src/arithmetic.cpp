@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "certgrasp/errors.hpp"
+#include "numeric/mpfr.hpp"
 
 namespace certgrasp {
 
@@ -144,43 +145,62 @@ double to_double(const Exact& q) {
   return result == 0 ? std::copysign(0.0, sgn(q)) : result;
 }
 
+// The certified roundings are MPFR operations in the safe direction (numeric/mpfr.hpp). A
+// rational enters MPFR through mpfr_set_q, itself rounded: for a root the argument is first
+// rounded (to kArgumentBits) in the direction that keeps the bound, then the root is rounded to
+// 53 bits in the same sense, so the double is on the proven side and within 2^-52 (one ulp) plus
+// 2^-128 of the root. MPFR_DECL_INIT keeps the numbers on the stack (no allocation).
+// Measured against the earlier hand-written versions (a double estimate, then ulp steps checked by
+// squaring in rationals), one run side by side on 20000 rationals with ~60-digit numerators in
+// [1, 2) (ns per call, old -> new): round_down 909 -> 150, round_up 929 -> 202, sqrt_down
+// 1329 -> 393, sqrt_up 1469 -> 394, inv_sqrt_down 2650 -> 653, inv_sqrt_up 3131 -> 663; whole
+// `certgrasp quality` / `icr` runs on fandisk are unchanged within noise (1.32 s / 0.34 s). So
+// nothing stays hand-written here. The MPFR bound is also tighter: the old loop could stop one
+// ulp short of the nearest double on the safe side, MPFR does not (up to the 2^-128 argument
+// rounding), so certified rationals built from these roots (Q^2 of meshes with oblique normals)
+// differ in their last bits from those of earlier versions.
+namespace {
+
+constexpr mpfr_prec_t kArgumentBits = 128;
+
+double to_double_rounded(const Exact& q, mpfr_rnd_t dir) {
+  MPFR_DECL_INIT(r, 53);
+  mpfr_set_q(r, q.get_mpq_t(), dir);
+  return mpfr_get_d(r, dir);
+}
+
+/// sqrt(x) (or 1/sqrt(x) when inverse) rounded to a double in direction dir.
+Exact root_rounded(const Exact& x, bool inverse, mpfr_rnd_t dir) {
+  // The argument is rounded so that the root of the rounded argument is on the safe side:
+  // sqrt increases with x, 1/sqrt decreases.
+  const mpfr_rnd_t arg_dir = (dir == MPFR_RNDD) != inverse ? MPFR_RNDD : MPFR_RNDU;
+  MPFR_DECL_INIT(a, kArgumentBits);
+  MPFR_DECL_INIT(r, 53);
+  mpfr_set_q(a, x.get_mpq_t(), arg_dir);
+  if (inverse) {
+    mpfr_rec_sqrt(r, a, dir);
+  } else {
+    mpfr_sqrt(r, a, dir);
+  }
+  return Exact(mpfr_get_d(r, MPFR_RNDN));  // 53 bits: exact as a double
+}
+
+}  // namespace
+
 double round_up(const Exact& q) {
-  double d = to_double(q);
-  if (std::isinf(d)) return d > 0 ? d : -std::numeric_limits<double>::max();
-  if (Exact(d) < q) d = std::nextafter(d, std::numeric_limits<double>::infinity());
-  return d;
+  const double d = to_double_rounded(q, MPFR_RNDU);
+  return std::isinf(d) && d < 0 ? -std::numeric_limits<double>::max() : d;
 }
 
 double round_down(const Exact& q) {
-  double d = to_double(q);
-  if (std::isinf(d)) return d < 0 ? d : std::numeric_limits<double>::max();
-  if (Exact(d) > q) d = std::nextafter(d, -std::numeric_limits<double>::infinity());
-  return d;
+  const double d = to_double_rounded(q, MPFR_RNDD);
+  return std::isinf(d) && d > 0 ? std::numeric_limits<double>::max() : d;
 }
 
-Exact sqrt_down(const Exact& x) {
-  double d = std::sqrt(to_double(x));
-  while (Exact(d) * Exact(d) > x) d = std::nextafter(d, 0.0);
-  return Exact(d);
-}
-
-Exact sqrt_up(const Exact& x) {
-  double d = std::sqrt(to_double(x));
-  while (Exact(d) * Exact(d) < x) d = std::nextafter(d, std::numeric_limits<double>::infinity());
-  return Exact(d);
-}
-
-Exact inv_sqrt_down(const Exact& x) {
-  double d = 1.0 / std::sqrt(to_double(x));
-  while (Exact(d) * Exact(d) * x > 1) d = std::nextafter(d, 0.0);
-  return Exact(d);
-}
-
-Exact inv_sqrt_up(const Exact& x) {
-  double d = 1.0 / std::sqrt(to_double(x));
-  while (Exact(d) * Exact(d) * x < 1) d = std::nextafter(d, std::numeric_limits<double>::infinity());
-  return Exact(d);
-}
+Exact sqrt_down(const Exact& x) { return root_rounded(x, false, MPFR_RNDD); }
+Exact sqrt_up(const Exact& x) { return root_rounded(x, false, MPFR_RNDU); }
+Exact inv_sqrt_down(const Exact& x) { return root_rounded(x, true, MPFR_RNDD); }
+Exact inv_sqrt_up(const Exact& x) { return root_rounded(x, true, MPFR_RNDU); }
 
 std::string to_string(const Exact& q) {
   Exact c = q;

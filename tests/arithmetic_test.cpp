@@ -401,5 +401,36 @@ TEST(ArithmeticFromExact, ConvertsPerScalar) {
   EXPECT_EQ(sign_of(-0.0), 0);
 }
 
+// ---------------------------------------------------------------- directed square roots
+// Each certified root is on its proven side and within 2^-51 of the root (the enclosure lemma
+// of design.md section 5, P5.6), checked by squaring in rationals on random rationals of
+// many sizes, including |N|^2-like values in [1, 3] and ratios of large integers.
+TEST(ArithmeticRounding, DirectedRootsBoundAndTight) {
+  std::mt19937_64 rng(2024);
+  const Exact lo(1 - 0x1p-51), hi(1 + 0x1p-51);
+  for (int i = 0; i < 400; ++i) {
+    mpz_class a(std::to_string(rng() % 1000000007 + 1) + std::to_string(rng())), b(std::to_string(rng() % 99991 + 1));
+    Exact x(a, b);
+    x.canonicalize();
+    if (i % 4 == 1) x = 1 + Exact(1, static_cast<long>(rng() % 1000 + 2));  // near 1
+    if (i % 4 == 2) x = 1 / x;
+    const Exact sd = sqrt_down(x), su = sqrt_up(x), id = inv_sqrt_down(x), iu = inv_sqrt_up(x);
+    EXPECT_LE(sd * sd, x);
+    EXPECT_GT(sd * sd, lo * lo * x);  // sd > sqrt(x) (1 - 2^-51)
+    EXPECT_GE(su * su, x);
+    EXPECT_LT(su * su, hi * hi * x);
+    EXPECT_LE(id * id * x, 1);
+    EXPECT_GT(id * id * x, lo * lo);
+    EXPECT_GE(iu * iu * x, 1);
+    EXPECT_LT(iu * iu * x, hi * hi);
+    // Each is a double.
+    for (const Exact& d : {sd, su, id, iu}) EXPECT_EQ(Exact(d.get_d()), d);
+  }
+  EXPECT_EQ(sqrt_down(Exact(4)), 2);
+  EXPECT_EQ(sqrt_up(Exact(4)), 2);
+  EXPECT_EQ(inv_sqrt_down(Exact(1, 4)), 2);
+  EXPECT_EQ(sqrt_down(Exact(0)), 0);
+}
+
 }  // namespace
 }  // namespace certgrasp

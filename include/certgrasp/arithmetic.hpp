@@ -63,14 +63,15 @@ T from_exact(const Exact& q) {
 inline int sign_of(const Exact& q) { return sgn(q); }
 inline int sign_of(double x) { return (x > 0) - (x < 0); }
 
-/// The smallest double >= q (a certified upper rounding).
+/// The smallest double >= q (a certified upper rounding; MPFR_RNDU).
 double round_up(const Exact& q);
-/// The largest double <= q (a certified lower rounding).
+/// The largest double <= q (a certified lower rounding; MPFR_RNDD).
 double round_down(const Exact& q);
 
 /// Certified roundings of square roots, x > 0 (x >= 0 for the first two), as doubles (exact):
-/// the largest double d with d^2 <= x, the smallest with d^2 >= x, the largest q with
-/// q^2 x <= 1 and the smallest q with q^2 x >= 1. For values well inside the double range.
+/// a double d with d^2 <= x (sqrt_down), d^2 >= x (sqrt_up), d^2 x <= 1 (inv_sqrt_down) or
+/// d^2 x >= 1 (inv_sqrt_up), each within one ulp plus 2^-128 relatively of the root, so within
+/// 2^-51 (MPFR, directed rounding; design.md section 2.1). For values well inside the double range.
 Exact sqrt_down(const Exact& x);
 Exact sqrt_up(const Exact& x);
 Exact inv_sqrt_down(const Exact& x);

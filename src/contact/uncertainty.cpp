@@ -1,6 +1,7 @@
 #include "certgrasp/contact/uncertainty.hpp"
 
 #include "certgrasp/errors.hpp"
+#include "numeric/mpfr.hpp"
 
 namespace certgrasp {
 
@@ -15,39 +16,29 @@ void Uncertainty::validate() const {
 
 namespace {
 
-// pi_lo < pi < pi_hi: the first 31 significant digits of pi, truncated and rounded up.
-const Exact& pi_lo() {
-  static const Exact v = parse_rational("3.141592653589793238462643383279");
-  return v;
-}
-const Exact& pi_hi() {
-  static const Exact v = parse_rational("3.141592653589793238462643383280");
-  return v;
+// Bounds of sin, cos and tan of an angle in degrees from MPFR (numeric/mpfr.hpp): the angle
+// theta pi / 180 and each function rounded in the direction that keeps the bound (design.md
+// section 7, P7.1), at kBits bits; the results are exact dyadic rationals.
+constexpr mpfr_prec_t kBits = 128;
+
+/// theta pi / 180 rounded down (up): a lower (upper) bound of the angle in radians, theta >= 0.
+void radians(internal::MpfrNumber& x, const Exact& theta_degrees, bool upper) {
+  const mpfr_rnd_t dir = upper ? MPFR_RNDU : MPFR_RNDD;
+  mpfr_const_pi(x.get(), dir);
+  mpfr_mul_q(x.get(), x.get(), theta_degrees.get_mpq_t(), dir);
+  mpfr_div_ui(x.get(), x.get(), 180, dir);
 }
 
-// For 0 <= x < 3 the terms x^k / k! of the sin and cos series decrease in magnitude from the
-// 30th on, so the remainder after a partial sum has the sign of the first omitted term: a sum
-// ending with a positive term is an upper bound, one ending with a negative term a lower bound.
-Exact sin_bound(const Exact& x, bool upper) {
-  Exact term = x, sum = x;
-  const Exact x2 = x * x;
-  // terms k = 3, 5, 7, ...: signs -, +, -, ...; stop after 30 terms on the wanted side.
-  for (int k = 3, n = 1; n <= 31; k += 2, ++n) {
-    term = -term * x2 / ((k - 1) * k);
-    sum += term;
-    if (n >= 30 && ((sgn(term) > 0) == upper)) break;
-  }
-  return sum;
+/// sin or cos of x rounded up or down, exactly as a rational.
+Exact sin_bound(const internal::MpfrNumber& x, bool upper) {
+  internal::MpfrNumber r(kBits);
+  mpfr_sin(r.get(), x.get(), upper ? MPFR_RNDU : MPFR_RNDD);
+  return r.exact();
 }
-Exact cos_bound(const Exact& x, bool upper) {
-  Exact term = 1, sum = 1;
-  const Exact x2 = x * x;
-  for (int k = 2, n = 1; n <= 31; k += 2, ++n) {
-    term = -term * x2 / ((k - 1) * k);
-    sum += term;
-    if (n >= 30 && ((sgn(term) > 0) == upper)) break;
-  }
-  return sum;
+Exact cos_bound(const internal::MpfrNumber& x, bool upper) {
+  internal::MpfrNumber r(kBits);
+  mpfr_cos(r.get(), x.get(), upper ? MPFR_RNDU : MPFR_RNDD);
+  return r.exact();
 }
 
 Exact tan_bound(const Exact& theta_degrees, bool upper) {
@@ -55,7 +46,8 @@ Exact tan_bound(const Exact& theta_degrees, bool upper) {
     throw InputError("angle", to_string(theta_degrees), "must be in [0, 90) degrees");
   if (sgn(theta_degrees) == 0) return 0;
   // tan is increasing on [0, pi/2): bound the angle first, then sin above/below, cos below/above.
-  const Exact x = theta_degrees * (upper ? pi_hi() : pi_lo()) / 180;
+  internal::MpfrNumber x(kBits);
+  radians(x, theta_degrees, upper);
   const Exact s = sin_bound(x, upper);
   const Exact c = cos_bound(x, !upper);
   if (sgn(c) <= 0) throw InputError("angle", to_string(theta_degrees), "too close to 90 degrees");
@@ -89,7 +81,9 @@ Exact normal_cone_force_scale(const Exact& mu_min, const Exact& theta_degrees) {
   // cos(beta) / cos(beta - theta) = 1 / (cos theta + mu_min sin theta), and an upper bound U of
   // the denominator (sin increasing, cos decreasing on [0, pi/2]) gives s = 1/U rounded down.
   if (mu_min > tan_degrees_upper(theta_degrees)) {
-    const Exact x_lo = theta_degrees * pi_lo() / 180, x_hi = theta_degrees * pi_hi() / 180;
+    internal::MpfrNumber x_lo(kBits), x_hi(kBits);
+    radians(x_lo, theta_degrees, false);
+    radians(x_hi, theta_degrees, true);
     const Exact U = cos_bound(x_lo, true) + mu_min * sin_bound(x_hi, true);
     const Exact s(round_down(Exact(1) / U));
     CERTGRASP_ASSERT(sgn(s) > 0 && s * U <= 1, "normal-cone scale above its bound");
