@@ -124,8 +124,8 @@ MUTANTS = [
         file="src/hull/boundary_certificate.cpp",
         desc="filtered_side trusts the double value of a.w - b with no relative error bound "
              "(16 u -> 0)",
-        old="const double bound = 16 * kUnit * magnitude + 0x1p-1000 * coords;",
-        new="const double bound = 0 * kUnit * magnitude + 0x1p-1000 * coords;  // MUTANT filtered-side-bound",
+        old="const double bound = 16 * kUnit * magnitude + (0x1p-1000 + 2 * kScaledFlush) * coords;",
+        new="const double bound = 0 * kUnit * magnitude + (0x1p-1000 + 2 * kScaledFlush) * coords;  // MUTANT filtered-side-bound",
         filter=HULL + ":" + ZONES,
     ),
     # --- closure (src/quality/closure.cpp) -----------------------------------------------------------
@@ -161,16 +161,16 @@ MUTANTS = [
         name="normal-rounding-wrong-way",
         file="src/contact/primitive_wrenches.cpp",
         desc="inner normal factor q = inv_sqrt_up(s) (q >= 1/|N|: f.n_hat may exceed 1)",
-        old="const Exact q = inner ? inv_sqrt_down(s) : inv_sqrt_up(s);",
-        new="const Exact q = inner ? inv_sqrt_up(s) : inv_sqrt_up(s);  // MUTANT normal-rounding-wrong-way",
+        old="const S q = inner ? P::inv_sqrt_down(s) : P::inv_sqrt_up(s);",
+        new="const S q = inner ? P::inv_sqrt_up(s) : P::inv_sqrt_up(s);  // MUTANT normal-rounding-wrong-way",
         filter=CONTACT,
     ),
     dict(
         name="tangent-rounding-wrong-way",
         file="src/contact/primitive_wrenches.cpp",
         desc="inner tangent factor q1 = inv_sqrt_up(t1s) (|u1| may exceed 1)",
-        old="const Exact q1 = inner ? inv_sqrt_down(t1s) : sqrt_up(h2 / t1s);",
-        new="const Exact q1 = inner ? inv_sqrt_up(t1s) : sqrt_up(h2 / t1s);  // MUTANT tangent-rounding-wrong-way",
+        old="const S q1 = inner ? P::inv_sqrt_down(t1s) : P::inv_sqrt_up(t1s / h2);",
+        new="const S q1 = inner ? P::inv_sqrt_up(t1s) : P::inv_sqrt_up(t1s / h2);  // MUTANT tangent-rounding-wrong-way",
         filter=CONTACT,
     ),
     # --- uncertainty (src/contact/uncertainty.cpp) -------------------------------------------
