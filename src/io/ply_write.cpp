@@ -1,0 +1,90 @@
+// Writing ASCII PLY (the public write_ply and write_points_ply of certgrasp/mesh/mesh_io.hpp).
+
+#include <array>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "certgrasp/arithmetic.hpp"
+#include "certgrasp/errors.hpp"
+#include "certgrasp/io/atomic_file.hpp"
+#include "certgrasp/mesh/mesh_io.hpp"
+
+namespace certgrasp {
+
+namespace {
+
+// Writes `out` whole or not at all (io/atomic_file.hpp: a temporary file next to path, renamed
+// over it; removed again if the process is ended by a signal in the CLI).
+void write_text_atomically(const std::string& path, const std::string& out) {
+  write_file_atomically(path, [&](std::ostream& o) { o.write(out.data(), static_cast<std::streamsize>(out.size())); });
+}
+
+void append_point(std::string& out, const Vec3<double>& v) {
+  out += format_double(v[0]);
+  out += ' ';
+  out += format_double(v[1]);
+  out += ' ';
+  out += format_double(v[2]);
+}
+
+void append_color(std::string& out, const std::array<unsigned char, 3>& c) {
+  out += ' ' + std::to_string(c[0]) + ' ' + std::to_string(c[1]) + ' ' + std::to_string(c[2]);
+}
+
+constexpr const char* kColorProperties = "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+
+}  // namespace
+
+void write_ply(const std::string& path, const Mesh& mesh,
+               const std::vector<std::array<unsigned char, 3>>* face_colors,
+               const std::vector<std::array<unsigned char, 3>>* vertex_colors) {
+  CERTGRASP_ASSERT(face_colors == nullptr || face_colors->size() == mesh.faces.size(),
+                   "write_ply: one colour per face required");
+  CERTGRASP_ASSERT(vertex_colors == nullptr || vertex_colors->size() == mesh.vertices.size(),
+                   "write_ply: one colour per vertex required");
+  std::string out;
+  out.reserve(64 * (mesh.vertices.size() + mesh.faces.size()) + 512);
+  out += "ply\nformat ascii 1.0\ncomment written by certgrasp\n";
+  out += "element vertex " + std::to_string(mesh.vertices.size()) + "\n";
+  out += "property double x\nproperty double y\nproperty double z\n";
+  if (vertex_colors) out += kColorProperties;
+  out += "element face " + std::to_string(mesh.faces.size()) + "\n";
+  out += "property list uchar int vertex_indices\n";
+  if (face_colors) out += kColorProperties;
+  out += "end_header\n";
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    append_point(out, mesh.vertices[i]);
+    if (vertex_colors) append_color(out, (*vertex_colors)[i]);
+    out += '\n';
+  }
+  for (std::size_t j = 0; j < mesh.faces.size(); ++j) {
+    const auto& f = mesh.faces[j];
+    out += "3 " + std::to_string(f[0]) + ' ' + std::to_string(f[1]) + ' ' + std::to_string(f[2]);
+    if (face_colors) append_color(out, (*face_colors)[j]);
+    out += '\n';
+  }
+  write_text_atomically(path, out);
+}
+
+void write_points_ply(const std::string& path, const std::vector<Vec3<double>>& points,
+                      const std::vector<std::array<unsigned char, 3>>& colors) {
+  CERTGRASP_ASSERT(colors.empty() || colors.size() == points.size(),
+                   "write_points_ply: one colour per point (or none) required");
+  const bool with_colors = !colors.empty();
+  std::string out;
+  out.reserve(64 * points.size() + 256);
+  out += "ply\nformat ascii 1.0\ncomment written by certgrasp\n";
+  out += "element vertex " + std::to_string(points.size()) + "\n";
+  out += "property double x\nproperty double y\nproperty double z\n";
+  if (with_colors) out += kColorProperties;
+  out += "end_header\n";
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    append_point(out, points[i]);
+    if (with_colors) append_color(out, colors[i]);
+    out += '\n';
+  }
+  write_text_atomically(path, out);
+}
+
+}  // namespace certgrasp
