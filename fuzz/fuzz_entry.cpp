@@ -26,7 +26,6 @@ const certgrasp::fuzz::Target& the_target() {
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  std::atexit(certgrasp::fuzz::remove_temp_files);
   (void)the_target();
   return 0;
 }

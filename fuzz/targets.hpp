@@ -16,28 +16,24 @@
 // Targets:
 //   wrench_file        parse_wrenches from a stream, then write_wrenches and parse again
 //                      (identical), and for small sets the exact hull and closure status.
-//   mesh_off/obj/ply/stl  read_mesh on a temporary file with that extension, the documented
+//   mesh_off/obj/ply/stl  read_mesh from a stream in that format, the documented
 //                      postconditions, mesh_topology, GraspObject::from_mesh (exact centroid)
-//                      and a write_ply / read_mesh round trip (identical vertices and faces).
-//   cloud_xyz/cloud_ply read_point_cloud, its postconditions, cloud_contact_points.
+//                      and a write_ply / read_mesh round trip through a stream (identical
+//                      vertices and faces).
+//   cloud_xyz/cloud_ply read_point_cloud from a stream, its postconditions, cloud_contact_points.
 //   rational           parse_rational (every numeric option), canonical form, round trip
 //                      through to_string, nearest-double agreement with strtod on decimals,
 //                      round_up/round_down/sqrt_nearest brackets; and the keyword option
 //                      parsers (arith, model, linearisation, points, cloud normals).
 //
-// Temporary files: /tmp/certgrasp-fuzz-<pid>.<ext> (one per process, overwritten per input;
-// libFuzzer's -jobs/-workers run separate processes). remove_temp_files() deletes them.
-
-#include <unistd.h>
+// No target writes files: the readers take the input bytes as a stream.
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
-#include <fstream>
 #include <functional>
 #include <limits>
 #include <sstream>
@@ -82,27 +78,9 @@ inline constexpr std::size_t kMaxHullComponentBits = 256;
 inline constexpr std::size_t kMaxObjectFaces = 4000;
 inline constexpr std::size_t kMaxCloudPoints = 2000;
 
-// ---------------------------------------------------------------------------------------------
-// Temporary files
-
-inline std::string temp_path(std::string_view tag) {
-  return "/tmp/certgrasp-fuzz-" + std::to_string(static_cast<long>(::getpid())) + std::string(tag);
-}
-
-inline void write_bytes(const std::string& path, const std::uint8_t* data, std::size_t size) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
-  out.close();
-  // Not a finding: the harness itself failed (disk full, /tmp missing).
-  if (!out) {
-    std::fprintf(stderr, "certgrasp fuzz harness: cannot write %s\n", path.c_str());
-    std::abort();
-  }
-}
-
-inline void remove_temp_files() {
-  for (const char* tag : {".off", ".obj", ".ply", ".stl", ".xyz", "-roundtrip.ply"})
-    std::remove(temp_path(tag).c_str());
+/// The input bytes as a stream, for the readers.
+inline std::istringstream input_stream(const std::uint8_t* data, std::size_t size) {
+  return std::istringstream(std::string(reinterpret_cast<const char*>(data), size));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -110,7 +88,7 @@ inline void remove_temp_files() {
 
 /// parse_wrenches from a stream.
 inline void wrench_file_target(const std::uint8_t* data, std::size_t size) {
-  std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));
+  std::istringstream in = input_stream(data, size);
   const WrenchSet<Exact> w = parse_wrenches(in, "fuzz-input");
   expect(w.size() > 0, "parse_wrenches returned an empty set without throwing");
   expect(w.contact_of.size() == w.size(), "contact_of and wrenches differ in size");
@@ -157,11 +135,10 @@ inline void check_mesh_postconditions(const Mesh& m) {
     for (int k : f) expect(k >= 0 && static_cast<std::size_t>(k) < m.vertices.size(), "face index out of range");
 }
 
-/// read_mesh on a file with extension `ext` (".off", ".obj", ".ply", ".stl").
-inline void mesh_target(const std::uint8_t* data, std::size_t size, std::string_view ext) {
-  const std::string path = temp_path(ext);
-  write_bytes(path, data, size);
-  const Mesh m = read_mesh(path);
+/// read_mesh from a stream in `format`.
+inline void mesh_target(const std::uint8_t* data, std::size_t size, MeshFormat format) {
+  std::istringstream in = input_stream(data, size);
+  const Mesh m = read_mesh(in, format, "fuzz-input");
   check_mesh_postconditions(m);
 
   const MeshTopology t = mesh_topology(m);
@@ -172,9 +149,9 @@ inline void mesh_target(const std::uint8_t* data, std::size_t size, std::string_
   if (m.faces.size() > kMaxObjectFaces) return;
 
   // Round trip through write_ply: identical vertices (17 digits read back exactly) and faces.
-  const std::string rt = temp_path("-roundtrip.ply");
+  std::stringstream rt;
   write_ply(rt, m);
-  const Mesh back = read_mesh(rt);
+  const Mesh back = read_mesh(rt, MeshFormat::ply, "fuzz-roundtrip");
   expect(back.vertices == m.vertices, "write_ply / read_mesh round trip changed the vertices");
   expect(back.faces == m.faces, "write_ply / read_mesh round trip changed the faces");
 
@@ -202,11 +179,10 @@ inline void mesh_target(const std::uint8_t* data, std::size_t size, std::string_
 }
 
 #if CERTGRASP_FUZZ_HAVE_POINT_CLOUD
-/// read_point_cloud on a file with extension `ext` (".xyz", ".ply").
-inline void point_cloud_target(const std::uint8_t* data, std::size_t size, std::string_view ext) {
-  const std::string path = temp_path(ext);
-  write_bytes(path, data, size);
-  const PointCloud c = read_point_cloud(path);
+/// read_point_cloud from a stream in `format`.
+inline void point_cloud_target(const std::uint8_t* data, std::size_t size, CloudFormat format) {
+  std::istringstream in = input_stream(data, size);
+  const PointCloud c = read_point_cloud(in, format, "fuzz-input");
   expect(c.size() > 0, "read_point_cloud returned no points without throwing");
   expect(c.normals.size() == c.points.size(), "points and normals differ in size");
   for (std::size_t i = 0; i < c.size(); ++i) {
@@ -322,13 +298,13 @@ struct Target {
 inline const std::vector<Target>& targets() {
   static const std::vector<Target> all = {
       {"wrench_file", wrench_file_target},
-      {"mesh_off", [](const std::uint8_t* d, std::size_t n) { mesh_target(d, n, ".off"); }},
-      {"mesh_obj", [](const std::uint8_t* d, std::size_t n) { mesh_target(d, n, ".obj"); }},
-      {"mesh_ply", [](const std::uint8_t* d, std::size_t n) { mesh_target(d, n, ".ply"); }},
-      {"mesh_stl", [](const std::uint8_t* d, std::size_t n) { mesh_target(d, n, ".stl"); }},
+      {"mesh_off", [](const std::uint8_t* d, std::size_t n) { mesh_target(d, n, MeshFormat::off); }},
+      {"mesh_obj", [](const std::uint8_t* d, std::size_t n) { mesh_target(d, n, MeshFormat::obj); }},
+      {"mesh_ply", [](const std::uint8_t* d, std::size_t n) { mesh_target(d, n, MeshFormat::ply); }},
+      {"mesh_stl", [](const std::uint8_t* d, std::size_t n) { mesh_target(d, n, MeshFormat::stl); }},
 #if CERTGRASP_FUZZ_HAVE_POINT_CLOUD
-      {"cloud_xyz", [](const std::uint8_t* d, std::size_t n) { point_cloud_target(d, n, ".xyz"); }},
-      {"cloud_ply", [](const std::uint8_t* d, std::size_t n) { point_cloud_target(d, n, ".ply"); }},
+      {"cloud_xyz", [](const std::uint8_t* d, std::size_t n) { point_cloud_target(d, n, CloudFormat::xyz); }},
+      {"cloud_ply", [](const std::uint8_t* d, std::size_t n) { point_cloud_target(d, n, CloudFormat::ply); }},
 #endif
       {"rational", rational_target},
   };

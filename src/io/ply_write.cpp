@@ -34,11 +34,9 @@ void append_color(std::string& out, const std::array<unsigned char, 3>& c) {
 
 constexpr const char* kColorProperties = "property uchar red\nproperty uchar green\nproperty uchar blue\n";
 
-}  // namespace
-
-void write_ply(const std::string& path, const Mesh& mesh,
-               const std::vector<std::array<unsigned char, 3>>* face_colors,
-               const std::vector<std::array<unsigned char, 3>>* vertex_colors) {
+// The ASCII PLY text of a mesh.
+std::string mesh_ply(const Mesh& mesh, const std::vector<std::array<unsigned char, 3>>* face_colors,
+                     const std::vector<std::array<unsigned char, 3>>* vertex_colors) {
   CERTGRASP_ASSERT(face_colors == nullptr || face_colors->size() == mesh.faces.size(),
                    "write_ply: one colour per face required");
   CERTGRASP_ASSERT(vertex_colors == nullptr || vertex_colors->size() == mesh.vertices.size(),
@@ -64,11 +62,11 @@ void write_ply(const std::string& path, const Mesh& mesh,
     if (face_colors) append_color(out, (*face_colors)[j]);
     out += '\n';
   }
-  write_text_atomically(path, out);
+  return out;
 }
 
-void write_points_ply(const std::string& path, const std::vector<Vec3<double>>& points,
-                      const std::vector<std::array<unsigned char, 3>>& colors) {
+// The ASCII PLY text of a point set.
+std::string points_ply(const std::vector<Vec3<double>>& points, const std::vector<std::array<unsigned char, 3>>& colors) {
   CERTGRASP_ASSERT(colors.empty() || colors.size() == points.size(),
                    "write_points_ply: one colour per point (or none) required");
   const bool with_colors = !colors.empty();
@@ -84,7 +82,36 @@ void write_points_ply(const std::string& path, const std::vector<Vec3<double>>& 
     if (with_colors) append_color(out, colors[i]);
     out += '\n';
   }
-  write_text_atomically(path, out);
+  return out;
+}
+
+void write_to_stream(std::ostream& out, const std::string& text) {
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  if (!out) throw FileError("<stream>", 0, "cannot write to the stream");
+}
+
+}  // namespace
+
+void write_ply(const std::string& path, const Mesh& mesh,
+               const std::vector<std::array<unsigned char, 3>>* face_colors,
+               const std::vector<std::array<unsigned char, 3>>* vertex_colors) {
+  write_text_atomically(path, mesh_ply(mesh, face_colors, vertex_colors));
+}
+
+void write_ply(std::ostream& out, const Mesh& mesh,
+               const std::vector<std::array<unsigned char, 3>>* face_colors,
+               const std::vector<std::array<unsigned char, 3>>* vertex_colors) {
+  write_to_stream(out, mesh_ply(mesh, face_colors, vertex_colors));
+}
+
+void write_points_ply(const std::string& path, const std::vector<Vec3<double>>& points,
+                      const std::vector<std::array<unsigned char, 3>>& colors) {
+  write_text_atomically(path, points_ply(points, colors));
+}
+
+void write_points_ply(std::ostream& out, const std::vector<Vec3<double>>& points,
+                      const std::vector<std::array<unsigned char, 3>>& colors) {
+  write_to_stream(out, points_ply(points, colors));
 }
 
 }  // namespace certgrasp

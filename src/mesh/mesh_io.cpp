@@ -27,49 +27,47 @@
 
 namespace certgrasp {
 
-namespace {
-
-using Point = CGAL::Simple_cartesian<double>::Point_3;
-using Polygon = std::vector<std::size_t>;
-using internal::MeshScan;
-
-enum class Format { off, obj, ply, stl };
-
-Format format_of(const std::string& path) {
+MeshFormat mesh_format_of(const std::string& path) {
   const std::string ext = internal::lower(std::filesystem::path(path).extension().string());
-  if (ext == ".off") return Format::off;
-  if (ext == ".obj") return Format::obj;
-  if (ext == ".ply") return Format::ply;
-  if (ext == ".stl") return Format::stl;
+  if (ext == ".off") return MeshFormat::off;
+  if (ext == ".obj") return MeshFormat::obj;
+  if (ext == ".ply") return MeshFormat::ply;
+  if (ext == ".stl") return MeshFormat::stl;
   throw FileError(path, 0,
                   (ext.empty() ? std::string("the file name has no extension")
                                : "unknown mesh format '" + ext + "'") +
                       " (expected .off, .obj, .ply or .stl, any case)");
 }
 
-const char* name_of(Format f) {
+namespace {
+
+using Point = CGAL::Simple_cartesian<double>::Point_3;
+using Polygon = std::vector<std::size_t>;
+using internal::MeshScan;
+
+const char* name_of(MeshFormat f) {
   switch (f) {
-    case Format::off: return "OFF";
-    case Format::obj: return "OBJ";
-    case Format::ply: return "PLY";
-    case Format::stl: return "STL";
+    case MeshFormat::off: return "OFF";
+    case MeshFormat::obj: return "OBJ";
+    case MeshFormat::ply: return "PLY";
+    case MeshFormat::stl: return "STL";
   }
   return "?";
 }
 
 // CGAL parses the bytes from a stream over them, in the modes its file readers open files with.
-bool cgal_read(Format f, std::string_view bytes, std::vector<Point>& points, std::vector<Polygon>& polygons) {
+bool cgal_read(MeshFormat f, std::string_view bytes, std::vector<Point>& points, std::vector<Polygon>& polygons) {
   const auto np = CGAL::parameters::verbose(false);
   internal::BufferStream in(bytes);
   switch (f) {
-    case Format::off: return CGAL::IO::read_OFF(in, points, polygons, np);
-    case Format::obj:
+    case MeshFormat::off: return CGAL::IO::read_OFF(in, points, polygons, np);
+    case MeshFormat::obj:
       CGAL::IO::set_mode(in, CGAL::IO::ASCII);
       return CGAL::IO::read_OBJ(in, points, polygons, np);
-    case Format::ply:
+    case MeshFormat::ply:
       CGAL::IO::set_mode(in, CGAL::IO::BINARY);
       return CGAL::IO::read_PLY(in, points, polygons, np);
-    case Format::stl: {
+    case MeshFormat::stl: {
       // As CGAL's file reader: binary first, then again as ASCII from the start.
       CGAL::IO::set_mode(in, CGAL::IO::BINARY);
       if (CGAL::IO::read_STL(in, points, polygons, np)) return true;
@@ -86,37 +84,37 @@ bool cgal_read(Format f, std::string_view bytes, std::vector<Point>& points, std
 // Reads a mesh of `format` from its bytes; `name` is the file name (or what stands for it) in
 // messages. The checks that must precede CGAL (limits, the guards of io/cgal_guards.hpp, the
 // OFF scanner) run first, on the same bytes.
-Mesh read_mesh_bytes(const std::string& name, Format format, std::string_view text) {
+Mesh read_mesh_bytes(const std::string& name, MeshFormat format, std::string_view text) {
   std::optional<MeshScan> scanned;
   std::optional<internal::PlyHeader> ply;
-  if (format == Format::off) {
+  if (format == MeshFormat::off) {
     internal::check_off_counts(name, text);
     scanned = internal::scan_off(text);
     if (!scanned->error.empty()) throw FileError(name, scanned->error_line, scanned->error);
     if (scanned->binary) internal::check_binary_off(name, text);
   }
-  if (format == Format::ply) {
+  if (format == MeshFormat::ply) {
     ply = internal::parse_ply_header(text);
     internal::check_ply_property_order(name, *ply);
     internal::check_ply_mesh_lists(name, text, *ply);
   }
-  if (format == Format::stl) {
+  if (format == MeshFormat::stl) {
     internal::check_binary_stl(name, text);
     if (const auto facets = internal::binary_stl_facets(text))
       internal::check_mesh_counts(name, 0, *facets);  // corners are merged: vertices are checked after reading
   }
-  if (format == Format::obj || (format == Format::stl && !internal::binary_stl_facets(text))) {
-    const auto [v, f] = internal::count_text_records(text, format == Format::obj);
+  if (format == MeshFormat::obj || (format == MeshFormat::stl && !internal::binary_stl_facets(text))) {
+    const auto [v, f] = internal::count_text_records(text, format == MeshFormat::obj);
     internal::check_mesh_counts(name, v, f);
   }
   // The scanner's findings, for messages once CGAL or the validation below refuses the file.
   auto scan = [&]() -> const MeshScan& {
     if (!scanned) {
       switch (format) {
-        case Format::off: scanned = internal::scan_off(text); break;
-        case Format::obj: scanned = internal::scan_obj(text); break;
-        case Format::ply: scanned = internal::scan_ply_mesh(text, *ply); break;
-        case Format::stl: scanned = internal::scan_stl(text); break;
+        case MeshFormat::off: scanned = internal::scan_off(text); break;
+        case MeshFormat::obj: scanned = internal::scan_obj(text); break;
+        case MeshFormat::ply: scanned = internal::scan_ply_mesh(text, *ply); break;
+        case MeshFormat::stl: scanned = internal::scan_stl(text); break;
       }
     }
     return *scanned;
@@ -147,7 +145,7 @@ Mesh read_mesh_bytes(const std::string& name, Format format, std::string_view te
   auto reject = [&](bool vertex, std::size_t i, const std::string& why) {
     const MeshScan& s = scan();
     if (!s.error.empty()) throw FileError(name, s.error_line, s.error);
-    const int line = (vertex && format == Format::stl) ? 0 : internal::line_of(vertex ? s.vertex_lines : s.face_lines, i);
+    const int line = (vertex && format == MeshFormat::stl) ? 0 : internal::line_of(vertex ? s.vertex_lines : s.face_lines, i);
     throw FileError(name, line, why);
   };
 
@@ -180,7 +178,7 @@ Mesh read_mesh_bytes(const std::string& name, Format format, std::string_view te
     }
     mesh.faces.push_back(f);
   }
-  if (format == Format::stl)
+  if (format == MeshFormat::stl)
     mesh.notes.push_back("STL: " + std::to_string(3 * mesh.faces.size()) +
                          " facet corners merged into " + std::to_string(mesh.vertices.size()) +
                          " vertices by exact coordinate equality");
@@ -190,9 +188,12 @@ Mesh read_mesh_bytes(const std::string& name, Format format, std::string_view te
 }  // namespace
 
 Mesh read_mesh(const std::string& path) {
-  const Format format = format_of(path);
-  const std::string bytes = internal::read_input_file(path, "mesh");
-  return read_mesh_bytes(path, format, bytes);
+  const MeshFormat format = mesh_format_of(path);
+  return read_mesh_bytes(path, format, internal::read_input_file(path, "mesh"));
+}
+
+Mesh read_mesh(std::istream& in, MeshFormat format, const std::string& name_for_messages) {
+  return read_mesh_bytes(name_for_messages, format, internal::read_input_stream(in, name_for_messages));
 }
 
 }  // namespace certgrasp

@@ -32,18 +32,6 @@ using Point = Kernel::Point_3;
 using internal::finite;
 using internal::zero;
 
-enum class CloudFormat { ply, text };
-
-CloudFormat cloud_format_of(const std::string& path) {
-  const std::string ext = internal::lower(std::filesystem::path(path).extension().string());
-  if (ext == ".ply") return CloudFormat::ply;
-  if (ext == ".xyz" || ext == ".txt" || ext == ".pts") return CloudFormat::text;
-  throw FileError(path, 0,
-                  (ext.empty() ? std::string("the file name has no extension")
-                               : "unknown point-cloud format '" + ext + "'") +
-                      " (expected .ply, .xyz, .txt or .pts, any case)");
-}
-
 // ---------------------------------------------------------------------------------------------
 // Clouds as contact points
 
@@ -146,12 +134,34 @@ int facing_sign(const Vec3<double>& n, const Vec3<double>& p, const Vec3<double>
 
 // ---------------------------------------------------------------------------------------------
 
+CloudFormat cloud_format_of(const std::string& path) {
+  const std::string ext = internal::lower(std::filesystem::path(path).extension().string());
+  if (ext == ".ply") return CloudFormat::ply;
+  if (ext == ".xyz" || ext == ".txt" || ext == ".pts") return CloudFormat::xyz;
+  throw FileError(path, 0,
+                  (ext.empty() ? std::string("the file name has no extension")
+                               : "unknown point-cloud format '" + ext + "'") +
+                      " (expected .ply, .xyz, .txt or .pts, any case)");
+}
+
+namespace {
+
+PointCloud read_cloud_bytes(const std::string& name, CloudFormat format, std::string_view bytes) {
+  PointCloud cloud =
+      format == CloudFormat::ply ? internal::read_ply_cloud(name, bytes) : internal::read_xyz_cloud(name, bytes);
+  internal::check_cloud_size(name, 0, cloud.points.size());
+  return cloud;
+}
+
+}  // namespace
+
 PointCloud read_point_cloud(const std::string& path) {
   const CloudFormat format = cloud_format_of(path);
-  const std::string bytes = internal::read_input_file(path, "point-cloud");
-  PointCloud cloud = format == CloudFormat::ply ? internal::read_ply_cloud(path, bytes) : internal::read_xyz_cloud(path, bytes);
-  internal::check_cloud_size(path, 0, cloud.points.size());
-  return cloud;
+  return read_cloud_bytes(path, format, internal::read_input_file(path, "point-cloud"));
+}
+
+PointCloud read_point_cloud(std::istream& in, CloudFormat format, const std::string& name_for_messages) {
+  return read_cloud_bytes(name_for_messages, format, internal::read_input_stream(in, name_for_messages));
 }
 
 CloudNormals parse_cloud_normals(std::string_view text) {

@@ -2,7 +2,10 @@
 
 #include "certgrasp/mesh/mesh_io.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <charconv>
@@ -15,6 +18,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "certgrasp/errors.hpp"
@@ -433,6 +437,118 @@ TEST_F(MeshIo, ParseFailuresAndEmptyMeshes) {
   } catch (const FileError& e) {
     EXPECT_NE(std::string(e.what()).find("ends after 2 of 4 vertices"), std::string::npos) << e.what();
   }
+}
+
+// The stream overloads read the bytes a file holds as the file reader does: the same mesh for
+// every format, the same typed error at the same line for malformed bytes.
+TEST_F(MeshIo, StreamReadsWhatTheFileReads) {
+  const Soup s = reference_cube();
+  const std::vector<std::pair<std::string, std::string>> good = {
+      {"cube.off", as_off(s)},        {"cube.obj", as_obj(s)},           {"cube.ply", as_ply_ascii(s)},
+      {"cube_bin.ply", as_ply_binary(s)}, {"cube.stl", as_stl_ascii(s)}, {"cube_bin.stl", as_stl_binary(s)}};
+  for (const auto& [name, bytes] : good) {
+    SCOPED_TRACE(name);
+    const Mesh from_file = read_mesh(write(name, bytes));
+    std::istringstream in(bytes);
+    const Mesh from_stream = read_mesh(in, mesh_format_of(name), "cube-stream");
+    EXPECT_EQ(from_stream.vertices, from_file.vertices);
+    EXPECT_EQ(from_stream.faces, from_file.faces);
+    EXPECT_EQ(from_stream.notes, from_file.notes);
+    EXPECT_EQ(geometry(from_stream), geometry(s));
+  }
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"quad.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n"},
+      {"range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"},
+      {"p.ply", "ply\nformat ascii 1.0\nproperty float x\nelement vertex 1\nend_header\n"},
+      {"list.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                   "element face 1\nproperty list uint int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+                   "4000000000 0 1 2\n"},
+      {"open.stl", "solid x\nfacet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"},
+      {"empty.off", ""}};
+  for (const auto& [name, bytes] : bad) {
+    SCOPED_TRACE(name);
+    const std::string file = write(name, bytes);
+    int file_line = -1;
+    std::string file_reason;
+    try {
+      read_mesh(file);
+      ADD_FAILURE() << "the file was accepted";
+    } catch (const FileError& e) {
+      file_line = e.line();
+      file_reason = std::string(e.what()).substr(file.size());
+    }
+    std::istringstream in(bytes);
+    try {
+      read_mesh(in, mesh_format_of(name), "the-stream");
+      ADD_FAILURE() << "the stream was accepted";
+    } catch (const FileError& e) {
+      EXPECT_EQ(e.path(), "the-stream");
+      EXPECT_EQ(e.line(), file_line);
+      EXPECT_EQ(std::string(e.what()).substr(std::string("the-stream").size()), file_reason);
+    }
+  }
+}
+
+TEST_F(MeshIo, FormatOfAFileName) {
+  EXPECT_EQ(mesh_format_of("a/b.OFF"), MeshFormat::off);
+  EXPECT_EQ(mesh_format_of("b.obj"), MeshFormat::obj);
+  EXPECT_EQ(mesh_format_of("b.Ply"), MeshFormat::ply);
+  EXPECT_EQ(mesh_format_of("b.stl"), MeshFormat::stl);
+  EXPECT_THROW(mesh_format_of("b.xyz"), FileError);
+  EXPECT_THROW(mesh_format_of("noext"), FileError);
+}
+
+// A FIFO can be read only once: a reader that opened a PLY several times would see no data the
+// second time (or block). The bytes are read once and everything works on them.
+TEST_F(MeshIo, ReadsAPlyFromAFifo) {
+  const Soup s = reference_cube();
+  for (const std::string& bytes : {as_ply_ascii(s), as_ply_binary(s)}) {
+    const std::string fifo = path("cube.ply");
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    std::thread writer([&] { std::ofstream(fifo, std::ios::binary) << bytes; });
+    Mesh m;
+    try {
+      m = read_mesh(fifo);
+    } catch (const Error& e) {
+      ADD_FAILURE() << e.what();
+      // Let the writer finish if the reader never opened the FIFO.
+      const int fd = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
+      writer.join();
+      ::close(fd);
+    }
+    if (writer.joinable()) writer.join();
+    EXPECT_EQ(m.vertices, s.v);
+    EXPECT_EQ(m.faces, s.f);
+    fs::remove(fifo);
+  }
+}
+
+TEST_F(MeshIo, WritePlyToAStreamWritesTheFileBytes) {
+  Mesh m;
+  const Soup s = reference_cube();
+  m.vertices = s.v;
+  m.faces = s.f;
+  const std::vector<std::array<unsigned char, 3>> fc(m.faces.size(), {1, 2, 3}), vc(m.vertices.size(), {4, 5, 6});
+  const std::string file = path("out.ply");
+  write_ply(file, m, &fc, &vc);
+  std::ostringstream out;
+  write_ply(out, m, &fc, &vc);
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream written;
+  written << in.rdbuf();
+  EXPECT_EQ(out.str(), written.str());
+  std::istringstream back(out.str());
+  const Mesh r = read_mesh(back, MeshFormat::ply, "back");
+  EXPECT_EQ(r.vertices, m.vertices);
+  EXPECT_EQ(r.faces, m.faces);
+  // Points.
+  write_points_ply(file, m.vertices, vc);
+  std::ostringstream points;
+  write_points_ply(points, m.vertices, vc);
+  std::ifstream in2(file, std::ios::binary);
+  std::ostringstream written2;
+  written2 << in2.rdbuf();
+  EXPECT_EQ(points.str(), written2.str());
 }
 
 TEST_F(MeshIo, WritePlyRoundTripsExactly) {

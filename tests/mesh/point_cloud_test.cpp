@@ -3,7 +3,10 @@
 
 #include "certgrasp/mesh/point_cloud.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <bit>
@@ -19,6 +22,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -241,6 +245,79 @@ TEST_F(CloudFiles, ReadsAsciiPly) {
   ASSERT_EQ(c.notes.size(), 2u);
   EXPECT_TRUE(contains(c.notes[0], "ignored the 'face' element (1 records)")) << c.notes[0];
   EXPECT_TRUE(contains(c.notes[1], "ignored the vertex properties red")) << c.notes[1];
+}
+
+// The stream overload reads the bytes a file holds as the file reader does: the same cloud for
+// every format, the same typed error at the same line for malformed bytes.
+TEST_F(CloudFiles, StreamReadsWhatTheFileReads) {
+  const PointCloud ref = reference_cloud();
+  const std::vector<std::pair<std::string, std::string>> good = {
+      {"c.xyz", as_xyz(ref)}, {"le.ply", as_binary_ply(ref, false)}, {"be.ply", as_binary_ply(ref, true)}};
+  for (const auto& [name, bytes] : good) {
+    SCOPED_TRACE(name);
+    const PointCloud from_file = read_point_cloud(write(name, bytes));
+    std::istringstream in(bytes);
+    const PointCloud from_stream = read_point_cloud(in, cloud_format_of(name), "cloud-stream");
+    EXPECT_EQ(from_stream.points, ref.points);
+    EXPECT_EQ(from_stream.normals, ref.normals);
+    EXPECT_EQ(from_stream.points, from_file.points);
+    EXPECT_EQ(from_stream.normals, from_file.normals);
+    EXPECT_EQ(from_stream.notes, from_file.notes);
+  }
+  std::string truncated = as_binary_ply(ref, false);
+  truncated.resize(truncated.size() - 5);
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"n3.xyz", "0 0 0 1 0 0\n# c\n1 2 3\n"},
+      {"nosig.ply", "plx\nformat ascii 1.0\n"},
+      {"short.ply", ply_header("ascii", 3, "double") + "0 0 0 1 0 0\n1 1 1 1 0 0\n"},
+      {"btrunc.ply", truncated},
+      {"empty.xyz", ""}};
+  for (const auto& [name, bytes] : bad) {
+    SCOPED_TRACE(name);
+    const std::string file = write(name, bytes);
+    int file_line = -1;
+    std::string file_reason;
+    try {
+      read_point_cloud(file);
+      ADD_FAILURE() << "the file was accepted";
+    } catch (const FileError& e) {
+      file_line = e.line();
+      file_reason = std::string(e.what()).substr(file.size());
+    }
+    std::istringstream in(bytes);
+    try {
+      read_point_cloud(in, cloud_format_of(name), "the-stream");
+      ADD_FAILURE() << "the stream was accepted";
+    } catch (const FileError& e) {
+      EXPECT_EQ(e.path(), "the-stream");
+      EXPECT_EQ(e.line(), file_line);
+      EXPECT_EQ(std::string(e.what()).substr(std::string("the-stream").size()), file_reason);
+    }
+  }
+  EXPECT_EQ(cloud_format_of("a.PTS"), CloudFormat::xyz);
+  EXPECT_EQ(cloud_format_of("a.ply"), CloudFormat::ply);
+  EXPECT_THROW(cloud_format_of("a.off"), FileError);
+}
+
+// A FIFO can be read only once: the PLY cloud is read from one buffer.
+TEST_F(CloudFiles, ReadsAPlyFromAFifo) {
+  const PointCloud ref = reference_cloud();
+  const std::string fifo = path("cloud.ply"), bytes = as_binary_ply(ref, false);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::thread writer([&] { std::ofstream(fifo, std::ios::binary) << bytes; });
+  PointCloud c;
+  try {
+    c = read_point_cloud(fifo);
+  } catch (const Error& e) {
+    ADD_FAILURE() << e.what();
+    // Let the writer finish if the reader never opened the FIFO.
+    const int fd = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
+    writer.join();
+    ::close(fd);
+  }
+  if (writer.joinable()) writer.join();
+  EXPECT_EQ(c.points, ref.points);
+  EXPECT_EQ(c.normals, ref.normals);
 }
 
 TEST_F(CloudFiles, AsciiPlyFloatPropertiesAreFloats) {

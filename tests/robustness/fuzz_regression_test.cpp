@@ -80,7 +80,7 @@ protected:
   fs::path dir_;
 };
 
-// Finding 1 (fixed in src/mesh/mesh_io.cpp, check_ply_header): a PLY header with a `property`
+// Finding 1 (fixed in src/io/cgal_guards.cpp, check_ply_property_order): a PLY header with a `property`
 // line before any `element` line crashed CGAL 5.5's PLY reader (PLY_reader::init calls
 // m_elements.back() on an empty vector): SIGSEGV in read_mesh and in the CLI. Found by
 // FuzzSmoke.MeshPly (an `element` keyword mangled by a mutation). Expected and now: FileError
@@ -102,7 +102,7 @@ TEST_F(FuzzRegression, PlyPropertyBeforeElementIsAnErrorNotACrash) {
   EXPECT_THROW(read_mesh(bin), FileError);
 }
 
-// Finding 2 (fixed in src/mesh/mesh_io.cpp, check_ply_lists): CGAL 5.5's PLY reader resizes a
+// Finding 2 (fixed in src/io/cgal_guards.cpp, check_ply_mesh_lists): CGAL 5.5's PLY reader resizes a
 // buffer to every list length before reading the items. A 150-byte ASCII PLY whose face says
 // "4000000000 0 1 2" under `property list uint int vertex_indices` took 15.6 GB and 167 s before
 // "cannot parse"; the binary form the same. Expected and now: FileError at once, CLI exit 2.
@@ -127,7 +127,7 @@ TEST_F(FuzzRegression, PlyHugeListLengthIsRefusedBeforeAllocating) {
                       "no properties");
 }
 
-// Finding 3 (fixed in src/mesh/point_cloud.cpp, check_binary_ply_lists): the same CGAL resize in
+// Finding 3 (fixed in src/io/cgal_guards.cpp, check_ply_cloud_lists): the same CGAL resize in
 // the elements the point-cloud reader ignores. A binary cloud PLY with a face element whose
 // list says 2000000000 took 7.8 GB and 66 s before "cannot parse". Expected and now: FileError
 // naming the record, at once.
@@ -148,7 +148,7 @@ TEST_F(FuzzRegression, CloudPlyHugeListInAnIgnoredElement) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
 }
 
-// Finding 4 (fixed in src/mesh/mesh_io.cpp: the OFF scanner now runs before CGAL, and
+// Finding 4 (fixed in src/io/: the OFF scanner now runs before CGAL, and
 // check_binary_off): CGAL 5.5 resizes each polygon to the vertex count it reads. An ASCII face
 // "2000000000 0 1 2" took 15.6 GB and 64 s; a binary OFF whose face count field was mutated
 // (FuzzSmoke.MeshOff) 8.3 GB and 51 s; a count 1e300 is a double-to-size_t cast (undefined).
@@ -165,7 +165,7 @@ TEST_F(FuzzRegression, OffHugeFaceVertexCountIsRefusedBeforeAllocating) {
   expect_refused_fast(write("d.off", "OFF BINARY\n" + be32(-5) + be32(1) + be32(0) + raw(v)), "more than the");
 }
 
-// Finding 5 (fixed in src/mesh/mesh_io.cpp, colour_problem in the OFF scanner): CGAL 5.5 reads a
+// Finding 5 (fixed in src/io/cgal_guards.cpp, off_colour_problem, in the OFF scanner): CGAL 5.5 reads a
 // single colour value of a COFF record as an index into a 149-entry colour map without a lower
 // bound: "0 0 0 -1" read out of bounds (UBSan: index -1 out of bounds for type 'Color [149]'),
 // and the mutated file from FuzzSmoke.MeshOff ("1 0 0 -214700483649") crashed with SIGSEGV.
@@ -184,7 +184,7 @@ TEST_F(FuzzRegression, CoffColourValuesCgalCannotRead) {
   EXPECT_EQ(read_mesh(ok).faces.size(), 1u);
 }
 
-// Finding 6 (fixed in src/mesh/mesh_io.cpp, check_ply_lists): a PLY element with a count but
+// Finding 6 (fixed in src/io/cgal_guards.cpp, check_ply_mesh_lists): a PLY element with a count but
 // no property lines makes CGAL 5.5 loop over the count pushing default points, with or without
 // end_header. The mutated seed "element vertex -1" (-1 read as 2^64 - 1, no properties follow)
 // grew to 12.6 GB in 113 s (FuzzSmoke.MeshPly at CERTGRASP_FUZZ_SMOKE_SCALE=50).
@@ -208,7 +208,7 @@ TEST_F(FuzzRegression, PlyLibFuzzerOomUnknownPropertyType) {
   expect_refused_fast(oom, "list length of 4194304000");
 }
 
-// Finding 7 (fixed in src/mesh/mesh_io.cpp, check_binary_off): CGAL 5.5 reads the int32 counts
+// Finding 7 (fixed in src/io/cgal_guards.cpp, check_binary_off): CGAL 5.5 reads the int32 counts
 // of a binary OFF without checking the stream, so at the end of a truncated file the count is
 // an uninitialised variable that it then resizes to (code inspection of File_scanner_OFF and
 // read_OFF; the truncated seed took 1.4 s in FuzzSmoke.MeshOff). Binary OFF with per-vertex

@@ -269,7 +269,6 @@ Stats smoke(const std::string& name, int mutations) {
   // The mutations must reach both the accepting and the refusing paths.
   EXPECT_GT(st.accepted, 0) << name;
   EXPECT_GT(st.rejected, 0) << name;
-  fuzz::remove_temp_files();
   return st;
 }
 
@@ -301,7 +300,6 @@ TEST(FuzzSmoke, Replay) {
   run_one(*t, input, "replay of " + spec.substr(colon + 1), st);
   std::printf("[ replay   ] %s: %s in %.3f s\n", t->name,
               st.accepted ? "accepted" : st.rejected ? "refused (clear error)" : "FINDING", st.slowest);
-  fuzz::remove_temp_files();
 }
 
 // Every input that fuzzing ever found (fuzz/corpus/regressions/<target>/NAME) is no longer a
@@ -319,7 +317,6 @@ TEST(FuzzSmoke, RegressionCorpus) {
       EXPECT_NE(o, Outcome::finding) << t->name << " regression " << file << ": " << message;
     }
   }
-  fuzz::remove_temp_files();
 }
 
 }  // namespace

@@ -3,12 +3,25 @@
 /// Reading triangle meshes (OFF, OBJ, PLY, STL) and writing ASCII PLY (design.md section 1).
 
 #include <array>
+#include <iosfwd>
 #include <string>
 #include <vector>
 
 #include "certgrasp/mesh/mesh.hpp"
 
 namespace certgrasp {
+
+/// Mesh file formats.
+enum class MeshFormat {
+  off,  ///< .off: ASCII or binary OFF
+  obj,  ///< .obj
+  ply,  ///< .ply: ASCII or binary
+  stl   ///< .stl: ASCII or binary
+};
+
+/// The format of a mesh file by its extension, case-insensitive (.off, .obj, .ply, .stl).
+/// Throws FileError(path, 0, reason) when the name has no extension or an unknown one.
+MeshFormat mesh_format_of(const std::string& path);
 
 /// Reads a triangle mesh; the format is chosen by the extension, case-insensitive:
 /// .off (ASCII or binary OFF), .obj, .ply (ASCII or binary), .stl (ASCII or binary).
@@ -21,6 +34,15 @@ namespace certgrasp {
 /// coordinate is NaN or infinite. Vertices no face uses are kept.
 Mesh read_mesh(const std::string& path);
 
+/// Reads a triangle mesh of `format` from the rest of `in` (read to its end once, then parsed
+/// as read_mesh(path) parses a file's bytes: same result, same errors). `name_for_messages`
+/// stands for the file name in errors (e.g. "<stdin>"). A binary format needs a stream that
+/// does not translate bytes.
+/// Throws FileError(name_for_messages, line, reason) when reading the stream fails, more than
+/// limits::kMaxFileBytes bytes are left in it, and in every case in which read_mesh(path)
+/// throws for the same bytes.
+Mesh read_mesh(std::istream& in, MeshFormat format, const std::string& name_for_messages);
+
 /// Writes `mesh` as ASCII PLY (double coordinates printed with 17 significant digits, so they
 /// read back exactly), with per-face `red green blue` when face_colors is given (one per face)
 /// and per-vertex `red green blue` when vertex_colors is given (one per vertex; for regions of
@@ -32,11 +54,24 @@ void write_ply(const std::string& path, const Mesh& mesh,
                const std::vector<std::array<unsigned char, 3>>* face_colors = nullptr,
                const std::vector<std::array<unsigned char, 3>>* vertex_colors = nullptr);
 
+/// Writes the same bytes as write_ply(path, ...) to `out` (not atomic: the caller owns the
+/// stream). Throws FileError("<stream>", 0, ...) when the stream fails, InternalError when a
+/// colour vector has the wrong size.
+void write_ply(std::ostream& out, const Mesh& mesh,
+               const std::vector<std::array<unsigned char, 3>>* face_colors = nullptr,
+               const std::vector<std::array<unsigned char, 3>>* vertex_colors = nullptr);
+
 /// Writes a point set as ASCII PLY: a vertex element with double x y z (17 significant digits)
 /// and, when `colors` is not empty, uchar red green blue (one colour per point). No faces; for
 /// point-cloud regions, viewable in MeshLab. Atomic as write_ply. Throws FileError when the file
 /// cannot be written, InternalError when colors is neither empty nor of points.size().
 void write_points_ply(const std::string& path, const std::vector<Vec3<double>>& points,
+                      const std::vector<std::array<unsigned char, 3>>& colors);
+
+/// Writes the same bytes as write_points_ply(path, ...) to `out` (not atomic). Throws
+/// FileError("<stream>", 0, ...) when the stream fails, InternalError when colors is neither
+/// empty nor of points.size().
+void write_points_ply(std::ostream& out, const std::vector<Vec3<double>>& points,
                       const std::vector<std::array<unsigned char, 3>>& colors);
 
 }  // namespace certgrasp

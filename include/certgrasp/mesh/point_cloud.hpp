@@ -9,6 +9,7 @@
 /// the nearest double (text) or as stored (binary) and are exact rationals from there on, as for
 /// meshes (design.md section 1).
 
+#include <iosfwd>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -29,6 +30,16 @@ struct PointCloud {
   std::size_t size() const { return points.size(); }
 };
 
+/// Point-cloud file formats.
+enum class CloudFormat {
+  ply,  ///< .ply: ASCII, binary_little_endian or binary_big_endian
+  xyz   ///< .xyz, .txt, .pts: text, six numbers per line
+};
+
+/// The format of a point-cloud file by its extension, case-insensitive (.ply; .xyz, .txt,
+/// .pts). Throws FileError(path, 0, reason) when the name has no extension or an unknown one.
+CloudFormat cloud_format_of(const std::string& path);
+
 /// Reads a point cloud with normals; the format is chosen by the extension, case-insensitive:
 ///  - .ply (ASCII, binary_little_endian or binary_big_endian; parsing is CGAL's): the `vertex`
 ///    element must have float or double properties x y z nx ny nz (other properties and
@@ -45,6 +56,14 @@ struct PointCloud {
 /// overflows a double), the PLY vertex element lacks nx/ny/nz or x/y/z (or declares them with
 /// an integer type), the PLY data ends early, or a normal is the zero vector.
 PointCloud read_point_cloud(const std::string& path);
+
+/// Reads a point cloud of `format` from the rest of `in` (read to its end once, then parsed as
+/// read_point_cloud(path) parses a file's bytes: same result, same errors).
+/// `name_for_messages` stands for the file name in errors.
+/// Throws FileError(name_for_messages, line, reason) when reading the stream fails, more than
+/// limits::kMaxFileBytes bytes are left in it, and in every case in which read_point_cloud(path)
+/// throws for the same bytes.
+PointCloud read_point_cloud(std::istream& in, CloudFormat format, const std::string& name_for_messages);
 
 /// How the normals of a cloud file are oriented.
 enum class CloudNormals {
