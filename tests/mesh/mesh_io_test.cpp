@@ -2,10 +2,7 @@
 
 #include "certgrasp/mesh/mesh_io.hpp"
 
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <charconv>
@@ -18,12 +15,12 @@
 #include <limits>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "certgrasp/errors.hpp"
 #include "certgrasp/mesh/mass_properties.hpp"
 #include "certgrasp/mesh/mesh.hpp"
+#include "mesh/reader_checks.hpp"
 
 namespace certgrasp {
 namespace {
@@ -468,24 +465,10 @@ TEST_F(MeshIo, StreamReadsWhatTheFileReads) {
   for (const auto& [name, bytes] : bad) {
     SCOPED_TRACE(name);
     const std::string file = write(name, bytes);
-    int file_line = -1;
-    std::string file_reason;
-    try {
-      read_mesh(file);
-      ADD_FAILURE() << "the file was accepted";
-    } catch (const FileError& e) {
-      file_line = e.line();
-      file_reason = std::string(e.what()).substr(file.size());
-    }
-    std::istringstream in(bytes);
-    try {
+    expect_same_file_error(file, [&] { read_mesh(file); }, [&] {
+      std::istringstream in(bytes);
       read_mesh(in, mesh_format_of(name), "the-stream");
-      ADD_FAILURE() << "the stream was accepted";
-    } catch (const FileError& e) {
-      EXPECT_EQ(e.path(), "the-stream");
-      EXPECT_EQ(e.line(), file_line);
-      EXPECT_EQ(std::string(e.what()).substr(std::string("the-stream").size()), file_reason);
-    }
+    });
   }
 }
 
@@ -503,23 +486,9 @@ TEST_F(MeshIo, FormatOfAFileName) {
 TEST_F(MeshIo, ReadsAPlyFromAFifo) {
   const Soup s = reference_cube();
   for (const std::string& bytes : {as_ply_ascii(s), as_ply_binary(s)}) {
-    const std::string fifo = path("cube.ply");
-    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-    std::thread writer([&] { std::ofstream(fifo, std::ios::binary) << bytes; });
-    Mesh m;
-    try {
-      m = read_mesh(fifo);
-    } catch (const Error& e) {
-      ADD_FAILURE() << e.what();
-      // Let the writer finish if the reader never opened the FIFO.
-      const int fd = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
-      writer.join();
-      ::close(fd);
-    }
-    if (writer.joinable()) writer.join();
+    const Mesh m = read_through_fifo<Mesh>(path("cube.ply"), bytes, [](const std::string& f) { return read_mesh(f); });
     EXPECT_EQ(m.vertices, s.v);
     EXPECT_EQ(m.faces, s.f);
-    fs::remove(fifo);
   }
 }
 

@@ -3,10 +3,7 @@
 
 #include "certgrasp/mesh/point_cloud.hpp"
 
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <bit>
@@ -22,7 +19,6 @@
 #include <set>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -30,6 +26,7 @@
 #include "certgrasp/mesh/contact_points.hpp"
 #include "certgrasp/mesh/mesh.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
+#include "mesh/reader_checks.hpp"
 
 namespace certgrasp {
 namespace {
@@ -275,24 +272,10 @@ TEST_F(CloudFiles, StreamReadsWhatTheFileReads) {
   for (const auto& [name, bytes] : bad) {
     SCOPED_TRACE(name);
     const std::string file = write(name, bytes);
-    int file_line = -1;
-    std::string file_reason;
-    try {
-      read_point_cloud(file);
-      ADD_FAILURE() << "the file was accepted";
-    } catch (const FileError& e) {
-      file_line = e.line();
-      file_reason = std::string(e.what()).substr(file.size());
-    }
-    std::istringstream in(bytes);
-    try {
+    expect_same_file_error(file, [&] { read_point_cloud(file); }, [&] {
+      std::istringstream in(bytes);
       read_point_cloud(in, cloud_format_of(name), "the-stream");
-      ADD_FAILURE() << "the stream was accepted";
-    } catch (const FileError& e) {
-      EXPECT_EQ(e.path(), "the-stream");
-      EXPECT_EQ(e.line(), file_line);
-      EXPECT_EQ(std::string(e.what()).substr(std::string("the-stream").size()), file_reason);
-    }
+    });
   }
   EXPECT_EQ(cloud_format_of("a.PTS"), CloudFormat::xyz);
   EXPECT_EQ(cloud_format_of("a.ply"), CloudFormat::ply);
@@ -302,20 +285,8 @@ TEST_F(CloudFiles, StreamReadsWhatTheFileReads) {
 // A FIFO can be read only once: the PLY cloud is read from one buffer.
 TEST_F(CloudFiles, ReadsAPlyFromAFifo) {
   const PointCloud ref = reference_cloud();
-  const std::string fifo = path("cloud.ply"), bytes = as_binary_ply(ref, false);
-  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  std::thread writer([&] { std::ofstream(fifo, std::ios::binary) << bytes; });
-  PointCloud c;
-  try {
-    c = read_point_cloud(fifo);
-  } catch (const Error& e) {
-    ADD_FAILURE() << e.what();
-    // Let the writer finish if the reader never opened the FIFO.
-    const int fd = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
-    writer.join();
-    ::close(fd);
-  }
-  if (writer.joinable()) writer.join();
+  const PointCloud c = read_through_fifo<PointCloud>(path("cloud.ply"), as_binary_ply(ref, false),
+                                                     [](const std::string& f) { return read_point_cloud(f); });
   EXPECT_EQ(c.points, ref.points);
   EXPECT_EQ(c.normals, ref.normals);
 }
