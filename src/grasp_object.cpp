@@ -91,8 +91,7 @@ std::vector<Contact<T>> GraspObject::contacts(const std::vector<int>& indices) c
   for (int i : indices) {
     if (!seen.insert(i).second) throw InputError("contacts", std::to_string(i), "duplicate contact");
     Contact<T> c = contact<T>(i);
-    const auto& en = exact_points_.normals[i];
-    if (sgn(en[0]) == 0 && sgn(en[1]) == 0 && sgn(en[2]) == 0)
+    if (!usable(i))
       throw InputError("contacts", std::to_string(i),
                        "point has a zero normal (degenerate, zero-area face)");
     out.push_back(c);

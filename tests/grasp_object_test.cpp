@@ -245,5 +245,44 @@ TEST_F(GraspObjectTest, DegenerateFaceIsRejectedAsContact) {
   EXPECT_NO_THROW(g.contacts<Exact>({0, 11}));
 }
 
+// neighbours(i) is row i of the CSR arrays; on the cube (faces) each triangle shares an edge with
+// exactly three others, found here by brute force over the face list.
+TEST(GraspObject, NeighboursAreTheFacesSharingAnEdge) {
+  const GraspObject g = GraspObject::from_mesh(read_mesh(kCube));
+  const Mesh& m = g.mesh();
+  for (std::size_t i = 0; i < m.faces.size(); ++i) {
+    std::vector<int> expected;
+    for (std::size_t j = 0; j < m.faces.size(); ++j) {
+      int shared = 0;
+      for (int a : m.faces[i])
+        for (int b : m.faces[j]) shared += a == b;
+      if (j != i && shared == 2) expected.push_back(static_cast<int>(j));
+    }
+    const auto row = g.neighbours(static_cast<int>(i));
+    EXPECT_EQ(std::vector<int>(row.begin(), row.end()), expected) << i;
+    EXPECT_TRUE(g.usable(static_cast<int>(i)));
+  }
+}
+
+TEST_F(GraspObjectTest, DegenerateFaceAndUnusedVertexAreNotUsable) {
+  // The zero-area face of DegenerateFaceIsRejectedAsContact, and in vertex mode a vertex that no
+  // face uses (zero normal).
+  std::string verts = std::string(kCubeVertices) + "0 -1 -1\n";
+  std::vector<std::array<int, 3>> faces(kCubeFaces.begin(), kCubeFaces.end());
+  faces.push_back({0, 8, 4});
+  ObjectOptions o;
+  o.center = Vec3<Exact>{0, 0, 0};
+  const GraspObject g = GraspObject::from_mesh(read_mesh(write("degenerate.off", off_text(verts, 9, faces))), o);
+  for (int i = 0; i < 12; ++i) EXPECT_TRUE(g.usable(i)) << i;
+  EXPECT_FALSE(g.usable(12));
+  ObjectOptions v;
+  v.points = PointKind::vertices;
+  const GraspObject gv =
+      GraspObject::from_mesh(read_mesh(write("unused.off", off_text(std::string(kCubeVertices) + "5 5 5\n", 9, kCubeFaces))), v);
+  for (int i = 0; i < 8; ++i) EXPECT_TRUE(gv.usable(i)) << i;
+  EXPECT_FALSE(gv.usable(8));
+  EXPECT_TRUE(gv.neighbours(8).empty());
+}
+
 }  // namespace
 }  // namespace certgrasp

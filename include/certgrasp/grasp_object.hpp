@@ -5,6 +5,7 @@
 /// (design.md section 1). Immutable once built; safe to share between threads.
 
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,16 @@ public:
   const ContactPointSet<Exact>& exact_points() const { return exact_points_; }
   const ContactPointSet<Float>& float_points() const { return float_points_; }
   std::size_t num_points() const { return exact_points_.size(); }
+  /// The neighbours of point i, ascending, without i (a view of row i of the CSR neighbour
+  /// arrays of exact_points(): points sharing an edge for meshes, the symmetric k-nearest-
+  /// neighbour graph for clouds). Requires 0 <= i < num_points().
+  std::span<const int> neighbours(int i) const {
+    const auto& p = exact_points_;
+    return {p.neighbours.data() + p.neighbour_offsets[i], p.neighbours.data() + p.neighbour_offsets[i + 1]};
+  }
+  /// True when point i can be a contact: its exact normal is not the zero vector (false for a
+  /// zero-area face or a vertex no face uses). Requires 0 <= i < num_points().
+  bool usable(int i) const { return !is_zero(exact_points_.normals[i]); }
 
   const Vec3<Exact>& center() const { return center_; }
   bool center_given() const { return center_given_; }

@@ -254,7 +254,6 @@ std::vector<int> grow_region(const GraspObject& object, const ContactModel& mode
     ++st.points_tested;
     if (has_zero_normal(object, start) || !passes(start)) return region;
   }
-  const auto& pts = object.exact_points();
   std::vector<unsigned char> seen(n, 0);
   std::deque<int> open;
   seen[start] = 1;
@@ -263,8 +262,7 @@ std::vector<int> grow_region(const GraspObject& object, const ContactModel& mode
   while (!open.empty()) {
     const int h = open.front();
     open.pop_front();
-    for (int k = pts.neighbour_offsets[h]; k < pts.neighbour_offsets[h + 1]; ++k) {
-      const int s = pts.neighbours[k];
+    for (const int s : object.neighbours(h)) {
       if (seen[s]) continue;
       seen[s] = 1;
       if (has_zero_normal(object, s)) {

@@ -10,7 +10,6 @@
 #include <optional>
 #include <random>
 #include <set>
-#include <span>
 #include <sstream>
 
 #include "certgrasp/errors.hpp"
@@ -179,14 +178,13 @@ public:
     if (!is_certified(s.certification))
       throw InputError("certification", to_string(s.certification), "grasps are certified in 'filtered' or 'exact'");
     counters_.certification = s.certification;
-    const auto& ep = object.exact_points();
     const auto& fp = object.float_points();
     usable_.assign(object.num_points(), false);
     for (std::size_t i = 0; i < object.num_points(); ++i) {
       const auto& fn = fp.normals[i];
       const bool float_ok = std::isfinite(fn[0]) && std::isfinite(fn[1]) && std::isfinite(fn[2]) &&
                             !is_zero(fn);
-      usable_[i] = !is_zero(ep.normals[i]) && float_ok;
+      usable_[i] = object.usable(static_cast<int>(i)) && float_ok;
       if (usable_[i]) usable_list_.push_back(static_cast<int>(i));
     }
     // A budget beyond what the clock can represent from now (about 292 years of nanoseconds)
@@ -222,12 +220,6 @@ private:
   }
   void note_score(double s) {
     if (s > 0) best_quality_ = std::max(best_quality_, s);
-  }
-
-  std::span<const int> neighbours(int p) const {
-    const auto& pts = object_.exact_points();
-    return {pts.neighbours.data() + pts.neighbour_offsets[p],
-            pts.neighbours.data() + pts.neighbour_offsets[p + 1]};
   }
 
   std::vector<int> random_start();
@@ -287,7 +279,7 @@ double Search::climb(std::vector<int>& g, int restart) {
     double best_score = current_score_;
     std::set<int> in_grasp(g.begin(), g.end());
     for (std::size_t i = 0; i < g.size(); ++i) {
-      for (int nb : neighbours(g[i])) {
+      for (int nb : object_.neighbours(g[i])) {
         if (!usable_[nb] || in_grasp.count(nb)) continue;
         std::vector<int> cand = g;
         cand[i] = nb;
@@ -310,7 +302,7 @@ std::set<int> Search::ball(int p, int radius) const {
   for (int r = 0; r < radius && !frontier.empty(); ++r) {
     std::vector<int> next;
     for (int q : frontier)
-      for (int nb : neighbours(q))
+      for (int nb : object_.neighbours(q))
         if (seen.insert(nb).second) next.push_back(nb);
     frontier = std::move(next);
   }
@@ -394,7 +386,7 @@ SynthesisResult Search::run() {
       Exact better_q2 = ex.quality_squared;
       std::size_t checked = 0;
       for (std::size_t i = 0; i < g.size(); ++i) {
-        for (int nb : neighbours(g[i])) {
+        for (int nb : object_.neighbours(g[i])) {
           if (!usable_[nb] || in_grasp.count(nb)) continue;
           std::vector<int> cand = g;
           cand[i] = nb;
