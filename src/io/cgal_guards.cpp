@@ -106,6 +106,24 @@ void check_ply_property_order(const std::string& name, const PlyHeader& header) 
     throw FileError(name, header.orphan_property_line, "property line before any element line");
 }
 
+void check_ply_vertex_coordinate_types(const std::string& name, const PlyHeader& header) {
+  if constexpr (!kGuardCgalReaders) return;
+  // CGAL fails before it reads a vertex without end_header or a known format on line 2.
+  const bool known = header.format == "ascii" || header.format == "binary_little_endian" ||
+                     header.format == "binary_big_endian";
+  if (!header.ended || header.format_line != 2 || !known) return;
+  for (const PlyElement& e : header.elements) {
+    if (!is_vertex_element(e.name)) continue;
+    for (const PlyProperty& p : e.properties)
+      // Properties of unknown types are dropped by CGAL (and harmless); the others are kept.
+      if ((p.name == "x" || p.name == "y" || p.name == "z") && ply_type_size(p.type) &&
+          (p.list ? ply_type_size(p.count_type) != 0 : !is_float_type(p.type)))
+        throw FileError(name, p.line, "vertex property '" + p.name + "' is declared " +
+                                          (p.list ? std::string("a list") : "'" + p.type + "'") +
+                                          "; vertex coordinates must be float or double");
+  }
+}
+
 namespace {
 
 // The binary value of `type` at pos (advanced past it) as a double (a negative integer as -1),
@@ -163,7 +181,11 @@ void check_ply_mesh_lists(const std::string& name, std::string_view text, const 
     if (e.name == "face") check_mesh_counts(name, 0, e.count);
   }
   if (!header.ended) return;
-  const bool ascii = header.format == "ascii", big = header.format == "binary_big_endian";
+  // The format as the last format line with a word gives it.
+  std::string format;
+  for (const auto& [line, word] : header.format_lines)
+    if (!word.empty()) format = word;
+  const bool ascii = format == "ascii", big = format == "binary_big_endian";
   std::size_t pos = header.data_offset;
   BufferStream tokens(ascii ? text.substr(pos) : std::string_view());
   // The next number of type t (as a double), or nothing at the end of the data.

@@ -46,6 +46,12 @@ void check_binary_stl(const std::string& name, std::string_view text);
 /// FileError(name, line, ...) for such a line.
 void check_ply_property_order(const std::string& name, const PlyHeader& header);
 
+/// CGAL 5.5's PLY mesh reader reads the vertex coordinates x y z as float or double whatever
+/// their declared type: a vertex property x, y or z of an integer type (or a list) is a null
+/// pointer dereference there (a segfault; PLY_element::assign). Throws FileError(name, line, ...)
+/// for such a property of a `vertex` / `vertices` element (one of an unknown type CGAL drops).
+void check_ply_vertex_coordinate_types(const std::string& name, const PlyHeader& header);
+
 /// CGAL 5.5's PLY mesh reader resizes a buffer to each list length it reads, before reading the
 /// items (a 150-byte file declaring a list of 4e9 ints allocated 16 GB), and loops over the count
 /// of an element without properties pushing default points (a count of 2^64 - 1: without bound).

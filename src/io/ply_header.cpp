@@ -72,6 +72,7 @@ PlyHeader parse_ply_header(std::string_view text) {
     const std::string_view kw = tokens[0];
     if (kw == "format") {
       if (number > 2) problem(number, "unknown PLY header keyword " + quote_marked(kw));
+      h.format_lines.emplace_back(number, tokens.size() >= 2 ? std::string(tokens[1]) : std::string());
       if (!h.format_line) {
         h.format = tokens.size() >= 2 ? std::string(tokens[1]) : std::string();
         h.format_line = number;

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace certgrasp::internal {
@@ -36,6 +37,8 @@ struct PlyProblem {
 struct PlyHeader {
   std::string format;  ///< the word after the first `format` keyword (ascii, binary_...), or empty
   int format_line = 0; ///< the line of the first `format` keyword, or 0
+  /// Every `format` line: its number and the word after the keyword (empty when missing).
+  std::vector<std::pair<int, std::string>> format_lines;
   /// Every element line; the property lines after an element line belong to it.
   std::vector<PlyElement> elements;
   bool ended = false;            ///< an end_header line was found

@@ -17,14 +17,25 @@ MeshScan scan_ply_mesh(std::string_view text, const PlyHeader& h) {
     s.fail(lines.empty() ? 0 : lines[0].number, "missing 'ply' signature");
     return s;
   }
-  s.binary = h.format_line != 0 && h.format != "ascii";
-  if (s.binary && !h.format.empty() && h.format != "binary_little_endian" && h.format != "binary_big_endian")
-    s.fail(h.format_line, "unknown PLY format " + quote(h.format));
-  for (const PlyElement& e : h.elements)
-    if (const auto n = as_integer(e.count_text); !n || *n < 0) {
-      s.fail(e.line, "malformed element line");
-      return s;
+  // In line order: the first unknown format (any format line), the first malformed element line.
+  int unknown_format = 0, malformed_element = 0;
+  std::string unknown;
+  for (const auto& [line, word] : h.format_lines) {
+    s.binary = s.binary || word != "ascii";
+    if (!unknown_format && !word.empty() && word != "ascii" && word != "binary_little_endian" &&
+        word != "binary_big_endian") {
+      unknown_format = line;
+      unknown = word;
     }
+  }
+  for (const PlyElement& e : h.elements)
+    if (const auto n = as_integer(e.count_text); !malformed_element && (!n || *n < 0)) malformed_element = e.line;
+  if (unknown_format && (!malformed_element || unknown_format < malformed_element))
+    s.fail(unknown_format, "unknown PLY format " + quote(unknown));
+  if (malformed_element) {
+    s.fail(malformed_element, "malformed element line");
+    return s;
+  }
   if (!h.ended) {
     s.fail(lines.back().number, "the PLY header has no end_header line");
     return s;

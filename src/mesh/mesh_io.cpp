@@ -97,6 +97,7 @@ Mesh read_mesh_bytes(const std::string& name, MeshFormat format, std::string_vie
     ply = internal::parse_ply_header(text);
     internal::check_ply_property_order(name, *ply);
     internal::check_ply_mesh_lists(name, text, *ply);
+    internal::check_ply_vertex_coordinate_types(name, *ply);
   }
   if (format == MeshFormat::stl) {
     internal::check_binary_stl(name, text);

@@ -225,5 +225,33 @@ TEST_F(FuzzRegression, BinaryOffTruncatedOrWithAttributes) {
   EXPECT_EQ(read_mesh(ok).faces.size(), 1u);
 }
 
+// Finding 8 (fixed in src/io/cgal_guards.cpp, check_ply_vertex_coordinate_types): CGAL 5.5's PLY
+// mesh reader takes the vertex coordinates as float or double whatever their declared type; a
+// mutated seed declaring "property int x" crashed read_mesh with SIGSEGV (a null pointer in
+// PLY_element::assign; found by a differential run of the readers over mutated corpus seeds).
+// Expected and now: FileError at the property line, CLI exit 2.
+TEST_F(FuzzRegression, PlyIntegerVertexCoordinateIsAnErrorNotACrash) {
+  const std::string body = "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  const std::string face = "element face 1\nproperty list uchar int vertex_indices\n";
+  for (const std::string& x : {std::string("property int x\n"), std::string("property list uchar int x\n")}) {
+    const std::string file = write("int.ply", "ply\nformat ascii 1.0\nelement vertex 3\n" + x +
+                                                  "property double y\nproperty double z\n" + face + body);
+    try {
+      read_mesh(file);
+      ADD_FAILURE() << "accepted";
+    } catch (const FileError& e) {
+      EXPECT_EQ(e.line(), 4);
+      EXPECT_NE(std::string(e.what()).find("vertex coordinates must be float or double"), std::string::npos) << e.what();
+    }
+    const auto [code, err] = cli(file);
+    EXPECT_EQ(code, 2) << err;
+  }
+  // Integer properties with other names are ignored as before; float coordinates still read.
+  const std::string ok = write("ok.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                         "property float z\nproperty int w\n" + face +
+                                         "end_header\n0 0 0 7\n1 0 0 7\n0 1 0 7\n3 0 1 2\n");
+  EXPECT_EQ(read_mesh(ok).faces.size(), 1u);
+}
+
 }  // namespace
 }  // namespace certgrasp
