@@ -20,6 +20,7 @@
 #include "certgrasp/errors.hpp"
 #include "certgrasp/mesh/mass_properties.hpp"
 #include "certgrasp/mesh/mesh.hpp"
+#include "mesh/reader_checks.hpp"
 #include "support/temp_dir.hpp"
 
 namespace certgrasp {
@@ -415,6 +416,90 @@ TEST_F(MeshIo, ParseFailuresAndEmptyMeshes) {
   } catch (const FileError& e) {
     EXPECT_NE(std::string(e.what()).find("ends after 2 of 4 vertices"), std::string::npos) << e.what();
   }
+}
+
+// The stream overloads read the bytes a file holds as the file reader does: the same mesh for
+// every format, the same typed error at the same line for malformed bytes.
+TEST_F(MeshIo, StreamReadsWhatTheFileReads) {
+  const Soup s = reference_cube();
+  const std::vector<std::pair<std::string, std::string>> good = {
+      {"cube.off", as_off(s)},        {"cube.obj", as_obj(s)},           {"cube.ply", as_ply_ascii(s)},
+      {"cube_bin.ply", as_ply_binary(s)}, {"cube.stl", as_stl_ascii(s)}, {"cube_bin.stl", as_stl_binary(s)}};
+  for (const auto& [name, bytes] : good) {
+    SCOPED_TRACE(name);
+    const Mesh from_file = read_mesh(write(name, bytes));
+    std::istringstream in(bytes);
+    const Mesh from_stream = read_mesh(in, mesh_format_of(name), "cube-stream");
+    EXPECT_EQ(from_stream.vertices, from_file.vertices);
+    EXPECT_EQ(from_stream.faces, from_file.faces);
+    EXPECT_EQ(from_stream.notes, from_file.notes);
+    EXPECT_EQ(geometry(from_stream), geometry(s));
+  }
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"quad.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n"},
+      {"range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"},
+      {"p.ply", "ply\nformat ascii 1.0\nproperty float x\nelement vertex 1\nend_header\n"},
+      {"list.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                   "element face 1\nproperty list uint int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+                   "4000000000 0 1 2\n"},
+      {"open.stl", "solid x\nfacet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"},
+      {"empty.off", ""}};
+  for (const auto& [name, bytes] : bad) {
+    SCOPED_TRACE(name);
+    const std::string file = write(name, bytes);
+    expect_same_file_error(file, [&] { read_mesh(file); }, [&] {
+      std::istringstream in(bytes);
+      read_mesh(in, mesh_format_of(name), "the-stream");
+    });
+  }
+}
+
+TEST_F(MeshIo, FormatOfAFileName) {
+  EXPECT_EQ(mesh_format_of("a/b.OFF"), MeshFormat::off);
+  EXPECT_EQ(mesh_format_of("b.obj"), MeshFormat::obj);
+  EXPECT_EQ(mesh_format_of("b.Ply"), MeshFormat::ply);
+  EXPECT_EQ(mesh_format_of("b.stl"), MeshFormat::stl);
+  EXPECT_THROW(mesh_format_of("b.xyz"), FileError);
+  EXPECT_THROW(mesh_format_of("noext"), FileError);
+}
+
+// A FIFO can be read only once: a reader that opened a PLY several times would see no data the
+// second time (or block). The bytes are read once and everything works on them.
+TEST_F(MeshIo, ReadsAPlyFromAFifo) {
+  const Soup s = reference_cube();
+  for (const std::string& bytes : {as_ply_ascii(s), as_ply_binary(s)}) {
+    const Mesh m = read_through_fifo<Mesh>(path("cube.ply"), bytes, [](const std::string& f) { return read_mesh(f); });
+    EXPECT_EQ(m.vertices, s.v);
+    EXPECT_EQ(m.faces, s.f);
+  }
+}
+
+TEST_F(MeshIo, WritePlyToAStreamWritesTheFileBytes) {
+  Mesh m;
+  const Soup s = reference_cube();
+  m.vertices = s.v;
+  m.faces = s.f;
+  const std::vector<std::array<unsigned char, 3>> fc(m.faces.size(), {1, 2, 3}), vc(m.vertices.size(), {4, 5, 6});
+  const std::string file = path("out.ply");
+  write_ply(file, m, &fc, &vc);
+  std::ostringstream out;
+  write_ply(out, m, &fc, &vc);
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream written;
+  written << in.rdbuf();
+  EXPECT_EQ(out.str(), written.str());
+  std::istringstream back(out.str());
+  const Mesh r = read_mesh(back, MeshFormat::ply, "back");
+  EXPECT_EQ(r.vertices, m.vertices);
+  EXPECT_EQ(r.faces, m.faces);
+  // Points.
+  write_points_ply(file, m.vertices, vc);
+  std::ostringstream points;
+  write_points_ply(points, m.vertices, vc);
+  std::ifstream in2(file, std::ios::binary);
+  std::ostringstream written2;
+  written2 << in2.rdbuf();
+  EXPECT_EQ(points.str(), written2.str());
 }
 
 TEST_F(MeshIo, WritePlyRoundTripsExactly) {

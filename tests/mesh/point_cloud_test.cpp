@@ -26,6 +26,7 @@
 #include "certgrasp/mesh/contact_points.hpp"
 #include "certgrasp/mesh/mesh.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
+#include "mesh/reader_checks.hpp"
 #include "support/temp_dir.hpp"
 
 namespace certgrasp {
@@ -228,6 +229,53 @@ TEST_F(CloudFiles, ReadsAsciiPly) {
   ASSERT_EQ(c.notes.size(), 2u);
   EXPECT_TRUE(contains(c.notes[0], "ignored the 'face' element (1 records)")) << c.notes[0];
   EXPECT_TRUE(contains(c.notes[1], "ignored the vertex properties red")) << c.notes[1];
+}
+
+// The stream overload reads the bytes a file holds as the file reader does: the same cloud for
+// every format, the same typed error at the same line for malformed bytes.
+TEST_F(CloudFiles, StreamReadsWhatTheFileReads) {
+  const PointCloud ref = reference_cloud();
+  const std::vector<std::pair<std::string, std::string>> good = {
+      {"c.xyz", as_xyz(ref)}, {"le.ply", as_binary_ply(ref, false)}, {"be.ply", as_binary_ply(ref, true)}};
+  for (const auto& [name, bytes] : good) {
+    SCOPED_TRACE(name);
+    const PointCloud from_file = read_point_cloud(write(name, bytes));
+    std::istringstream in(bytes);
+    const PointCloud from_stream = read_point_cloud(in, cloud_format_of(name), "cloud-stream");
+    EXPECT_EQ(from_stream.points, ref.points);
+    EXPECT_EQ(from_stream.normals, ref.normals);
+    EXPECT_EQ(from_stream.points, from_file.points);
+    EXPECT_EQ(from_stream.normals, from_file.normals);
+    EXPECT_EQ(from_stream.notes, from_file.notes);
+  }
+  std::string truncated = as_binary_ply(ref, false);
+  truncated.resize(truncated.size() - 5);
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"n3.xyz", "0 0 0 1 0 0\n# c\n1 2 3\n"},
+      {"nosig.ply", "plx\nformat ascii 1.0\n"},
+      {"short.ply", ply_header("ascii", 3, "double") + "0 0 0 1 0 0\n1 1 1 1 0 0\n"},
+      {"btrunc.ply", truncated},
+      {"empty.xyz", ""}};
+  for (const auto& [name, bytes] : bad) {
+    SCOPED_TRACE(name);
+    const std::string file = write(name, bytes);
+    expect_same_file_error(file, [&] { read_point_cloud(file); }, [&] {
+      std::istringstream in(bytes);
+      read_point_cloud(in, cloud_format_of(name), "the-stream");
+    });
+  }
+  EXPECT_EQ(cloud_format_of("a.PTS"), CloudFormat::xyz);
+  EXPECT_EQ(cloud_format_of("a.ply"), CloudFormat::ply);
+  EXPECT_THROW(cloud_format_of("a.off"), FileError);
+}
+
+// A FIFO can be read only once: the PLY cloud is read from one buffer.
+TEST_F(CloudFiles, ReadsAPlyFromAFifo) {
+  const PointCloud ref = reference_cloud();
+  const PointCloud c = read_through_fifo<PointCloud>(path("cloud.ply"), as_binary_ply(ref, false),
+                                                     [](const std::string& f) { return read_point_cloud(f); });
+  EXPECT_EQ(c.points, ref.points);
+  EXPECT_EQ(c.normals, ref.normals);
 }
 
 TEST_F(CloudFiles, AsciiPlyFloatPropertiesAreFloats) {

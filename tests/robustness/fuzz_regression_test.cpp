@@ -61,7 +61,7 @@ protected:
   }
 };
 
-// Finding 1 (fixed in src/mesh/mesh_io.cpp, check_ply_header): a PLY header with a `property`
+// Finding 1 (fixed in src/io/cgal_guards.cpp, check_ply_property_order): a PLY header with a `property`
 // line before any `element` line crashed CGAL 5.5's PLY reader (PLY_reader::init calls
 // m_elements.back() on an empty vector): SIGSEGV in read_mesh and in the CLI. Found by
 // FuzzSmoke.MeshPly (an `element` keyword mangled by a mutation). Expected and now: FileError
@@ -83,7 +83,7 @@ TEST_F(FuzzRegression, PlyPropertyBeforeElementIsAnErrorNotACrash) {
   EXPECT_THROW(read_mesh(bin), FileError);
 }
 
-// Finding 2 (fixed in src/mesh/mesh_io.cpp, check_ply_lists): CGAL 5.5's PLY reader resizes a
+// Finding 2 (fixed in src/io/cgal_guards.cpp, check_ply_mesh_lists): CGAL 5.5's PLY reader resizes a
 // buffer to every list length before reading the items. A 150-byte ASCII PLY whose face says
 // "4000000000 0 1 2" under `property list uint int vertex_indices` took 15.6 GB and 167 s before
 // "cannot parse"; the binary form the same. Expected and now: FileError at once, CLI exit 2.
@@ -108,7 +108,7 @@ TEST_F(FuzzRegression, PlyHugeListLengthIsRefusedBeforeAllocating) {
                       "no properties");
 }
 
-// Finding 3 (fixed in src/mesh/point_cloud.cpp, check_binary_ply_lists): the same CGAL resize in
+// Finding 3 (fixed in src/io/cgal_guards.cpp, check_ply_cloud_lists): the same CGAL resize in
 // the elements the point-cloud reader ignores. A binary cloud PLY with a face element whose
 // list says 2000000000 took 7.8 GB and 66 s before "cannot parse". Expected and now: FileError
 // naming the record, at once.
@@ -129,7 +129,7 @@ TEST_F(FuzzRegression, CloudPlyHugeListInAnIgnoredElement) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
 }
 
-// Finding 4 (fixed in src/mesh/mesh_io.cpp: the OFF scanner now runs before CGAL, and
+// Finding 4 (fixed in src/io/: the OFF scanner now runs before CGAL, and
 // check_binary_off): CGAL 5.5 resizes each polygon to the vertex count it reads. An ASCII face
 // "2000000000 0 1 2" took 15.6 GB and 64 s; a binary OFF whose face count field was mutated
 // (FuzzSmoke.MeshOff) 8.3 GB and 51 s; a count 1e300 is a double-to-size_t cast (undefined).
@@ -146,7 +146,7 @@ TEST_F(FuzzRegression, OffHugeFaceVertexCountIsRefusedBeforeAllocating) {
   expect_refused_fast(write("d.off", "OFF BINARY\n" + be32(-5) + be32(1) + be32(0) + raw(v)), "more than the");
 }
 
-// Finding 5 (fixed in src/mesh/mesh_io.cpp, colour_problem in the OFF scanner): CGAL 5.5 reads a
+// Finding 5 (fixed in src/io/cgal_guards.cpp, off_colour_problem, in the OFF scanner): CGAL 5.5 reads a
 // single colour value of a COFF record as an index into a 149-entry colour map without a lower
 // bound: "0 0 0 -1" read out of bounds (UBSan: index -1 out of bounds for type 'Color [149]'),
 // and the mutated file from FuzzSmoke.MeshOff ("1 0 0 -214700483649") crashed with SIGSEGV.
@@ -165,7 +165,7 @@ TEST_F(FuzzRegression, CoffColourValuesCgalCannotRead) {
   EXPECT_EQ(read_mesh(ok).faces.size(), 1u);
 }
 
-// Finding 6 (fixed in src/mesh/mesh_io.cpp, check_ply_lists): a PLY element with a count but
+// Finding 6 (fixed in src/io/cgal_guards.cpp, check_ply_mesh_lists): a PLY element with a count but
 // no property lines makes CGAL 5.5 loop over the count pushing default points, with or without
 // end_header. The mutated seed "element vertex -1" (-1 read as 2^64 - 1, no properties follow)
 // grew to 12.6 GB in 113 s (FuzzSmoke.MeshPly at CERTGRASP_FUZZ_SMOKE_SCALE=50).
@@ -189,7 +189,7 @@ TEST_F(FuzzRegression, PlyLibFuzzerOomUnknownPropertyType) {
   expect_refused_fast(oom, "list length of 4194304000");
 }
 
-// Finding 7 (fixed in src/mesh/mesh_io.cpp, check_binary_off): CGAL 5.5 reads the int32 counts
+// Finding 7 (fixed in src/io/cgal_guards.cpp, check_binary_off): CGAL 5.5 reads the int32 counts
 // of a binary OFF without checking the stream, so at the end of a truncated file the count is
 // an uninitialised variable that it then resizes to (code inspection of File_scanner_OFF and
 // read_OFF; the truncated seed took 1.4 s in FuzzSmoke.MeshOff). Binary OFF with per-vertex
@@ -203,6 +203,34 @@ TEST_F(FuzzRegression, BinaryOffTruncatedOrWithAttributes) {
   // A complete plain binary OFF triangle still reads.
   const std::string ok = write("ok.off", "OFF BINARY\n" + be32(3) + be32(1) + be32(0) + raw(v) + be32(3) + be32(0) +
                                              be32(1) + be32(2));
+  EXPECT_EQ(read_mesh(ok).faces.size(), 1u);
+}
+
+// Finding 8 (fixed in src/io/cgal_guards.cpp, check_ply_vertex_coordinate_types): CGAL 5.5's PLY
+// mesh reader takes the vertex coordinates as float or double whatever their declared type; a
+// mutated seed declaring "property int x" crashed read_mesh with SIGSEGV (a null pointer in
+// PLY_element::assign; found by a differential run of the readers over mutated corpus seeds).
+// Expected and now: FileError at the property line, CLI exit 2.
+TEST_F(FuzzRegression, PlyIntegerVertexCoordinateIsAnErrorNotACrash) {
+  const std::string body = "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  const std::string face = "element face 1\nproperty list uchar int vertex_indices\n";
+  for (const std::string& x : {std::string("property int x\n"), std::string("property list uchar int x\n")}) {
+    const std::string file = write("int.ply", "ply\nformat ascii 1.0\nelement vertex 3\n" + x +
+                                                  "property double y\nproperty double z\n" + face + body);
+    try {
+      read_mesh(file);
+      ADD_FAILURE() << "accepted";
+    } catch (const FileError& e) {
+      EXPECT_EQ(e.line(), 4);
+      EXPECT_NE(std::string(e.what()).find("vertex coordinates must be float or double"), std::string::npos) << e.what();
+    }
+    const auto [code, err] = cli(file);
+    EXPECT_EQ(code, 2) << err;
+  }
+  // Integer properties with other names are ignored as before; float coordinates still read.
+  const std::string ok = write("ok.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                         "property float z\nproperty int w\n" + face +
+                                         "end_header\n0 0 0 7\n1 0 0 7\n0 1 0 7\n3 0 1 2\n");
   EXPECT_EQ(read_mesh(ok).faces.size(), 1u);
 }
 
