@@ -206,8 +206,8 @@ TEST_F(FuzzRegression, BinaryOffTruncatedOrWithAttributes) {
   EXPECT_EQ(read_mesh(ok).faces.size(), 1u);
 }
 
-// Finding 8 (fixed in src/io/cgal_guards.cpp, check_ply_vertex_coordinate_types): CGAL 5.5's PLY
-// mesh reader takes the vertex coordinates as float or double whatever their declared type; a
+// Finding 9 (fixed in src/io/cgal_guards.cpp, check_ply_vertex_coordinate_types; F8 of
+// docs/robustness.md is the hostile-mesh STL finding): CGAL 5.5's PLY mesh reader takes the vertex coordinates as float or double whatever their declared type; a
 // mutated seed declaring "property int x" crashed read_mesh with SIGSEGV (a null pointer in
 // PLY_element::assign; found by a differential run of the readers over mutated corpus seeds).
 // Expected and now: FileError at the property line, CLI exit 2.
