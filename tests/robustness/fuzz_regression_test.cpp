@@ -207,8 +207,8 @@ TEST_F(FuzzRegression, BinaryOffTruncatedOrWithAttributes) {
 }
 
 // Finding 9 (fixed in src/io/cgal_guards.cpp, check_ply_vertex_coordinate_types; F8 of
-// docs/robustness.md is the hostile-mesh STL finding): CGAL 5.5's PLY mesh reader takes the vertex coordinates as float or double whatever their declared type; a
-// mutated seed declaring "property int x" crashed read_mesh with SIGSEGV (a null pointer in
+// docs/robustness.md is the hostile-mesh STL finding): CGAL 5.5's PLY mesh reader takes the
+// vertex coordinates as float or double whatever their declared type; a mutated seed declaring "property int x" crashed read_mesh with SIGSEGV (a null pointer in
 // PLY_element::assign; found by a differential run of the readers over mutated corpus seeds).
 // Expected and now: FileError at the property line, CLI exit 2.
 TEST_F(FuzzRegression, PlyIntegerVertexCoordinateIsAnErrorNotACrash) {
