@@ -30,7 +30,8 @@ find_package(Threads REQUIRED)
 # target, not absolute paths.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)
-find_library(MPFR_LIBRARY mpfr REQUIRED)
+# MPFR (certified directed roundings, src/numeric/mpfr.hpp), private, the same way.
+pkg_check_modules(MPFR REQUIRED IMPORTED_TARGET mpfr)
 # Python module (python/): pybind11 for Debian's /usr/bin/python3 unless -DPython_EXECUTABLE=...
 include(cmake/certgrasp-python.cmake)
 option(CERTGRASP_BUILD_PYTHON "Build the Python module certgrasp (python/)" ${CERTGRASP_PYBIND11_FOUND})
@@ -56,7 +57,7 @@ target_include_directories(certgrasp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(certgrasp PRIVATE -Wall -Wextra)
 target_link_libraries(certgrasp
   PUBLIC PkgConfig::GMPXX Threads::Threads nlohmann_json::nlohmann_json
-  PRIVATE ${MPFR_LIBRARY} CGAL::CGAL CGAL::Eigen3_support Qhull::qhull_r)
+  PRIVATE PkgConfig::MPFR CGAL::CGAL CGAL::Eigen3_support Qhull::qhull_r)
 # C++20 for consumers of the installed package; PIC so the Python module can link the library.
 target_compile_features(certgrasp PUBLIC cxx_std_20)
 set_target_properties(certgrasp PROPERTIES POSITION_INDEPENDENT_CODE ON)

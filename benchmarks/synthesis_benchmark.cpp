@@ -49,11 +49,10 @@ const std::vector<std::vector<int>>& workload() {
     const SynthesisResult r = synthesize(box(), settings());
     std::vector<int> g = r.grasps.empty() ? std::vector<int>{2140, 2212, 2408, 2646} : r.grasps[0].contacts;
     std::vector<std::vector<int>> out{g};
-    const auto& pts = box().exact_points();
     for (std::size_t i = 0; i < g.size(); ++i)
-      for (int k = pts.neighbour_offsets[g[i]]; k < pts.neighbour_offsets[g[i] + 1]; ++k) {
+      for (int n : box().neighbours(g[i])) {
         std::vector<int> h = g;
-        h[i] = pts.neighbours[k];
+        h[i] = n;
         bool dup = false;
         for (std::size_t j = 0; j < g.size(); ++j) dup |= j != i && g[j] == h[i];
         if (!dup) out.push_back(h);

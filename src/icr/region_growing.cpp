@@ -145,17 +145,12 @@ Tri interval_passes_rule(const IntervalZones& z, const std::vector<std::array<In
   return r;
 }
 
-bool has_zero_normal(const GraspObject& object, int index) {
-  const auto& n = object.exact_points().normals[index];
-  return sgn(n[0]) == 0 && sgn(n[1]) == 0 && sgn(n[2]) == 0;
-}
-
 }  // namespace
 
 template <class T>
 bool point_in_zone(const GraspObject& object, const ContactModel& model, const SearchZones<T>& zones,
                    int contact, int index) {
-  if (has_zero_normal(object, index)) return false;
+  if (!object.usable(index)) return false;
   return passes_rule(zones, contact, point_wrenches<T>(object, model, index));
 }
 
@@ -195,7 +190,7 @@ std::vector<int> grow_region(const GraspObject& object, const ContactModel& mode
   std::vector<int> region;
   if (!keep_start) {
     ++st.points_tested;
-    if (has_zero_normal(object, start) || !passes(start)) return region;
+    if (!object.usable(start) || !passes(start)) return region;
   }
   std::vector<unsigned char> seen(n, 0);
   std::deque<int> open;
@@ -208,7 +203,7 @@ std::vector<int> grow_region(const GraspObject& object, const ContactModel& mode
     for (const int s : object.neighbours(h)) {
       if (seen[s]) continue;
       seen[s] = 1;
-      if (has_zero_normal(object, s)) {
+      if (!object.usable(s)) {
         ++st.points_skipped;
         continue;
       }
