@@ -19,7 +19,9 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "certgrasp/arithmetic.hpp"
@@ -35,6 +37,7 @@
 #include "certgrasp/mesh/mesh.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
 #include "certgrasp/mesh/point_cloud.hpp"
+#include "certgrasp/report/json.hpp"
 #include "certgrasp/report/region_ply.hpp"
 #include "certgrasp/report/result_file.hpp"
 #include "certgrasp/quality/grasp_quality.hpp"
@@ -309,74 +312,142 @@ py::array_t<double> wrench_array(const Wrenches& w) {
 // ---------------------------------------------------------------------------------------------
 // Results
 
-struct Quality {
-  std::string arithmetic;
-  std::string status;
-  bool force_closure = false;
-  int rank = -1;
-  double quality = 0;
-  py::object quality_squared = py::none();  // Fraction (exact) or float
-  int closest_facet = -1;
-  std::size_t facets = 0;
-  std::size_t wrenches = 0;
-  py::object mu_effective = py::none();  // Fraction (grasps) or None
-  std::string certifies = "nothing";     // what is proven about the true grasp
-  std::string linearisation;             // grasps: inner, outer or sandwich
-  py::object quality_lower = py::none(), quality_upper = py::none();                  // sandwich
-  py::object quality_lower_squared = py::none(), quality_upper_squared = py::none();  // sandwich
-  py::object force_scale = py::none();   // grasps under uncertainty: the minimal model's scale
-  bool torsion_dropped = false;
+/// The Python Quality: holds the library's result it came from (a grasp's GraspQuality, a wrench
+/// set's WrenchSetQuality, or the closure of a start grasp, a cross check or a synthesized grasp)
+/// and reads every attribute from it.
+class Quality {
+ public:
+  /// A bare closure with what it does not hold itself: its number of wrenches and (synthesized
+  /// grasps) the generator's effective friction.
+  template <class T>
+  struct Closure {
+    cg::ClosureResult<T> result;
+    std::size_t wrenches = 0;
+    std::optional<Exact> mu_effective;
+  };
+  /// A grasp's quality with whether it was computed under uncertainty (the settings' flag).
+  struct Grasp {
+    cg::GraspQuality result;
+    bool uncertain = false;
+  };
+  using Source = std::variant<Grasp, cg::WrenchSetQuality, Closure<Exact>, Closure<Float>>;
+
+  explicit Quality(Source source) : source_(std::move(source)) {}
+
+  /// Calls f on the closure result this quality reports (a grasp's: its inner side, else outer).
+  template <class F>
+  auto with_closure(F&& f) const {
+    return std::visit(
+        [&](const auto& s) {
+          using S = std::decay_t<decltype(s)>;
+          if constexpr (std::is_same_v<S, Grasp>) {
+            const cg::QualitySide& m = main_side(s.result);
+            return cg::is_certified(s.result.arithmetic) ? f(m.exact) : f(m.floating);
+          } else if constexpr (std::is_same_v<S, cg::WrenchSetQuality>) {
+            return cg::is_certified(s.arithmetic) ? f(s.exact) : f(s.floating);
+          } else {
+            return f(s.result);
+          }
+        },
+        source_);
+  }
+
+  std::string arithmetic() const {
+    if (const auto* g = std::get_if<Grasp>(&source_)) return cg::to_string(g->result.arithmetic);
+    if (const auto* w = std::get_if<cg::WrenchSetQuality>(&source_)) return cg::to_string(w->arithmetic);
+    return std::holds_alternative<Closure<Exact>>(source_) ? "exact" : "float";
+  }
+  std::string status() const { return with_closure([](const auto& r) { return cg::to_string(r.status); }); }
+  /// True only when proven: a grasp follows the CLI's force_closure field (the library's report
+  /// rule), a wrench set or a bare closure its own interior status.
+  bool force_closure() const {
+    if (const auto* g = std::get_if<Grasp>(&source_)) {
+      const cg::GraspQuality& q = g->result;
+      const auto lin = q.inner ? cg::Linearisation::inner : cg::Linearisation::outer;
+      return cg::report::force_closure_json(main_side(q).status(), lin) == cg::report::Json(true);
+    }
+    return with_closure([](const auto& r) { return r.force_closure(); });
+  }
+  int rank() const { return with_closure([](const auto& r) { return r.rank; }); }
+  double quality() const { return with_closure([](const auto& r) { return r.quality; }); }
+  py::object quality_squared() const { return with_closure([](const auto& r) { return number(r.quality_squared); }); }
+  int closest_facet() const { return with_closure([](const auto& r) { return r.closest_facet; }); }
+  std::size_t facets() const { return with_closure([](const auto& r) { return r.num_facets; }); }
+  std::size_t wrenches() const {
+    if (const auto* g = std::get_if<Grasp>(&source_)) {
+      const cg::QualitySide& m = main_side(g->result);
+      return cg::is_certified(g->result.arithmetic) ? m.exact_wrenches.size() : m.float_wrenches.size();
+    }
+    if (const auto* w = std::get_if<cg::WrenchSetQuality>(&source_)) return w->wrenches;
+    return std::visit([](const auto& s) -> std::size_t {
+      if constexpr (requires { s.mu_effective; }) return s.wrenches; else return 0;
+    }, source_);
+  }
+  py::object mu_effective() const {
+    if (const auto* g = std::get_if<Grasp>(&source_)) {
+      const cg::QualitySide& m = main_side(g->result);
+      return fraction(cg::is_certified(g->result.arithmetic) ? m.generator.mu_effective : m.model.mu());
+    }
+    return std::visit([](const auto& s) -> py::object {
+      if constexpr (requires { s.mu_effective; }) return optional_fraction(s.mu_effective); else return py::none();
+    }, source_);
+  }
+  std::string certifies() const {
+    if (const auto* g = std::get_if<Grasp>(&source_)) return cg::to_string(g->result.certifies);
+    if (const auto* w = std::get_if<cg::WrenchSetQuality>(&source_)) return cg::to_string(w->certifies);
+    return cg::to_string(cg::Certifies::nothing);
+  }
+  std::string linearisation() const {
+    const auto* g = std::get_if<Grasp>(&source_);
+    return g ? cg::to_string(g->result.linearisation) : "";
+  }
+  /// The sandwich bracket (None unless linearisation is sandwich): Q_inner, Q_outer and their squares.
+  py::object quality_lower() const { return sandwich([](const cg::GraspQuality& q) { return number(q.quality_lower); }); }
+  py::object quality_upper() const { return sandwich([](const cg::GraspQuality& q) { return number(q.quality_upper); }); }
+  py::object quality_lower_squared() const {
+    return sandwich([](const cg::GraspQuality& q) { return optional_fraction(q.quality_lower_squared); });
+  }
+  py::object quality_upper_squared() const {
+    return sandwich([](const cg::GraspQuality& q) { return optional_fraction(q.quality_upper_squared); });
+  }
+  /// Under uncertainty: the certified minimal model's scale and whether its torsion was dropped.
+  py::object force_scale() const {
+    const auto* g = std::get_if<Grasp>(&source_);
+    if (!g || !g->uncertain) return py::none();
+    return fraction(main_side(g->result).model.force_scale());
+  }
+  bool torsion_dropped() const {
+    const auto* g = std::get_if<Grasp>(&source_);
+    return g && g->uncertain && main_side(g->result).model.torsion_dropped();
+  }
+
+ private:
+  static const cg::QualitySide& main_side(const cg::GraspQuality& q) { return q.inner ? *q.inner : *q.outer; }
+  template <class F>
+  py::object sandwich(F&& f) const {
+    const auto* g = std::get_if<Grasp>(&source_);
+    if (!g || g->result.linearisation != cg::QualityLinearisation::sandwich) return py::none();
+    return f(g->result);
+  }
+
+  Source source_;
 };
 
 template <class T>
-Quality make_quality(const cg::ClosureResult<T>& r, std::size_t wrenches) {
-  Quality q;
-  q.arithmetic = cg::is_exact_v<T> ? "exact" : "float";
-  q.status = cg::to_string(r.status);
-  q.force_closure = r.force_closure();
-  q.rank = r.rank;
-  q.quality = r.quality;
-  q.quality_squared = number(r.quality_squared);
-  q.closest_facet = r.closest_facet;
-  q.facets = r.num_facets;
-  q.wrenches = wrenches;
-  return q;
+Quality make_quality(const cg::ClosureResult<T>& r, std::size_t wrenches,
+                     std::optional<Exact> mu_effective = std::nullopt) {
+  return Quality(Quality::Closure<T>{r, wrenches, std::move(mu_effective)});
 }
 
 Quality wrench_set_quality(const Wrenches& w) {
-  const cg::WrenchSetQuality r = without_gil([&] { return cg::wrench_set_quality(w.as_exact(), w.arith); });
-  Quality q = cg::is_certified(w.arith) ? make_quality(r.exact, r.wrenches) : make_quality(r.floating, r.wrenches);
-  q.arithmetic = cg::to_string(w.arith);
-  q.certifies = cg::to_string(r.certifies);
-  return q;
+  return Quality(without_gil([&] { return cg::wrench_set_quality(w.as_exact(), w.arith); }));
 }
 
-/// The library's grasp_quality as a Quality: the inner side (the outer one for 'outer'), with
-/// the sandwich bracket. force_closure is True only when proven (float: the inner double answer).
+/// The library's grasp_quality as a Quality.
 Quality grasp_quality_object(const cg::GraspObject& object, const std::vector<int>& contacts,
                              const cg::GraspQualitySettings& settings) {
-  const cg::GraspQuality g = without_gil([&] { return cg::grasp_quality(object, contacts, settings); });
-  const cg::QualitySide& main = g.inner ? *g.inner : *g.outer;
-  const bool exact = cg::is_certified(g.arithmetic);
-  Quality q = exact ? make_quality(main.exact, main.exact_wrenches.size())
-                    : make_quality(main.floating, main.float_wrenches.size());
-  q.arithmetic = cg::to_string(g.arithmetic);
-  q.certifies = cg::to_string(g.certifies);
-  q.linearisation = cg::to_string(g.linearisation);
-  q.force_closure = exact ? g.certifies == cg::Certifies::force_closure
-                          : g.inner && main.status() == cg::ClosureStatus::interior;
-  q.mu_effective = exact ? fraction(main.generator.mu_effective) : fraction(main.model.mu());
-  if (g.linearisation == cg::QualityLinearisation::sandwich) {
-    q.quality_lower = py::float_(g.quality_lower);
-    q.quality_upper = py::float_(g.quality_upper);
-    q.quality_lower_squared = optional_fraction(g.quality_lower_squared);
-    q.quality_upper_squared = optional_fraction(g.quality_upper_squared);
-  }
-  if (settings.uncertainty.friction_changes()) {
-    q.force_scale = fraction(main.model.force_scale());
-    q.torsion_dropped = main.model.torsion_dropped();
-  }
-  return q;
+  return Quality(Quality::Grasp{without_gil([&] { return cg::grasp_quality(object, contacts, settings); }),
+                                settings.uncertainty.friction_changes()});
 }
 
 Wrenches grasp_wrench_set(const cg::GraspObject& object, const std::vector<int>& contacts,
@@ -398,15 +469,15 @@ Wrenches grasp_wrench_set(const cg::GraspObject& object, const std::vector<int>&
 }
 
 struct RegionFamily {
-  std::string kind;
+  std::string kind{};
   bool certified = false;
-  std::string not_certified_reason;
+  std::string not_certified_reason{};
   py::object force_scale = py::none();
   bool torsion_dropped = false;
   py::object mu = py::none(), dp = py::none();
   Quality start;
-  py::list regions;
-  std::vector<std::string> empty_reasons;
+  py::list regions = py::list();
+  std::vector<std::string> empty_reasons{};
   bool empty = false;
   std::size_t points_tested = 0, points_skipped = 0;
   double seconds_hull = 0, seconds_growing = 0;
@@ -441,7 +512,7 @@ py::object zones_object(const cg::SearchZones<T>& z) {
 
 template <class T>
 RegionFamily make_family(const cg::RegionSet<T>& rs, std::size_t start_wrenches) {
-  RegionFamily f;
+  RegionFamily f{.start = make_quality(rs.start, start_wrenches)};
   f.kind = rs.kind;
   f.certified = rs.certified;
   f.not_certified_reason = rs.not_certified_reason;
@@ -449,7 +520,6 @@ RegionFamily make_family(const cg::RegionSet<T>& rs, std::size_t start_wrenches)
   f.torsion_dropped = rs.torsion_dropped;
   f.mu = fraction(rs.mu);
   f.dp = fraction(rs.dp);
-  f.start = make_quality(rs.start, start_wrenches);
   f.regions = index_arrays(rs.regions);
   f.empty_reasons = rs.empty_reasons;
   f.empty = rs.empty();
@@ -464,36 +534,34 @@ RegionFamily make_family(const cg::RegionSet<T>& rs, std::size_t start_wrenches)
 }
 
 struct Icr {
-  std::string arithmetic;
+  std::string arithmetic{};
   int threads = 0;
-  cg::FilterStats filter;
-  std::vector<int> contacts;
+  cg::FilterStats filter{};
+  std::vector<int> contacts{};
   Quality start;
   double q_s = 0, q_r = 0;
   py::object q_s_squared = py::none(), q_r_squared = py::none();
   py::object mu_min = py::none(), mu_max = py::none();
   RegionFamily nominal;
   py::object minimal = py::none(), maximal = py::none();  // RegionFamily or None
-  std::string regions_kind;
-  py::list regions;  // the certified regions
+  std::string regions_kind{};
+  py::list regions = py::list();  // the certified regions
 };
 
 template <class T>
 Icr make_icr(const cg::IcrResult<T>& r, const cg::IcrSettings& s) {
-  Icr out;
+  const std::size_t start_wrenches = s.contacts.size() * static_cast<std::size_t>(s.model.primitives_per_contact());
+  Icr out{.start = make_quality(r.start, start_wrenches), .nominal = make_family(r.nominal, start_wrenches)};
   out.arithmetic = cg::is_exact_v<T> ? "exact" : "float";
   out.threads = s.threads;
   out.filter = r.filter;
   out.contacts = s.contacts;
-  const std::size_t start_wrenches = s.contacts.size() * static_cast<std::size_t>(s.model.primitives_per_contact());
-  out.start = make_quality(r.start, start_wrenches);
   out.q_s = r.qs;
   out.q_r = r.qr;
   out.q_s_squared = fraction(r.qs_squared);
   out.q_r_squared = fraction(r.qr_squared);
   out.mu_min = optional_fraction(r.mu_min);
   out.mu_max = optional_fraction(r.mu_max);
-  out.nominal = make_family(r.nominal, start_wrenches);
   if (r.minimal) out.minimal = py::cast(make_family(*r.minimal, start_wrenches));
   if (r.maximal) out.maximal = py::cast(make_family(*r.maximal, start_wrenches));
   out.regions_kind = r.certified().kind;
@@ -501,13 +569,10 @@ Icr make_icr(const cg::IcrResult<T>& r, const cg::IcrSettings& s) {
   return out;
 }
 
+/// The Python CrossCheck: the library's CrossCheck with the number of wrenches it was run on.
 struct CrossCheckResult {
-  Quality exact;
-  py::object floating = py::none();  // Quality or None when the float engine failed
-  bool float_failed = false;
-  std::string float_error;
-  std::vector<std::string> disagreements;
-  bool agree = true;
+  cg::CrossCheck check;
+  std::size_t wrenches = 0;
 };
 
 struct SynthGrasp {
@@ -950,38 +1015,43 @@ PYBIND11_MODULE(_certgrasp, m) {
       "The primitive wrenches of a grasp (point indices `contacts`) under `model`.");
 
   py::class_<Quality>(m, "Quality", "Force-closure status and Ferrari-Canny quality.")
-      .def_readonly("arithmetic", &Quality::arithmetic, "'exact' or 'float'")
-      .def_readonly("status", &Quality::status, "'interior', 'boundary', 'outside' or 'degenerate'")
-      .def_readonly("force_closure", &Quality::force_closure)
-      .def_readonly("rank", &Quality::rank, "affine rank of the wrenches (0..6, -1 for none)")
-      .def_readonly("quality", &Quality::quality, "Q as the nearest double")
-      .def_readonly("quality_squared", &Quality::quality_squared, "Q^2: Fraction (exact) or float")
-      .def_readonly("closest_facet", &Quality::closest_facet)
-      .def_readonly("facets", &Quality::facets, "number of hull facets")
-      .def_readonly("wrenches", &Quality::wrenches, "number of wrenches")
-      .def_readonly("mu_effective", &Quality::mu_effective, "grasps: the friction radius actually used (Fraction)")
-      .def_readonly("certifies", &Quality::certifies,
-                    "what is proven about the true grasp: 'force_closure', 'not_force_closure' or 'nothing'")
-      .def_readonly("linearisation", &Quality::linearisation, "grasps: 'inner', 'outer' or 'sandwich'")
-      .def_readonly("quality_lower", &Quality::quality_lower, "sandwich: Q_inner <= Q_true (float), else None")
-      .def_readonly("quality_upper", &Quality::quality_upper, "sandwich: Q_true <= Q_outer (float), else None")
-      .def_readonly("quality_lower_squared", &Quality::quality_lower_squared, "sandwich: Q_inner^2 (Fraction)")
-      .def_readonly("quality_upper_squared", &Quality::quality_upper_squared, "sandwich: Q_outer^2 (Fraction)")
-      .def_readonly("force_scale", &Quality::force_scale,
-                    "under uncertainty: the scale s of the certified minimal primitives (Fraction)")
-      .def_readonly("torsion_dropped", &Quality::torsion_dropped,
-                    "under normal uncertainty, soft fingers: only the force primitives were used")
-      .def("__bool__", [](const Quality& q) { return q.force_closure; })
+      .def_property_readonly("arithmetic", &Quality::arithmetic, "'exact' or 'float'")
+      .def_property_readonly("status", &Quality::status, "'interior', 'boundary', 'outside' or 'degenerate'")
+      .def_property_readonly("force_closure", &Quality::force_closure)
+      .def_property_readonly("rank", &Quality::rank, "affine rank of the wrenches (0..6, -1 for none)")
+      .def_property_readonly("quality", &Quality::quality, "Q as the nearest double")
+      .def_property_readonly("quality_squared", &Quality::quality_squared, "Q^2: Fraction (exact) or float")
+      .def_property_readonly("closest_facet", &Quality::closest_facet)
+      .def_property_readonly("facets", &Quality::facets, "number of hull facets")
+      .def_property_readonly("wrenches", &Quality::wrenches, "number of wrenches")
+      .def_property_readonly("mu_effective", &Quality::mu_effective,
+                             "grasps: the friction radius actually used (Fraction)")
+      .def_property_readonly("certifies", &Quality::certifies,
+                             "what is proven about the true grasp: 'force_closure', 'not_force_closure' or 'nothing'")
+      .def_property_readonly("linearisation", &Quality::linearisation, "grasps: 'inner', 'outer' or 'sandwich'")
+      .def_property_readonly("quality_lower", &Quality::quality_lower,
+                             "sandwich: Q_inner <= Q_true (float), else None")
+      .def_property_readonly("quality_upper", &Quality::quality_upper,
+                             "sandwich: Q_true <= Q_outer (float), else None")
+      .def_property_readonly("quality_lower_squared", &Quality::quality_lower_squared,
+                             "sandwich: Q_inner^2 (Fraction)")
+      .def_property_readonly("quality_upper_squared", &Quality::quality_upper_squared,
+                             "sandwich: Q_outer^2 (Fraction)")
+      .def_property_readonly("force_scale", &Quality::force_scale,
+                             "under uncertainty: the scale s of the certified minimal primitives (Fraction)")
+      .def_property_readonly("torsion_dropped", &Quality::torsion_dropped,
+                             "under normal uncertainty, soft fingers: only the force primitives were used")
+      .def("__bool__", &Quality::force_closure)
       .def("__repr__", [](const Quality& q) {
         return repr_fields("Quality", std::vector<std::pair<std::string, py::object>>{
-                                          {"status", py::str(q.status)},
-                                          {"force_closure", py::bool_(q.force_closure)},
-                                          {"certifies", py::str(q.certifies)},
-                                          {"rank", py::int_(q.rank)},
-                                          {"quality", py::float_(q.quality)},
-                                          {"quality_squared", q.quality_squared},
-                                          {"facets", py::int_(q.facets)},
-                                          {"arithmetic", py::str(q.arithmetic)}});
+                                          {"status", py::str(q.status())},
+                                          {"force_closure", py::bool_(q.force_closure())},
+                                          {"certifies", py::str(q.certifies())},
+                                          {"rank", py::int_(q.rank())},
+                                          {"quality", py::float_(q.quality())},
+                                          {"quality_squared", q.quality_squared()},
+                                          {"facets", py::int_(q.facets())},
+                                          {"arithmetic", py::str(q.arithmetic())}});
       });
   m.def(
       "grasp_quality",
@@ -1019,25 +1089,22 @@ PYBIND11_MODULE(_certgrasp, m) {
       "(str such as '1/3', int, Fraction, float).");
 
   py::class_<CrossCheckResult>(m, "CrossCheck", "Exact vs float on the same wrenches.")
-      .def_readonly("exact", &CrossCheckResult::exact)
-      .def_readonly("float", &CrossCheckResult::floating, "Quality, or None when the float engine failed")
-      .def_readonly("float_failed", &CrossCheckResult::float_failed)
-      .def_readonly("float_error", &CrossCheckResult::float_error)
-      .def_readonly("disagreements", &CrossCheckResult::disagreements)
-      .def_readonly("agree", &CrossCheckResult::agree);
+      .def_property_readonly("exact", [](const CrossCheckResult& r) { return make_quality(r.check.exact, r.wrenches); })
+      .def_property_readonly("float",
+                             [](const CrossCheckResult& r) -> py::object {
+                               if (r.check.float_failed) return py::none();
+                               return py::cast(make_quality(r.check.floating, r.wrenches));
+                             },
+                             "Quality, or None when the float engine failed")
+      .def_property_readonly("float_failed", [](const CrossCheckResult& r) { return r.check.float_failed; })
+      .def_property_readonly("float_error", [](const CrossCheckResult& r) { return r.check.float_error; })
+      .def_property_readonly("disagreements", [](const CrossCheckResult& r) { return r.check.disagreements; })
+      .def_property_readonly("agree", [](const CrossCheckResult& r) { return r.check.agree(); });
   m.def(
       "cross_check",
       [](py::object wrenches, double relative_tolerance) {
         const cg::WrenchSet<Exact> w = to_exact_wrenches(wrenches);
-        const cg::CrossCheck c = without_gil([&] { return cg::cross_check(w.wrenches, relative_tolerance); });
-        CrossCheckResult r;
-        r.exact = make_quality(c.exact, w.size());
-        if (!c.float_failed) r.floating = py::cast(make_quality(c.floating, w.size()));
-        r.float_failed = c.float_failed;
-        r.float_error = c.float_error;
-        r.disagreements = c.disagreements;
-        r.agree = c.agree();
-        return r;
+        return CrossCheckResult{without_gil([&] { return cg::cross_check(w.wrenches, relative_tolerance); }), w.size()};
       },
       py::arg("wrenches"), py::arg("relative_tolerance") = 1e-9,
       "Runs the exact and the float path on the same wrenches and lists their disagreements.");
@@ -1148,7 +1215,7 @@ PYBIND11_MODULE(_certgrasp, m) {
       .def_readonly("refinements", &SynthGrasp::refinements)
       .def("__repr__", [](const SynthGrasp& g) {
         return "SynthesizedGrasp(contacts=" + py::repr(g.contacts.attr("tolist")()).cast<std::string>() +
-               ", quality_squared=" + py::repr(g.exact.quality_squared).cast<std::string>() + ")";
+               ", quality_squared=" + py::repr(g.exact.quality_squared()).cast<std::string>() + ")";
       });
   py::class_<Synthesis>(m, "SynthesisResult", "Result of synthesize().")
       .def_readonly("grasps", &Synthesis::grasps, "best first (by exact Q^2)")
@@ -1189,11 +1256,11 @@ PYBIND11_MODULE(_certgrasp, m) {
         const cg::SynthesisResult r = without_gil([&] { return cg::synthesize(object, s, callback); });
         Synthesis out;
         for (const auto& g : r.grasps) {
-          SynthGrasp sg;
-          sg.contacts = index_array(g.contacts);
-          sg.float_quality = g.float_quality;
-          sg.exact = make_quality(g.exact, g.contacts.size() * static_cast<std::size_t>(model.primitives_per_contact()));
-          sg.exact.mu_effective = fraction(g.mu_effective);
+          SynthGrasp sg{.contacts = index_array(g.contacts),
+                        .float_quality = g.float_quality,
+                        .exact = make_quality(
+                            g.exact, g.contacts.size() * static_cast<std::size_t>(model.primitives_per_contact()),
+                            g.mu_effective)};
           sg.local_optimum_verified = g.local_optimum_verified;
           sg.mu_effective = fraction(g.mu_effective);
           sg.restart = g.restart;
