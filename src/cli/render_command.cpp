@@ -64,12 +64,23 @@ std::string find_package_dir() {
     candidates.push_back(exe.parent_path() / "python");
     candidates.push_back(exe.parent_path() / CERTGRASP_PYTHON_PACKAGE_INSTALLED);
   }
+  // The package imports its compiled extension: without _certgrasp*.so next to __init__.py (a
+  // build with CERTGRASP_BUILD_PYTHON=OFF) it is not usable.
+  const auto has_extension = [&ec](const fs::path& dir) {
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      const std::string name = e.path().filename().string();
+      if (name.starts_with("_certgrasp") && e.path().extension() == ".so") return true;
+    }
+    return false;
+  };
   for (const auto& c : candidates)
-    if (fs::is_regular_file(c / "certgrasp" / "render.py", ec)) return fs::weakly_canonical(c, ec).string();
+    if (fs::is_regular_file(c / "certgrasp" / "render.py", ec) && has_extension(c / "certgrasp"))
+      return fs::weakly_canonical(c, ec).string();
   std::string where;
   for (const auto& c : candidates) where += (where.empty() ? "" : ", ") + c.lexically_normal().string();
-  throw ToolExit(kMissingTool, "the Python package certgrasp (certgrasp/render.py) is not installed (looked in " +
-                                   where + ")");
+  throw ToolExit(kMissingTool,
+                 "the Python package certgrasp (certgrasp/render.py with its extension _certgrasp) is not installed "
+                 "(looked in " + where + ")");
 }
 
 double parse_degrees(const std::string& text, const std::string& field, double limit) {
