@@ -468,20 +468,15 @@ Wrenches grasp_wrench_set(const cg::GraspObject& object, const std::vector<int>&
   return w;
 }
 
+/// The Python RegionSet: the library's RegionSet (either arithmetic) with the number of wrenches
+/// of its start grasp, which the set does not hold.
 struct RegionFamily {
-  std::string kind{};
-  bool certified = false;
-  std::string not_certified_reason{};
-  py::object force_scale = py::none();
-  bool torsion_dropped = false;
-  py::object mu = py::none(), dp = py::none();
-  Quality start;
-  py::list regions = py::list();
-  std::vector<std::string> empty_reasons{};
-  bool empty = false;
-  std::size_t points_tested = 0, points_skipped = 0;
-  double seconds_hull = 0, seconds_growing = 0;
-  py::object zones = py::none();  // list of per-contact dicts, or None
+  std::variant<cg::RegionSet<Exact>, cg::RegionSet<Float>> set;
+  std::size_t start_wrenches = 0;
+  template <class F>
+  auto visit(F&& f) const {
+    return std::visit(std::forward<F>(f), set);
+  }
 };
 
 template <class T>
@@ -510,64 +505,23 @@ py::object zones_object(const cg::SearchZones<T>& z) {
   return all;
 }
 
-template <class T>
-RegionFamily make_family(const cg::RegionSet<T>& rs, std::size_t start_wrenches) {
-  RegionFamily f{.start = make_quality(rs.start, start_wrenches)};
-  f.kind = rs.kind;
-  f.certified = rs.certified;
-  f.not_certified_reason = rs.not_certified_reason;
-  f.force_scale = fraction(rs.force_scale);
-  f.torsion_dropped = rs.torsion_dropped;
-  f.mu = fraction(rs.mu);
-  f.dp = fraction(rs.dp);
-  f.regions = index_arrays(rs.regions);
-  f.empty_reasons = rs.empty_reasons;
-  f.empty = rs.empty();
-  for (const auto& s : rs.stats) {
-    f.points_tested += s.points_tested;
-    f.points_skipped += s.points_skipped;
-  }
-  f.seconds_hull = rs.seconds_hull;
-  f.seconds_growing = rs.seconds_growing;
-  if (rs.zones) f.zones = zones_object(*rs.zones);
-  return f;
-}
-
+/// The Python IcrResult: the library's IcrResult (either arithmetic) with the settings it does
+/// not hold (threads, the start contacts and the start grasp's number of wrenches).
 struct Icr {
-  std::string arithmetic{};
+  std::variant<cg::IcrResult<Exact>, cg::IcrResult<Float>> result;
   int threads = 0;
-  cg::FilterStats filter{};
-  std::vector<int> contacts{};
-  Quality start;
-  double q_s = 0, q_r = 0;
-  py::object q_s_squared = py::none(), q_r_squared = py::none();
-  py::object mu_min = py::none(), mu_max = py::none();
-  RegionFamily nominal;
-  py::object minimal = py::none(), maximal = py::none();  // RegionFamily or None
-  std::string regions_kind{};
-  py::list regions = py::list();  // the certified regions
+  std::vector<int> contacts;
+  std::size_t start_wrenches = 0;
+  template <class F>
+  auto visit(F&& f) const {
+    return std::visit(std::forward<F>(f), result);
+  }
+  template <class T>
+  static py::object family(const std::optional<cg::RegionSet<T>>& rs, std::size_t start_wrenches) {
+    if (!rs) return py::none();
+    return py::cast(RegionFamily{*rs, start_wrenches});
+  }
 };
-
-template <class T>
-Icr make_icr(const cg::IcrResult<T>& r, const cg::IcrSettings& s) {
-  const std::size_t start_wrenches = s.contacts.size() * static_cast<std::size_t>(s.model.primitives_per_contact());
-  Icr out{.start = make_quality(r.start, start_wrenches), .nominal = make_family(r.nominal, start_wrenches)};
-  out.arithmetic = cg::is_exact_v<T> ? "exact" : "float";
-  out.threads = s.threads;
-  out.filter = r.filter;
-  out.contacts = s.contacts;
-  out.q_s = r.qs;
-  out.q_r = r.qr;
-  out.q_s_squared = fraction(r.qs_squared);
-  out.q_r_squared = fraction(r.qr_squared);
-  out.mu_min = optional_fraction(r.mu_min);
-  out.mu_max = optional_fraction(r.mu_max);
-  if (r.minimal) out.minimal = py::cast(make_family(*r.minimal, start_wrenches));
-  if (r.maximal) out.maximal = py::cast(make_family(*r.maximal, start_wrenches));
-  out.regions_kind = r.certified().kind;
-  out.regions = index_arrays(r.certified().regions);
-  return out;
-}
 
 /// The Python CrossCheck: the library's CrossCheck with the number of wrenches it was run on.
 struct CrossCheckResult {
@@ -1111,70 +1065,138 @@ PYBIND11_MODULE(_certgrasp, m) {
 
   // Independent contact regions.
   py::class_<RegionFamily>(m, "RegionSet", "One family of regions (nominal, minimal or maximal).")
-      .def_readonly("kind", &RegionFamily::kind)
-      .def_readonly("certified", &RegionFamily::certified)
-      .def_readonly("not_certified_reason", &RegionFamily::not_certified_reason, "why not, '' when certified")
-      .def_readonly("force_scale", &RegionFamily::force_scale, "normal uncertainty: scale of the primitives (Fraction)")
-      .def_readonly("torsion_dropped", &RegionFamily::torsion_dropped,
-                    "normal uncertainty, soft fingers: the force primitives only")
-      .def_readonly("mu", &RegionFamily::mu, "friction coefficient used (Fraction)")
-      .def_readonly("dp", &RegionFamily::dp, "position uncertainty used in the zone tests (Fraction)")
-      .def_readonly("start", &RegionFamily::start, "the starting grasp under this mu")
-      .def_readonly("regions", &RegionFamily::regions, "one int64 array of point indices per contact, start first")
-      .def_readonly("empty_reasons", &RegionFamily::empty_reasons)
-      .def_readonly("empty", &RegionFamily::empty)
-      .def_readonly("points_tested", &RegionFamily::points_tested)
-      .def_readonly("points_skipped", &RegionFamily::points_skipped)
-      .def_readonly("seconds_hull", &RegionFamily::seconds_hull)
-      .def_readonly("seconds_growing", &RegionFamily::seconds_growing)
-      .def_readonly("zones", &RegionFamily::zones,
-                    "per contact: dict(facets=[dict(index, normal, offset)], primitive_zones, zone_primitive, "
-                    "threshold_squared, rule), or None when the start grasp fails under this mu")
+      .def_property_readonly("kind", [](const RegionFamily& f) { return f.visit([](const auto& r) { return r.kind; }); })
+      .def_property_readonly("certified",
+                             [](const RegionFamily& f) { return f.visit([](const auto& r) { return r.certified; }); })
+      .def_property_readonly(
+          "not_certified_reason",
+          [](const RegionFamily& f) { return f.visit([](const auto& r) { return r.not_certified_reason; }); },
+          "why not, '' when certified")
+      .def_property_readonly(
+          "force_scale", [](const RegionFamily& f) { return f.visit([](const auto& r) { return fraction(r.force_scale); }); },
+          "normal uncertainty: scale of the primitives (Fraction)")
+      .def_property_readonly(
+          "torsion_dropped", [](const RegionFamily& f) { return f.visit([](const auto& r) { return r.torsion_dropped; }); },
+          "normal uncertainty, soft fingers: the force primitives only")
+      .def_property_readonly(
+          "mu", [](const RegionFamily& f) { return f.visit([](const auto& r) { return fraction(r.mu); }); },
+          "friction coefficient used (Fraction)")
+      .def_property_readonly(
+          "dp", [](const RegionFamily& f) { return f.visit([](const auto& r) { return fraction(r.dp); }); },
+          "position uncertainty used in the zone tests (Fraction)")
+      .def_property_readonly(
+          "start",
+          [](const RegionFamily& f) {
+            return f.visit([&](const auto& r) { return make_quality(r.start, f.start_wrenches); });
+          },
+          "the starting grasp under this mu")
+      .def_property_readonly(
+          "regions", [](const RegionFamily& f) { return f.visit([](const auto& r) { return index_arrays(r.regions); }); },
+          "one int64 array of point indices per contact, start first")
+      .def_property_readonly("empty_reasons",
+                             [](const RegionFamily& f) { return f.visit([](const auto& r) { return r.empty_reasons; }); })
+      .def_property_readonly("empty", [](const RegionFamily& f) { return f.visit([](const auto& r) { return r.empty(); }); })
+      .def_property_readonly("points_tested",
+                             [](const RegionFamily& f) {
+                               return f.visit([](const auto& r) {
+                                 std::size_t n = 0;
+                                 for (const auto& s : r.stats) n += s.points_tested;
+                                 return n;
+                               });
+                             })
+      .def_property_readonly("points_skipped",
+                             [](const RegionFamily& f) {
+                               return f.visit([](const auto& r) {
+                                 std::size_t n = 0;
+                                 for (const auto& s : r.stats) n += s.points_skipped;
+                                 return n;
+                               });
+                             })
+      .def_property_readonly("seconds_hull",
+                             [](const RegionFamily& f) { return f.visit([](const auto& r) { return r.seconds_hull; }); })
+      .def_property_readonly("seconds_growing",
+                             [](const RegionFamily& f) { return f.visit([](const auto& r) { return r.seconds_growing; }); })
+      .def_property_readonly(
+          "zones",
+          [](const RegionFamily& f) {
+            return f.visit([](const auto& r) { return r.zones ? zones_object(*r.zones) : py::object(py::none()); });
+          },
+          "per contact: dict(facets=[dict(index, normal, offset)], primitive_zones, zone_primitive, "
+          "threshold_squared, rule), or None when the start grasp fails under this mu")
       .def("__repr__", [](const RegionFamily& f) {
-        std::string s = "RegionSet(" + f.kind + (f.certified ? ", certified" : "") + ", sizes [";
-        for (std::size_t i = 0; i < f.regions.size(); ++i)
-          s += (i ? ", " : "") + std::to_string(py::len(f.regions[i]));
-        return s + "])";
+        return f.visit([](const auto& r) {
+          std::string s = "RegionSet(" + r.kind + (r.certified ? ", certified" : "") + ", sizes [";
+          for (std::size_t i = 0; i < r.regions.size(); ++i) s += (i ? ", " : "") + std::to_string(r.regions[i].size());
+          return s + "])";
+        });
       });
   py::class_<Icr>(m, "IcrResult", "Independent contact regions (Algorithm 1).")
-      .def_readonly("arithmetic", &Icr::arithmetic)
+      .def_property_readonly("arithmetic",
+                             [](const Icr& r) { return std::string(r.result.index() == 0 ? "exact" : "float"); })
       .def_readonly("threads", &Icr::threads, "threads growing the regions (0: all cores)")
-      .def_readonly("filter", &Icr::filter, "filtered mode: the hulls' and the closures' filter counts")
+      .def_property_readonly("filter", [](const Icr& r) { return r.visit([](const auto& x) { return x.filter; }); },
+                             "filtered mode: the hulls' and the closures' filter counts")
       .def_readonly("contacts", &Icr::contacts)
-      .def_readonly("start", &Icr::start, "the starting grasp (nominal)")
-      .def_readonly("q_s", &Icr::q_s)
-      .def_readonly("q_r", &Icr::q_r)
-      .def_readonly("q_s_squared", &Icr::q_s_squared, "Fraction (float mode: the rational of the double)")
-      .def_readonly("q_r_squared", &Icr::q_r_squared)
-      .def_readonly("mu_min", &Icr::mu_min, "Fraction or None")
-      .def_readonly("mu_max", &Icr::mu_max, "Fraction or None")
-      .def_readonly("nominal", &Icr::nominal)
-      .def_readonly("minimal", &Icr::minimal, "RegionSet under uncertainty, else None")
-      .def_readonly("maximal", &Icr::maximal, "RegionSet under normal uncertainty (not certified), else None")
-      .def_readonly("regions_kind", &Icr::regions_kind)
-      .def_readonly("regions", &Icr::regions, "the certified regions: minimal under uncertainty, nominal otherwise")
-      .def_property_readonly("nominal_regions", [](const Icr& r) { return r.nominal.regions; })
+      .def_property_readonly(
+          "start", [](const Icr& r) { return r.visit([&](const auto& x) { return make_quality(x.start, r.start_wrenches); }); },
+          "the starting grasp (nominal)")
+      .def_property_readonly("q_s", [](const Icr& r) { return r.visit([](const auto& x) { return x.qs; }); })
+      .def_property_readonly("q_r", [](const Icr& r) { return r.visit([](const auto& x) { return x.qr; }); })
+      .def_property_readonly("q_s_squared",
+                             [](const Icr& r) { return r.visit([](const auto& x) { return fraction(x.qs_squared); }); },
+                             "Fraction (float mode: the rational of the double)")
+      .def_property_readonly("q_r_squared",
+                             [](const Icr& r) { return r.visit([](const auto& x) { return fraction(x.qr_squared); }); })
+      .def_property_readonly("mu_min",
+                             [](const Icr& r) { return r.visit([](const auto& x) { return optional_fraction(x.mu_min); }); },
+                             "Fraction or None")
+      .def_property_readonly("mu_max",
+                             [](const Icr& r) { return r.visit([](const auto& x) { return optional_fraction(x.mu_max); }); },
+                             "Fraction or None")
+      .def_property_readonly("nominal", [](const Icr& r) {
+        return r.visit([&](const auto& x) { return RegionFamily{x.nominal, r.start_wrenches}; });
+      })
+      .def_property_readonly(
+          "minimal", [](const Icr& r) { return r.visit([&](const auto& x) { return Icr::family(x.minimal, r.start_wrenches); }); },
+          "RegionSet under uncertainty, else None")
+      .def_property_readonly(
+          "maximal", [](const Icr& r) { return r.visit([&](const auto& x) { return Icr::family(x.maximal, r.start_wrenches); }); },
+          "RegionSet under normal uncertainty (not certified), else None")
+      .def_property_readonly("regions_kind",
+                             [](const Icr& r) { return r.visit([](const auto& x) { return x.certified().kind; }); })
+      .def_property_readonly(
+          "regions", [](const Icr& r) { return r.visit([](const auto& x) { return index_arrays(x.certified().regions); }); },
+          "the certified regions: minimal under uncertainty, nominal otherwise")
+      .def_property_readonly("nominal_regions",
+                             [](const Icr& r) { return r.visit([](const auto& x) { return index_arrays(x.nominal.regions); }); })
       .def_property_readonly("minimal_regions",
-                             [](const Icr& r) -> py::object {
-                               if (r.minimal.is_none()) return py::none();
-                               return r.minimal.attr("regions");
+                             [](const Icr& r) {
+                               return r.visit([](const auto& x) {
+                                 return x.minimal ? py::object(index_arrays(x.minimal->regions)) : py::object(py::none());
+                               });
                              })
       .def_property_readonly("maximal_regions",
-                             [](const Icr& r) -> py::object {
-                               if (r.maximal.is_none()) return py::none();
-                               return r.maximal.attr("regions");
+                             [](const Icr& r) {
+                               return r.visit([](const auto& x) {
+                                 return x.maximal ? py::object(index_arrays(x.maximal->regions)) : py::object(py::none());
+                               });
                              })
       .def_property_readonly("region_sizes",
                              [](const Icr& r) {
-                               std::vector<std::size_t> s;
-                               for (auto a : r.regions) s.push_back(py::len(a));
-                               return s;
+                               return r.visit([](const auto& x) {
+                                 std::vector<std::size_t> s;
+                                 for (const auto& region : x.certified().regions) s.push_back(region.size());
+                                 return s;
+                               });
                              })
       .def("__repr__", [](const Icr& r) {
-        std::string s = "IcrResult(q_s=" + cg::format_double(r.q_s) + ", q_r=" + cg::format_double(r.q_r) + ", " +
-                        r.regions_kind + " regions [";
-        for (std::size_t i = 0; i < r.regions.size(); ++i) s += (i ? ", " : "") + std::to_string(py::len(r.regions[i]));
-        return s + "])";
+        return r.visit([](const auto& x) {
+          std::string s = "IcrResult(q_s=" + cg::format_double(x.qs) + ", q_r=" + cg::format_double(x.qr) + ", " +
+                          x.certified().kind + " regions [";
+          const auto& regions = x.certified().regions;
+          for (std::size_t i = 0; i < regions.size(); ++i) s += (i ? ", " : "") + std::to_string(regions[i].size());
+          return s + "])";
+        });
       });
   m.def(
       "independent_contact_regions",
@@ -1188,12 +1210,14 @@ PYBIND11_MODULE(_certgrasp, m) {
         s.uncertainty.dp = to_exact(dp, "position-uncertainty");
         s.arithmetic = cg::parse_arithmetic(arith);
         s.threads = threads;
+        const std::size_t start_wrenches =
+            s.contacts.size() * static_cast<std::size_t>(s.model.primitives_per_contact());
         if (cg::is_certified(s.arithmetic)) {
-          const auto r = without_gil([&] { return cg::independent_contact_regions<Exact>(object, s); });
-          return make_icr(r, s);
+          return Icr{without_gil([&] { return cg::independent_contact_regions<Exact>(object, s); }), s.threads,
+                     s.contacts, start_wrenches};
         }
-        const auto r = without_gil([&] { return cg::independent_contact_regions<Float>(object, s); });
-        return make_icr(r, s);
+        return Icr{without_gil([&] { return cg::independent_contact_regions<Float>(object, s); }), s.threads,
+                   s.contacts, start_wrenches};
       },
       py::arg("object"), py::arg("contacts"), py::arg("model"), py::kw_only(), py::arg("alpha") = py::none(),
       py::arg("qr") = py::none(), py::arg("rule") = "primitive", py::arg("kappa") = 1, py::arg("theta") = 0,
