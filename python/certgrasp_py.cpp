@@ -529,26 +529,23 @@ struct CrossCheckResult {
   std::size_t wrenches = 0;
 };
 
+/// The Python SynthesizedGrasp: the library's SynthesizedGrasp with the primitives per contact
+/// of the model (for the number of wrenches of its exact Quality).
 struct SynthGrasp {
-  py::array_t<std::int64_t> contacts;
-  double float_quality = 0;
-  Quality exact;
-  bool local_optimum_verified = false;
-  py::object mu_effective = py::none();
-  int restart = -1;
-  std::size_t neighbour_moves_checked = 0;
-  int refinements = 0;
+  cg::SynthesizedGrasp grasp;
+  int primitives_per_contact = 0;
+  Quality exact() const {
+    return make_quality(grasp.exact, grasp.contacts.size() * static_cast<std::size_t>(primitives_per_contact),
+                        grasp.mu_effective);
+  }
 };
 
+/// The Python SynthesisResult: the library's SynthesisResult with the settings it does not hold
+/// (the certification engine and the primitives per contact).
 struct Synthesis {
-  py::list grasps;
-  std::string arithmetic;
-  cg::FilterStats filter;
-  std::size_t evaluations = 0, hull_failures = 0, exact_evaluations = 0, local_optima = 0;
-  int restarts_done = 0;
-  bool budget_exhausted = false;
-  double seconds = 0;
-  std::string message;
+  cg::SynthesisResult result;
+  cg::Arithmetic certification = cg::Arithmetic::filtered;
+  int primitives_per_contact = 0;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -1229,30 +1226,41 @@ PYBIND11_MODULE(_certgrasp, m) {
 
   // Grasp synthesis.
   py::class_<SynthGrasp>(m, "SynthesizedGrasp", "A locally optimal force-closure grasp found by synthesize().")
-      .def_readonly("contacts", &SynthGrasp::contacts, "point indices, ascending")
-      .def_readonly("float_quality", &SynthGrasp::float_quality)
-      .def_readonly("exact", &SynthGrasp::exact, "exact status and Q^2 (certified)")
-      .def_readonly("local_optimum_verified", &SynthGrasp::local_optimum_verified)
-      .def_readonly("mu_effective", &SynthGrasp::mu_effective)
-      .def_readonly("restart", &SynthGrasp::restart)
-      .def_readonly("neighbour_moves_checked", &SynthGrasp::neighbour_moves_checked)
-      .def_readonly("refinements", &SynthGrasp::refinements)
+      .def_property_readonly("contacts", [](const SynthGrasp& g) { return index_array(g.grasp.contacts); },
+                             "point indices, ascending")
+      .def_property_readonly("float_quality", [](const SynthGrasp& g) { return g.grasp.float_quality; })
+      .def_property_readonly("exact", &SynthGrasp::exact, "exact status and Q^2 (certified)")
+      .def_property_readonly("local_optimum_verified", [](const SynthGrasp& g) { return g.grasp.local_optimum_verified; })
+      .def_property_readonly("mu_effective", [](const SynthGrasp& g) { return fraction(g.grasp.mu_effective); })
+      .def_property_readonly("restart", [](const SynthGrasp& g) { return g.grasp.restart; })
+      .def_property_readonly("neighbour_moves_checked",
+                             [](const SynthGrasp& g) { return g.grasp.neighbour_moves_checked; })
+      .def_property_readonly("refinements", [](const SynthGrasp& g) { return g.grasp.refinements; })
       .def("__repr__", [](const SynthGrasp& g) {
-        return "SynthesizedGrasp(contacts=" + py::repr(g.contacts.attr("tolist")()).cast<std::string>() +
-               ", quality_squared=" + py::repr(g.exact.quality_squared()).cast<std::string>() + ")";
+        return "SynthesizedGrasp(contacts=" + py::repr(py::cast(g.grasp.contacts)).cast<std::string>() +
+               ", quality_squared=" + py::repr(fraction(g.grasp.exact.quality_squared)).cast<std::string>() + ")";
       });
   py::class_<Synthesis>(m, "SynthesisResult", "Result of synthesize().")
-      .def_readonly("grasps", &Synthesis::grasps, "best first (by exact Q^2)")
-      .def_readonly("arithmetic", &Synthesis::arithmetic, "engine of the certification: 'filtered' or 'exact'")
-      .def_readonly("filter", &Synthesis::filter, "filtered certification: the filter's counts")
-      .def_readonly("evaluations", &Synthesis::evaluations)
-      .def_readonly("hull_failures", &Synthesis::hull_failures)
-      .def_readonly("exact_evaluations", &Synthesis::exact_evaluations)
-      .def_readonly("restarts_done", &Synthesis::restarts_done)
-      .def_readonly("local_optima", &Synthesis::local_optima)
-      .def_readonly("budget_exhausted", &Synthesis::budget_exhausted)
-      .def_readonly("seconds", &Synthesis::seconds)
-      .def_readonly("message", &Synthesis::message);
+      .def_property_readonly("grasps",
+                             [](const Synthesis& s) {
+                               py::list out;
+                               for (const auto& g : s.result.grasps)
+                                 out.append(py::cast(SynthGrasp{g, s.primitives_per_contact}));
+                               return out;
+                             },
+                             "best first (by exact Q^2)")
+      .def_property_readonly("arithmetic", [](const Synthesis& s) { return cg::to_string(s.certification); },
+                             "engine of the certification: 'filtered' or 'exact'")
+      .def_property_readonly("filter", [](const Synthesis& s) { return s.result.filter; },
+                             "filtered certification: the filter's counts")
+      .def_property_readonly("evaluations", [](const Synthesis& s) { return s.result.evaluations; })
+      .def_property_readonly("hull_failures", [](const Synthesis& s) { return s.result.hull_failures; })
+      .def_property_readonly("exact_evaluations", [](const Synthesis& s) { return s.result.exact_evaluations; })
+      .def_property_readonly("restarts_done", [](const Synthesis& s) { return s.result.restarts_done; })
+      .def_property_readonly("local_optima", [](const Synthesis& s) { return s.result.local_optima; })
+      .def_property_readonly("budget_exhausted", [](const Synthesis& s) { return s.result.budget_exhausted; })
+      .def_property_readonly("seconds", [](const Synthesis& s) { return s.result.seconds; })
+      .def_property_readonly("message", [](const Synthesis& s) { return s.result.message; });
   m.def(
       "synthesize",
       [](const cg::GraspObject& object, const cg::ContactModel& model, int fingers, std::uint64_t seed, int restarts,
@@ -1277,32 +1285,8 @@ PYBIND11_MODULE(_certgrasp, m) {
           if (PyErr_CheckSignals() != 0) throw py::error_already_set();
           if (!progress.is_none()) progress(restart, iteration, best_q);
         };
-        const cg::SynthesisResult r = without_gil([&] { return cg::synthesize(object, s, callback); });
-        Synthesis out;
-        for (const auto& g : r.grasps) {
-          SynthGrasp sg{.contacts = index_array(g.contacts),
-                        .float_quality = g.float_quality,
-                        .exact = make_quality(
-                            g.exact, g.contacts.size() * static_cast<std::size_t>(model.primitives_per_contact()),
-                            g.mu_effective)};
-          sg.local_optimum_verified = g.local_optimum_verified;
-          sg.mu_effective = fraction(g.mu_effective);
-          sg.restart = g.restart;
-          sg.neighbour_moves_checked = g.neighbour_moves_checked;
-          sg.refinements = g.refinements;
-          out.grasps.append(py::cast(std::move(sg)));
-        }
-        out.arithmetic = cg::to_string(s.certification);
-        out.filter = r.filter;
-        out.evaluations = r.evaluations;
-        out.hull_failures = r.hull_failures;
-        out.exact_evaluations = r.exact_evaluations;
-        out.restarts_done = r.restarts_done;
-        out.local_optima = r.local_optima;
-        out.budget_exhausted = r.budget_exhausted;
-        out.seconds = r.seconds;
-        out.message = r.message;
-        return out;
+        return Synthesis{without_gil([&] { return cg::synthesize(object, s, callback); }), s.certification,
+                         model.primitives_per_contact()};
       },
       py::arg("object"), py::arg("model"), py::arg("fingers"), py::kw_only(), py::arg("seed") = 1,
       py::arg("restarts") = 8, py::arg("max_iterations") = 200, py::arg("time_budget") = 0.0, py::arg("best") = 1,
