@@ -505,6 +505,16 @@ py::object zones_object(const cg::SearchZones<T>& z) {
   return all;
 }
 
+/// One counter of the region growing summed over the contacts of a family.
+template <std::size_t cg::GrowthStats::*Counter>
+std::size_t growth_total(const RegionFamily& f) {
+  return f.visit([](const auto& r) {
+    std::size_t n = 0;
+    for (const auto& s : r.stats) n += s.*Counter;
+    return n;
+  });
+}
+
 /// The Python IcrResult: the library's IcrResult (either arithmetic) with the settings it does
 /// not hold (threads, the start contacts and the start grasp's number of wrenches).
 struct Icr {
@@ -1093,22 +1103,8 @@ PYBIND11_MODULE(_certgrasp, m) {
       .def_property_readonly("empty_reasons",
                              [](const RegionFamily& f) { return f.visit([](const auto& r) { return r.empty_reasons; }); })
       .def_property_readonly("empty", [](const RegionFamily& f) { return f.visit([](const auto& r) { return r.empty(); }); })
-      .def_property_readonly("points_tested",
-                             [](const RegionFamily& f) {
-                               return f.visit([](const auto& r) {
-                                 std::size_t n = 0;
-                                 for (const auto& s : r.stats) n += s.points_tested;
-                                 return n;
-                               });
-                             })
-      .def_property_readonly("points_skipped",
-                             [](const RegionFamily& f) {
-                               return f.visit([](const auto& r) {
-                                 std::size_t n = 0;
-                                 for (const auto& s : r.stats) n += s.points_skipped;
-                                 return n;
-                               });
-                             })
+      .def_property_readonly("points_tested", &growth_total<&cg::GrowthStats::points_tested>)
+      .def_property_readonly("points_skipped", &growth_total<&cg::GrowthStats::points_skipped>)
       .def_property_readonly("seconds_hull",
                              [](const RegionFamily& f) { return f.visit([](const auto& r) { return r.seconds_hull; }); })
       .def_property_readonly("seconds_growing",
