@@ -19,7 +19,9 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include "certgrasp/arithmetic.hpp"
@@ -35,6 +37,7 @@
 #include "certgrasp/mesh/mesh.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
 #include "certgrasp/mesh/point_cloud.hpp"
+#include "certgrasp/report/json.hpp"
 #include "certgrasp/report/region_ply.hpp"
 #include "certgrasp/report/result_file.hpp"
 #include "certgrasp/quality/grasp_quality.hpp"
@@ -309,74 +312,142 @@ py::array_t<double> wrench_array(const Wrenches& w) {
 // ---------------------------------------------------------------------------------------------
 // Results
 
-struct Quality {
-  std::string arithmetic;
-  std::string status;
-  bool force_closure = false;
-  int rank = -1;
-  double quality = 0;
-  py::object quality_squared = py::none();  // Fraction (exact) or float
-  int closest_facet = -1;
-  std::size_t facets = 0;
-  std::size_t wrenches = 0;
-  py::object mu_effective = py::none();  // Fraction (grasps) or None
-  std::string certifies = "nothing";     // what is proven about the true grasp
-  std::string linearisation;             // grasps: inner, outer or sandwich
-  py::object quality_lower = py::none(), quality_upper = py::none();                  // sandwich
-  py::object quality_lower_squared = py::none(), quality_upper_squared = py::none();  // sandwich
-  py::object force_scale = py::none();   // grasps under uncertainty: the minimal model's scale
-  bool torsion_dropped = false;
+/// The Python Quality: holds the library's result it came from (a grasp's GraspQuality, a wrench
+/// set's WrenchSetQuality, or the closure of a start grasp, a cross check or a synthesized grasp)
+/// and reads every attribute from it.
+class Quality {
+ public:
+  /// A bare closure with what it does not hold itself: its number of wrenches and (synthesized
+  /// grasps) the generator's effective friction.
+  template <class T>
+  struct Closure {
+    cg::ClosureResult<T> result;
+    std::size_t wrenches = 0;
+    std::optional<Exact> mu_effective;
+  };
+  /// A grasp's quality with whether it was computed under uncertainty (the settings' flag).
+  struct Grasp {
+    cg::GraspQuality result;
+    bool uncertain = false;
+  };
+  using Source = std::variant<Grasp, cg::WrenchSetQuality, Closure<Exact>, Closure<Float>>;
+
+  explicit Quality(Source source) : source_(std::move(source)) {}
+
+  /// Calls f on the closure result this quality reports (a grasp's: its inner side, else outer).
+  template <class F>
+  auto with_closure(F&& f) const {
+    return std::visit(
+        [&](const auto& s) {
+          using S = std::decay_t<decltype(s)>;
+          if constexpr (std::is_same_v<S, Grasp>) {
+            const cg::QualitySide& m = main_side(s.result);
+            return cg::is_certified(s.result.arithmetic) ? f(m.exact) : f(m.floating);
+          } else if constexpr (std::is_same_v<S, cg::WrenchSetQuality>) {
+            return cg::is_certified(s.arithmetic) ? f(s.exact) : f(s.floating);
+          } else {
+            return f(s.result);
+          }
+        },
+        source_);
+  }
+
+  std::string arithmetic() const {
+    if (const auto* g = std::get_if<Grasp>(&source_)) return cg::to_string(g->result.arithmetic);
+    if (const auto* w = std::get_if<cg::WrenchSetQuality>(&source_)) return cg::to_string(w->arithmetic);
+    return std::holds_alternative<Closure<Exact>>(source_) ? "exact" : "float";
+  }
+  std::string status() const { return with_closure([](const auto& r) { return cg::to_string(r.status); }); }
+  /// True only when proven: a grasp follows the CLI's force_closure field (the library's report
+  /// rule), a wrench set or a bare closure its own interior status.
+  bool force_closure() const {
+    if (const auto* g = std::get_if<Grasp>(&source_)) {
+      const cg::GraspQuality& q = g->result;
+      const auto lin = q.inner ? cg::Linearisation::inner : cg::Linearisation::outer;
+      return cg::report::force_closure_json(main_side(q).status(), lin) == cg::report::Json(true);
+    }
+    return with_closure([](const auto& r) { return r.force_closure(); });
+  }
+  int rank() const { return with_closure([](const auto& r) { return r.rank; }); }
+  double quality() const { return with_closure([](const auto& r) { return r.quality; }); }
+  py::object quality_squared() const { return with_closure([](const auto& r) { return number(r.quality_squared); }); }
+  int closest_facet() const { return with_closure([](const auto& r) { return r.closest_facet; }); }
+  std::size_t facets() const { return with_closure([](const auto& r) { return r.num_facets; }); }
+  std::size_t wrenches() const {
+    if (const auto* g = std::get_if<Grasp>(&source_)) {
+      const cg::QualitySide& m = main_side(g->result);
+      return cg::is_certified(g->result.arithmetic) ? m.exact_wrenches.size() : m.float_wrenches.size();
+    }
+    if (const auto* w = std::get_if<cg::WrenchSetQuality>(&source_)) return w->wrenches;
+    return std::visit([](const auto& s) -> std::size_t {
+      if constexpr (requires { s.mu_effective; }) return s.wrenches; else return 0;
+    }, source_);
+  }
+  py::object mu_effective() const {
+    if (const auto* g = std::get_if<Grasp>(&source_)) {
+      const cg::QualitySide& m = main_side(g->result);
+      return fraction(cg::is_certified(g->result.arithmetic) ? m.generator.mu_effective : m.model.mu());
+    }
+    return std::visit([](const auto& s) -> py::object {
+      if constexpr (requires { s.mu_effective; }) return optional_fraction(s.mu_effective); else return py::none();
+    }, source_);
+  }
+  std::string certifies() const {
+    if (const auto* g = std::get_if<Grasp>(&source_)) return cg::to_string(g->result.certifies);
+    if (const auto* w = std::get_if<cg::WrenchSetQuality>(&source_)) return cg::to_string(w->certifies);
+    return cg::to_string(cg::Certifies::nothing);
+  }
+  std::string linearisation() const {
+    const auto* g = std::get_if<Grasp>(&source_);
+    return g ? cg::to_string(g->result.linearisation) : "";
+  }
+  /// The sandwich bracket (None unless linearisation is sandwich): Q_inner, Q_outer and their squares.
+  py::object quality_lower() const { return sandwich([](const cg::GraspQuality& q) { return number(q.quality_lower); }); }
+  py::object quality_upper() const { return sandwich([](const cg::GraspQuality& q) { return number(q.quality_upper); }); }
+  py::object quality_lower_squared() const {
+    return sandwich([](const cg::GraspQuality& q) { return optional_fraction(q.quality_lower_squared); });
+  }
+  py::object quality_upper_squared() const {
+    return sandwich([](const cg::GraspQuality& q) { return optional_fraction(q.quality_upper_squared); });
+  }
+  /// Under uncertainty: the certified minimal model's scale and whether its torsion was dropped.
+  py::object force_scale() const {
+    const auto* g = std::get_if<Grasp>(&source_);
+    if (!g || !g->uncertain) return py::none();
+    return fraction(main_side(g->result).model.force_scale());
+  }
+  bool torsion_dropped() const {
+    const auto* g = std::get_if<Grasp>(&source_);
+    return g && g->uncertain && main_side(g->result).model.torsion_dropped();
+  }
+
+ private:
+  static const cg::QualitySide& main_side(const cg::GraspQuality& q) { return q.inner ? *q.inner : *q.outer; }
+  template <class F>
+  py::object sandwich(F&& f) const {
+    const auto* g = std::get_if<Grasp>(&source_);
+    if (!g || g->result.linearisation != cg::QualityLinearisation::sandwich) return py::none();
+    return f(g->result);
+  }
+
+  Source source_;
 };
 
 template <class T>
-Quality make_quality(const cg::ClosureResult<T>& r, std::size_t wrenches) {
-  Quality q;
-  q.arithmetic = cg::is_exact_v<T> ? "exact" : "float";
-  q.status = cg::to_string(r.status);
-  q.force_closure = r.force_closure();
-  q.rank = r.rank;
-  q.quality = r.quality;
-  q.quality_squared = number(r.quality_squared);
-  q.closest_facet = r.closest_facet;
-  q.facets = r.num_facets;
-  q.wrenches = wrenches;
-  return q;
+Quality make_quality(const cg::ClosureResult<T>& r, std::size_t wrenches,
+                     std::optional<Exact> mu_effective = std::nullopt) {
+  return Quality(Quality::Closure<T>{r, wrenches, std::move(mu_effective)});
 }
 
 Quality wrench_set_quality(const Wrenches& w) {
-  const cg::WrenchSetQuality r = without_gil([&] { return cg::wrench_set_quality(w.as_exact(), w.arith); });
-  Quality q = cg::is_certified(w.arith) ? make_quality(r.exact, r.wrenches) : make_quality(r.floating, r.wrenches);
-  q.arithmetic = cg::to_string(w.arith);
-  q.certifies = cg::to_string(r.certifies);
-  return q;
+  return Quality(without_gil([&] { return cg::wrench_set_quality(w.as_exact(), w.arith); }));
 }
 
-/// The library's grasp_quality as a Quality: the inner side (the outer one for 'outer'), with
-/// the sandwich bracket. force_closure is True only when proven (float: the inner double answer).
+/// The library's grasp_quality as a Quality.
 Quality grasp_quality_object(const cg::GraspObject& object, const std::vector<int>& contacts,
                              const cg::GraspQualitySettings& settings) {
-  const cg::GraspQuality g = without_gil([&] { return cg::grasp_quality(object, contacts, settings); });
-  const cg::QualitySide& main = g.inner ? *g.inner : *g.outer;
-  const bool exact = cg::is_certified(g.arithmetic);
-  Quality q = exact ? make_quality(main.exact, main.exact_wrenches.size())
-                    : make_quality(main.floating, main.float_wrenches.size());
-  q.arithmetic = cg::to_string(g.arithmetic);
-  q.certifies = cg::to_string(g.certifies);
-  q.linearisation = cg::to_string(g.linearisation);
-  q.force_closure = exact ? g.certifies == cg::Certifies::force_closure
-                          : g.inner && main.status() == cg::ClosureStatus::interior;
-  q.mu_effective = exact ? fraction(main.generator.mu_effective) : fraction(main.model.mu());
-  if (g.linearisation == cg::QualityLinearisation::sandwich) {
-    q.quality_lower = py::float_(g.quality_lower);
-    q.quality_upper = py::float_(g.quality_upper);
-    q.quality_lower_squared = optional_fraction(g.quality_lower_squared);
-    q.quality_upper_squared = optional_fraction(g.quality_upper_squared);
-  }
-  if (settings.uncertainty.friction_changes()) {
-    q.force_scale = fraction(main.model.force_scale());
-    q.torsion_dropped = main.model.torsion_dropped();
-  }
-  return q;
+  return Quality(Quality::Grasp{without_gil([&] { return cg::grasp_quality(object, contacts, settings); }),
+                                settings.uncertainty.friction_changes()});
 }
 
 Wrenches grasp_wrench_set(const cg::GraspObject& object, const std::vector<int>& contacts,
@@ -397,20 +468,15 @@ Wrenches grasp_wrench_set(const cg::GraspObject& object, const std::vector<int>&
   return w;
 }
 
+/// The Python RegionSet: the library's RegionSet (either arithmetic) with the number of wrenches
+/// of its start grasp, which the set does not hold.
 struct RegionFamily {
-  std::string kind;
-  bool certified = false;
-  std::string not_certified_reason;
-  py::object force_scale = py::none();
-  bool torsion_dropped = false;
-  py::object mu = py::none(), dp = py::none();
-  Quality start;
-  py::list regions;
-  std::vector<std::string> empty_reasons;
-  bool empty = false;
-  std::size_t points_tested = 0, points_skipped = 0;
-  double seconds_hull = 0, seconds_growing = 0;
-  py::object zones = py::none();  // list of per-contact dicts, or None
+  std::variant<cg::RegionSet<Exact>, cg::RegionSet<Float>> set;
+  std::size_t start_wrenches = 0;
+  template <class F>
+  auto visit(F&& f) const {
+    return std::visit(std::forward<F>(f), set);
+  }
 };
 
 template <class T>
@@ -439,97 +505,57 @@ py::object zones_object(const cg::SearchZones<T>& z) {
   return all;
 }
 
-template <class T>
-RegionFamily make_family(const cg::RegionSet<T>& rs, std::size_t start_wrenches) {
-  RegionFamily f;
-  f.kind = rs.kind;
-  f.certified = rs.certified;
-  f.not_certified_reason = rs.not_certified_reason;
-  f.force_scale = fraction(rs.force_scale);
-  f.torsion_dropped = rs.torsion_dropped;
-  f.mu = fraction(rs.mu);
-  f.dp = fraction(rs.dp);
-  f.start = make_quality(rs.start, start_wrenches);
-  f.regions = index_arrays(rs.regions);
-  f.empty_reasons = rs.empty_reasons;
-  f.empty = rs.empty();
-  for (const auto& s : rs.stats) {
-    f.points_tested += s.points_tested;
-    f.points_skipped += s.points_skipped;
-  }
-  f.seconds_hull = rs.seconds_hull;
-  f.seconds_growing = rs.seconds_growing;
-  if (rs.zones) f.zones = zones_object(*rs.zones);
-  return f;
+/// One counter of the region growing summed over the contacts of a family.
+template <std::size_t cg::GrowthStats::*Counter>
+std::size_t growth_total(const RegionFamily& f) {
+  return f.visit([](const auto& r) {
+    std::size_t n = 0;
+    for (const auto& s : r.stats) n += s.*Counter;
+    return n;
+  });
 }
 
+/// The Python IcrResult: the library's IcrResult (either arithmetic) with the settings it does
+/// not hold (threads, the start contacts and the start grasp's number of wrenches).
 struct Icr {
-  std::string arithmetic;
+  std::variant<cg::IcrResult<Exact>, cg::IcrResult<Float>> result;
   int threads = 0;
-  cg::FilterStats filter;
   std::vector<int> contacts;
-  Quality start;
-  double q_s = 0, q_r = 0;
-  py::object q_s_squared = py::none(), q_r_squared = py::none();
-  py::object mu_min = py::none(), mu_max = py::none();
-  RegionFamily nominal;
-  py::object minimal = py::none(), maximal = py::none();  // RegionFamily or None
-  std::string regions_kind;
-  py::list regions;  // the certified regions
+  std::size_t start_wrenches = 0;
+  template <class F>
+  auto visit(F&& f) const {
+    return std::visit(std::forward<F>(f), result);
+  }
+  template <class T>
+  static py::object family(const std::optional<cg::RegionSet<T>>& rs, std::size_t start_wrenches) {
+    if (!rs) return py::none();
+    return py::cast(RegionFamily{*rs, start_wrenches});
+  }
 };
 
-template <class T>
-Icr make_icr(const cg::IcrResult<T>& r, const cg::IcrSettings& s) {
-  Icr out;
-  out.arithmetic = cg::is_exact_v<T> ? "exact" : "float";
-  out.threads = s.threads;
-  out.filter = r.filter;
-  out.contacts = s.contacts;
-  const std::size_t start_wrenches = s.contacts.size() * static_cast<std::size_t>(s.model.primitives_per_contact());
-  out.start = make_quality(r.start, start_wrenches);
-  out.q_s = r.qs;
-  out.q_r = r.qr;
-  out.q_s_squared = fraction(r.qs_squared);
-  out.q_r_squared = fraction(r.qr_squared);
-  out.mu_min = optional_fraction(r.mu_min);
-  out.mu_max = optional_fraction(r.mu_max);
-  out.nominal = make_family(r.nominal, start_wrenches);
-  if (r.minimal) out.minimal = py::cast(make_family(*r.minimal, start_wrenches));
-  if (r.maximal) out.maximal = py::cast(make_family(*r.maximal, start_wrenches));
-  out.regions_kind = r.certified().kind;
-  out.regions = index_arrays(r.certified().regions);
-  return out;
-}
-
+/// The Python CrossCheck: the library's CrossCheck with the number of wrenches it was run on.
 struct CrossCheckResult {
-  Quality exact;
-  py::object floating = py::none();  // Quality or None when the float engine failed
-  bool float_failed = false;
-  std::string float_error;
-  std::vector<std::string> disagreements;
-  bool agree = true;
+  cg::CrossCheck check;
+  std::size_t wrenches = 0;
 };
 
+/// The Python SynthesizedGrasp: the library's SynthesizedGrasp with the primitives per contact
+/// of the model (for the number of wrenches of its exact Quality).
 struct SynthGrasp {
-  py::array_t<std::int64_t> contacts;
-  double float_quality = 0;
-  Quality exact;
-  bool local_optimum_verified = false;
-  py::object mu_effective = py::none();
-  int restart = -1;
-  std::size_t neighbour_moves_checked = 0;
-  int refinements = 0;
+  cg::SynthesizedGrasp grasp;
+  int primitives_per_contact = 0;
+  Quality exact() const {
+    return make_quality(grasp.exact, grasp.contacts.size() * static_cast<std::size_t>(primitives_per_contact),
+                        grasp.mu_effective);
+  }
 };
 
+/// The Python SynthesisResult: the library's SynthesisResult with the settings it does not hold
+/// (the certification engine and the primitives per contact).
 struct Synthesis {
-  py::list grasps;
-  std::string arithmetic;
-  cg::FilterStats filter;
-  std::size_t evaluations = 0, hull_failures = 0, exact_evaluations = 0, local_optima = 0;
-  int restarts_done = 0;
-  bool budget_exhausted = false;
-  double seconds = 0;
-  std::string message;
+  cg::SynthesisResult result;
+  cg::Arithmetic certification = cg::Arithmetic::filtered;
+  int primitives_per_contact = 0;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -950,38 +976,43 @@ PYBIND11_MODULE(_certgrasp, m) {
       "The primitive wrenches of a grasp (point indices `contacts`) under `model`.");
 
   py::class_<Quality>(m, "Quality", "Force-closure status and Ferrari-Canny quality.")
-      .def_readonly("arithmetic", &Quality::arithmetic, "'exact' or 'float'")
-      .def_readonly("status", &Quality::status, "'interior', 'boundary', 'outside' or 'degenerate'")
-      .def_readonly("force_closure", &Quality::force_closure)
-      .def_readonly("rank", &Quality::rank, "affine rank of the wrenches (0..6, -1 for none)")
-      .def_readonly("quality", &Quality::quality, "Q as the nearest double")
-      .def_readonly("quality_squared", &Quality::quality_squared, "Q^2: Fraction (exact) or float")
-      .def_readonly("closest_facet", &Quality::closest_facet)
-      .def_readonly("facets", &Quality::facets, "number of hull facets")
-      .def_readonly("wrenches", &Quality::wrenches, "number of wrenches")
-      .def_readonly("mu_effective", &Quality::mu_effective, "grasps: the friction radius actually used (Fraction)")
-      .def_readonly("certifies", &Quality::certifies,
-                    "what is proven about the true grasp: 'force_closure', 'not_force_closure' or 'nothing'")
-      .def_readonly("linearisation", &Quality::linearisation, "grasps: 'inner', 'outer' or 'sandwich'")
-      .def_readonly("quality_lower", &Quality::quality_lower, "sandwich: Q_inner <= Q_true (float), else None")
-      .def_readonly("quality_upper", &Quality::quality_upper, "sandwich: Q_true <= Q_outer (float), else None")
-      .def_readonly("quality_lower_squared", &Quality::quality_lower_squared, "sandwich: Q_inner^2 (Fraction)")
-      .def_readonly("quality_upper_squared", &Quality::quality_upper_squared, "sandwich: Q_outer^2 (Fraction)")
-      .def_readonly("force_scale", &Quality::force_scale,
-                    "under uncertainty: the scale s of the certified minimal primitives (Fraction)")
-      .def_readonly("torsion_dropped", &Quality::torsion_dropped,
-                    "under normal uncertainty, soft fingers: only the force primitives were used")
-      .def("__bool__", [](const Quality& q) { return q.force_closure; })
+      .def_property_readonly("arithmetic", &Quality::arithmetic, "'exact' or 'float'")
+      .def_property_readonly("status", &Quality::status, "'interior', 'boundary', 'outside' or 'degenerate'")
+      .def_property_readonly("force_closure", &Quality::force_closure)
+      .def_property_readonly("rank", &Quality::rank, "affine rank of the wrenches (0..6, -1 for none)")
+      .def_property_readonly("quality", &Quality::quality, "Q as the nearest double")
+      .def_property_readonly("quality_squared", &Quality::quality_squared, "Q^2: Fraction (exact) or float")
+      .def_property_readonly("closest_facet", &Quality::closest_facet)
+      .def_property_readonly("facets", &Quality::facets, "number of hull facets")
+      .def_property_readonly("wrenches", &Quality::wrenches, "number of wrenches")
+      .def_property_readonly("mu_effective", &Quality::mu_effective,
+                             "grasps: the friction radius actually used (Fraction)")
+      .def_property_readonly("certifies", &Quality::certifies,
+                             "what is proven about the true grasp: 'force_closure', 'not_force_closure' or 'nothing'")
+      .def_property_readonly("linearisation", &Quality::linearisation, "grasps: 'inner', 'outer' or 'sandwich'")
+      .def_property_readonly("quality_lower", &Quality::quality_lower,
+                             "sandwich: Q_inner <= Q_true (float), else None")
+      .def_property_readonly("quality_upper", &Quality::quality_upper,
+                             "sandwich: Q_true <= Q_outer (float), else None")
+      .def_property_readonly("quality_lower_squared", &Quality::quality_lower_squared,
+                             "sandwich: Q_inner^2 (Fraction)")
+      .def_property_readonly("quality_upper_squared", &Quality::quality_upper_squared,
+                             "sandwich: Q_outer^2 (Fraction)")
+      .def_property_readonly("force_scale", &Quality::force_scale,
+                             "under uncertainty: the scale s of the certified minimal primitives (Fraction)")
+      .def_property_readonly("torsion_dropped", &Quality::torsion_dropped,
+                             "under normal uncertainty, soft fingers: only the force primitives were used")
+      .def("__bool__", &Quality::force_closure)
       .def("__repr__", [](const Quality& q) {
         return repr_fields("Quality", std::vector<std::pair<std::string, py::object>>{
-                                          {"status", py::str(q.status)},
-                                          {"force_closure", py::bool_(q.force_closure)},
-                                          {"certifies", py::str(q.certifies)},
-                                          {"rank", py::int_(q.rank)},
-                                          {"quality", py::float_(q.quality)},
-                                          {"quality_squared", q.quality_squared},
-                                          {"facets", py::int_(q.facets)},
-                                          {"arithmetic", py::str(q.arithmetic)}});
+                                          {"status", py::str(q.status())},
+                                          {"force_closure", py::bool_(q.force_closure())},
+                                          {"certifies", py::str(q.certifies())},
+                                          {"rank", py::int_(q.rank())},
+                                          {"quality", py::float_(q.quality())},
+                                          {"quality_squared", q.quality_squared()},
+                                          {"facets", py::int_(q.facets())},
+                                          {"arithmetic", py::str(q.arithmetic())}});
       });
   m.def(
       "grasp_quality",
@@ -1019,95 +1050,146 @@ PYBIND11_MODULE(_certgrasp, m) {
       "(str such as '1/3', int, Fraction, float).");
 
   py::class_<CrossCheckResult>(m, "CrossCheck", "Exact vs float on the same wrenches.")
-      .def_readonly("exact", &CrossCheckResult::exact)
-      .def_readonly("float", &CrossCheckResult::floating, "Quality, or None when the float engine failed")
-      .def_readonly("float_failed", &CrossCheckResult::float_failed)
-      .def_readonly("float_error", &CrossCheckResult::float_error)
-      .def_readonly("disagreements", &CrossCheckResult::disagreements)
-      .def_readonly("agree", &CrossCheckResult::agree);
+      .def_property_readonly("exact", [](const CrossCheckResult& r) { return make_quality(r.check.exact, r.wrenches); })
+      .def_property_readonly("float",
+                             [](const CrossCheckResult& r) -> py::object {
+                               if (r.check.float_failed) return py::none();
+                               return py::cast(make_quality(r.check.floating, r.wrenches));
+                             },
+                             "Quality, or None when the float engine failed")
+      .def_property_readonly("float_failed", [](const CrossCheckResult& r) { return r.check.float_failed; })
+      .def_property_readonly("float_error", [](const CrossCheckResult& r) { return r.check.float_error; })
+      .def_property_readonly("disagreements", [](const CrossCheckResult& r) { return r.check.disagreements; })
+      .def_property_readonly("agree", [](const CrossCheckResult& r) { return r.check.agree(); });
   m.def(
       "cross_check",
       [](py::object wrenches, double relative_tolerance) {
         const cg::WrenchSet<Exact> w = to_exact_wrenches(wrenches);
-        const cg::CrossCheck c = without_gil([&] { return cg::cross_check(w.wrenches, relative_tolerance); });
-        CrossCheckResult r;
-        r.exact = make_quality(c.exact, w.size());
-        if (!c.float_failed) r.floating = py::cast(make_quality(c.floating, w.size()));
-        r.float_failed = c.float_failed;
-        r.float_error = c.float_error;
-        r.disagreements = c.disagreements;
-        r.agree = c.agree();
-        return r;
+        return CrossCheckResult{without_gil([&] { return cg::cross_check(w.wrenches, relative_tolerance); }), w.size()};
       },
       py::arg("wrenches"), py::arg("relative_tolerance") = 1e-9,
       "Runs the exact and the float path on the same wrenches and lists their disagreements.");
 
   // Independent contact regions.
   py::class_<RegionFamily>(m, "RegionSet", "One family of regions (nominal, minimal or maximal).")
-      .def_readonly("kind", &RegionFamily::kind)
-      .def_readonly("certified", &RegionFamily::certified)
-      .def_readonly("not_certified_reason", &RegionFamily::not_certified_reason, "why not, '' when certified")
-      .def_readonly("force_scale", &RegionFamily::force_scale, "normal uncertainty: scale of the primitives (Fraction)")
-      .def_readonly("torsion_dropped", &RegionFamily::torsion_dropped,
-                    "normal uncertainty, soft fingers: the force primitives only")
-      .def_readonly("mu", &RegionFamily::mu, "friction coefficient used (Fraction)")
-      .def_readonly("dp", &RegionFamily::dp, "position uncertainty used in the zone tests (Fraction)")
-      .def_readonly("start", &RegionFamily::start, "the starting grasp under this mu")
-      .def_readonly("regions", &RegionFamily::regions, "one int64 array of point indices per contact, start first")
-      .def_readonly("empty_reasons", &RegionFamily::empty_reasons)
-      .def_readonly("empty", &RegionFamily::empty)
-      .def_readonly("points_tested", &RegionFamily::points_tested)
-      .def_readonly("points_skipped", &RegionFamily::points_skipped)
-      .def_readonly("seconds_hull", &RegionFamily::seconds_hull)
-      .def_readonly("seconds_growing", &RegionFamily::seconds_growing)
-      .def_readonly("zones", &RegionFamily::zones,
-                    "per contact: dict(facets=[dict(index, normal, offset)], primitive_zones, zone_primitive, "
-                    "threshold_squared, rule), or None when the start grasp fails under this mu")
+      .def_property_readonly("kind", [](const RegionFamily& f) { return f.visit([](const auto& r) { return r.kind; }); })
+      .def_property_readonly("certified",
+                             [](const RegionFamily& f) { return f.visit([](const auto& r) { return r.certified; }); })
+      .def_property_readonly(
+          "not_certified_reason",
+          [](const RegionFamily& f) { return f.visit([](const auto& r) { return r.not_certified_reason; }); },
+          "why not, '' when certified")
+      .def_property_readonly(
+          "force_scale", [](const RegionFamily& f) { return f.visit([](const auto& r) { return fraction(r.force_scale); }); },
+          "normal uncertainty: scale of the primitives (Fraction)")
+      .def_property_readonly(
+          "torsion_dropped", [](const RegionFamily& f) { return f.visit([](const auto& r) { return r.torsion_dropped; }); },
+          "normal uncertainty, soft fingers: the force primitives only")
+      .def_property_readonly(
+          "mu", [](const RegionFamily& f) { return f.visit([](const auto& r) { return fraction(r.mu); }); },
+          "friction coefficient used (Fraction)")
+      .def_property_readonly(
+          "dp", [](const RegionFamily& f) { return f.visit([](const auto& r) { return fraction(r.dp); }); },
+          "position uncertainty used in the zone tests (Fraction)")
+      .def_property_readonly(
+          "start",
+          [](const RegionFamily& f) {
+            return f.visit([&](const auto& r) { return make_quality(r.start, f.start_wrenches); });
+          },
+          "the starting grasp under this mu")
+      .def_property_readonly(
+          "regions", [](const RegionFamily& f) { return f.visit([](const auto& r) { return index_arrays(r.regions); }); },
+          "one int64 array of point indices per contact, start first")
+      .def_property_readonly("empty_reasons",
+                             [](const RegionFamily& f) { return f.visit([](const auto& r) { return r.empty_reasons; }); })
+      .def_property_readonly("empty", [](const RegionFamily& f) { return f.visit([](const auto& r) { return r.empty(); }); })
+      .def_property_readonly("points_tested", &growth_total<&cg::GrowthStats::points_tested>)
+      .def_property_readonly("points_skipped", &growth_total<&cg::GrowthStats::points_skipped>)
+      .def_property_readonly("seconds_hull",
+                             [](const RegionFamily& f) { return f.visit([](const auto& r) { return r.seconds_hull; }); })
+      .def_property_readonly("seconds_growing",
+                             [](const RegionFamily& f) { return f.visit([](const auto& r) { return r.seconds_growing; }); })
+      .def_property_readonly(
+          "zones",
+          [](const RegionFamily& f) {
+            return f.visit([](const auto& r) { return r.zones ? zones_object(*r.zones) : py::object(py::none()); });
+          },
+          "per contact: dict(facets=[dict(index, normal, offset)], primitive_zones, zone_primitive, "
+          "threshold_squared, rule), or None when the start grasp fails under this mu")
       .def("__repr__", [](const RegionFamily& f) {
-        std::string s = "RegionSet(" + f.kind + (f.certified ? ", certified" : "") + ", sizes [";
-        for (std::size_t i = 0; i < f.regions.size(); ++i)
-          s += (i ? ", " : "") + std::to_string(py::len(f.regions[i]));
-        return s + "])";
+        return f.visit([](const auto& r) {
+          std::string s = "RegionSet(" + r.kind + (r.certified ? ", certified" : "") + ", sizes [";
+          for (std::size_t i = 0; i < r.regions.size(); ++i) s += (i ? ", " : "") + std::to_string(r.regions[i].size());
+          return s + "])";
+        });
       });
   py::class_<Icr>(m, "IcrResult", "Independent contact regions (Algorithm 1).")
-      .def_readonly("arithmetic", &Icr::arithmetic)
+      .def_property_readonly("arithmetic",
+                             [](const Icr& r) { return std::string(r.result.index() == 0 ? "exact" : "float"); })
       .def_readonly("threads", &Icr::threads, "threads growing the regions (0: all cores)")
-      .def_readonly("filter", &Icr::filter, "filtered mode: the hulls' and the closures' filter counts")
+      .def_property_readonly("filter", [](const Icr& r) { return r.visit([](const auto& x) { return x.filter; }); },
+                             "filtered mode: the hulls' and the closures' filter counts")
       .def_readonly("contacts", &Icr::contacts)
-      .def_readonly("start", &Icr::start, "the starting grasp (nominal)")
-      .def_readonly("q_s", &Icr::q_s)
-      .def_readonly("q_r", &Icr::q_r)
-      .def_readonly("q_s_squared", &Icr::q_s_squared, "Fraction (float mode: the rational of the double)")
-      .def_readonly("q_r_squared", &Icr::q_r_squared)
-      .def_readonly("mu_min", &Icr::mu_min, "Fraction or None")
-      .def_readonly("mu_max", &Icr::mu_max, "Fraction or None")
-      .def_readonly("nominal", &Icr::nominal)
-      .def_readonly("minimal", &Icr::minimal, "RegionSet under uncertainty, else None")
-      .def_readonly("maximal", &Icr::maximal, "RegionSet under normal uncertainty (not certified), else None")
-      .def_readonly("regions_kind", &Icr::regions_kind)
-      .def_readonly("regions", &Icr::regions, "the certified regions: minimal under uncertainty, nominal otherwise")
-      .def_property_readonly("nominal_regions", [](const Icr& r) { return r.nominal.regions; })
+      .def_property_readonly(
+          "start", [](const Icr& r) { return r.visit([&](const auto& x) { return make_quality(x.start, r.start_wrenches); }); },
+          "the starting grasp (nominal)")
+      .def_property_readonly("q_s", [](const Icr& r) { return r.visit([](const auto& x) { return x.qs; }); })
+      .def_property_readonly("q_r", [](const Icr& r) { return r.visit([](const auto& x) { return x.qr; }); })
+      .def_property_readonly("q_s_squared",
+                             [](const Icr& r) { return r.visit([](const auto& x) { return fraction(x.qs_squared); }); },
+                             "Fraction (float mode: the rational of the double)")
+      .def_property_readonly("q_r_squared",
+                             [](const Icr& r) { return r.visit([](const auto& x) { return fraction(x.qr_squared); }); })
+      .def_property_readonly("mu_min",
+                             [](const Icr& r) { return r.visit([](const auto& x) { return optional_fraction(x.mu_min); }); },
+                             "Fraction or None")
+      .def_property_readonly("mu_max",
+                             [](const Icr& r) { return r.visit([](const auto& x) { return optional_fraction(x.mu_max); }); },
+                             "Fraction or None")
+      .def_property_readonly("nominal", [](const Icr& r) {
+        return r.visit([&](const auto& x) { return RegionFamily{x.nominal, r.start_wrenches}; });
+      })
+      .def_property_readonly(
+          "minimal", [](const Icr& r) { return r.visit([&](const auto& x) { return Icr::family(x.minimal, r.start_wrenches); }); },
+          "RegionSet under uncertainty, else None")
+      .def_property_readonly(
+          "maximal", [](const Icr& r) { return r.visit([&](const auto& x) { return Icr::family(x.maximal, r.start_wrenches); }); },
+          "RegionSet under normal uncertainty (not certified), else None")
+      .def_property_readonly("regions_kind",
+                             [](const Icr& r) { return r.visit([](const auto& x) { return x.certified().kind; }); })
+      .def_property_readonly(
+          "regions", [](const Icr& r) { return r.visit([](const auto& x) { return index_arrays(x.certified().regions); }); },
+          "the certified regions: minimal under uncertainty, nominal otherwise")
+      .def_property_readonly("nominal_regions",
+                             [](const Icr& r) { return r.visit([](const auto& x) { return index_arrays(x.nominal.regions); }); })
       .def_property_readonly("minimal_regions",
-                             [](const Icr& r) -> py::object {
-                               if (r.minimal.is_none()) return py::none();
-                               return r.minimal.attr("regions");
+                             [](const Icr& r) {
+                               return r.visit([](const auto& x) {
+                                 return x.minimal ? py::object(index_arrays(x.minimal->regions)) : py::object(py::none());
+                               });
                              })
       .def_property_readonly("maximal_regions",
-                             [](const Icr& r) -> py::object {
-                               if (r.maximal.is_none()) return py::none();
-                               return r.maximal.attr("regions");
+                             [](const Icr& r) {
+                               return r.visit([](const auto& x) {
+                                 return x.maximal ? py::object(index_arrays(x.maximal->regions)) : py::object(py::none());
+                               });
                              })
       .def_property_readonly("region_sizes",
                              [](const Icr& r) {
-                               std::vector<std::size_t> s;
-                               for (auto a : r.regions) s.push_back(py::len(a));
-                               return s;
+                               return r.visit([](const auto& x) {
+                                 std::vector<std::size_t> s;
+                                 for (const auto& region : x.certified().regions) s.push_back(region.size());
+                                 return s;
+                               });
                              })
       .def("__repr__", [](const Icr& r) {
-        std::string s = "IcrResult(q_s=" + cg::format_double(r.q_s) + ", q_r=" + cg::format_double(r.q_r) + ", " +
-                        r.regions_kind + " regions [";
-        for (std::size_t i = 0; i < r.regions.size(); ++i) s += (i ? ", " : "") + std::to_string(py::len(r.regions[i]));
-        return s + "])";
+        return r.visit([](const auto& x) {
+          std::string s = "IcrResult(q_s=" + cg::format_double(x.qs) + ", q_r=" + cg::format_double(x.qr) + ", " +
+                          x.certified().kind + " regions [";
+          const auto& regions = x.certified().regions;
+          for (std::size_t i = 0; i < regions.size(); ++i) s += (i ? ", " : "") + std::to_string(regions[i].size());
+          return s + "])";
+        });
       });
   m.def(
       "independent_contact_regions",
@@ -1121,12 +1203,14 @@ PYBIND11_MODULE(_certgrasp, m) {
         s.uncertainty.dp = to_exact(dp, "position-uncertainty");
         s.arithmetic = cg::parse_arithmetic(arith);
         s.threads = threads;
+        const std::size_t start_wrenches =
+            s.contacts.size() * static_cast<std::size_t>(s.model.primitives_per_contact());
         if (cg::is_certified(s.arithmetic)) {
-          const auto r = without_gil([&] { return cg::independent_contact_regions<Exact>(object, s); });
-          return make_icr(r, s);
+          return Icr{without_gil([&] { return cg::independent_contact_regions<Exact>(object, s); }), s.threads,
+                     s.contacts, start_wrenches};
         }
-        const auto r = without_gil([&] { return cg::independent_contact_regions<Float>(object, s); });
-        return make_icr(r, s);
+        return Icr{without_gil([&] { return cg::independent_contact_regions<Float>(object, s); }), s.threads,
+                   s.contacts, start_wrenches};
       },
       py::arg("object"), py::arg("contacts"), py::arg("model"), py::kw_only(), py::arg("alpha") = py::none(),
       py::arg("qr") = py::none(), py::arg("rule") = "primitive", py::arg("kappa") = 1, py::arg("theta") = 0,
@@ -1138,30 +1222,41 @@ PYBIND11_MODULE(_certgrasp, m) {
 
   // Grasp synthesis.
   py::class_<SynthGrasp>(m, "SynthesizedGrasp", "A locally optimal force-closure grasp found by synthesize().")
-      .def_readonly("contacts", &SynthGrasp::contacts, "point indices, ascending")
-      .def_readonly("float_quality", &SynthGrasp::float_quality)
-      .def_readonly("exact", &SynthGrasp::exact, "exact status and Q^2 (certified)")
-      .def_readonly("local_optimum_verified", &SynthGrasp::local_optimum_verified)
-      .def_readonly("mu_effective", &SynthGrasp::mu_effective)
-      .def_readonly("restart", &SynthGrasp::restart)
-      .def_readonly("neighbour_moves_checked", &SynthGrasp::neighbour_moves_checked)
-      .def_readonly("refinements", &SynthGrasp::refinements)
+      .def_property_readonly("contacts", [](const SynthGrasp& g) { return index_array(g.grasp.contacts); },
+                             "point indices, ascending")
+      .def_property_readonly("float_quality", [](const SynthGrasp& g) { return g.grasp.float_quality; })
+      .def_property_readonly("exact", &SynthGrasp::exact, "exact status and Q^2 (certified)")
+      .def_property_readonly("local_optimum_verified", [](const SynthGrasp& g) { return g.grasp.local_optimum_verified; })
+      .def_property_readonly("mu_effective", [](const SynthGrasp& g) { return fraction(g.grasp.mu_effective); })
+      .def_property_readonly("restart", [](const SynthGrasp& g) { return g.grasp.restart; })
+      .def_property_readonly("neighbour_moves_checked",
+                             [](const SynthGrasp& g) { return g.grasp.neighbour_moves_checked; })
+      .def_property_readonly("refinements", [](const SynthGrasp& g) { return g.grasp.refinements; })
       .def("__repr__", [](const SynthGrasp& g) {
-        return "SynthesizedGrasp(contacts=" + py::repr(g.contacts.attr("tolist")()).cast<std::string>() +
-               ", quality_squared=" + py::repr(g.exact.quality_squared).cast<std::string>() + ")";
+        return "SynthesizedGrasp(contacts=" + py::repr(py::cast(g.grasp.contacts)).cast<std::string>() +
+               ", quality_squared=" + py::repr(fraction(g.grasp.exact.quality_squared)).cast<std::string>() + ")";
       });
   py::class_<Synthesis>(m, "SynthesisResult", "Result of synthesize().")
-      .def_readonly("grasps", &Synthesis::grasps, "best first (by exact Q^2)")
-      .def_readonly("arithmetic", &Synthesis::arithmetic, "engine of the certification: 'filtered' or 'exact'")
-      .def_readonly("filter", &Synthesis::filter, "filtered certification: the filter's counts")
-      .def_readonly("evaluations", &Synthesis::evaluations)
-      .def_readonly("hull_failures", &Synthesis::hull_failures)
-      .def_readonly("exact_evaluations", &Synthesis::exact_evaluations)
-      .def_readonly("restarts_done", &Synthesis::restarts_done)
-      .def_readonly("local_optima", &Synthesis::local_optima)
-      .def_readonly("budget_exhausted", &Synthesis::budget_exhausted)
-      .def_readonly("seconds", &Synthesis::seconds)
-      .def_readonly("message", &Synthesis::message);
+      .def_property_readonly("grasps",
+                             [](const Synthesis& s) {
+                               py::list out;
+                               for (const auto& g : s.result.grasps)
+                                 out.append(py::cast(SynthGrasp{g, s.primitives_per_contact}));
+                               return out;
+                             },
+                             "best first (by exact Q^2)")
+      .def_property_readonly("arithmetic", [](const Synthesis& s) { return cg::to_string(s.certification); },
+                             "engine of the certification: 'filtered' or 'exact'")
+      .def_property_readonly("filter", [](const Synthesis& s) { return s.result.filter; },
+                             "filtered certification: the filter's counts")
+      .def_property_readonly("evaluations", [](const Synthesis& s) { return s.result.evaluations; })
+      .def_property_readonly("hull_failures", [](const Synthesis& s) { return s.result.hull_failures; })
+      .def_property_readonly("exact_evaluations", [](const Synthesis& s) { return s.result.exact_evaluations; })
+      .def_property_readonly("restarts_done", [](const Synthesis& s) { return s.result.restarts_done; })
+      .def_property_readonly("local_optima", [](const Synthesis& s) { return s.result.local_optima; })
+      .def_property_readonly("budget_exhausted", [](const Synthesis& s) { return s.result.budget_exhausted; })
+      .def_property_readonly("seconds", [](const Synthesis& s) { return s.result.seconds; })
+      .def_property_readonly("message", [](const Synthesis& s) { return s.result.message; });
   m.def(
       "synthesize",
       [](const cg::GraspObject& object, const cg::ContactModel& model, int fingers, std::uint64_t seed, int restarts,
@@ -1186,32 +1281,8 @@ PYBIND11_MODULE(_certgrasp, m) {
           if (PyErr_CheckSignals() != 0) throw py::error_already_set();
           if (!progress.is_none()) progress(restart, iteration, best_q);
         };
-        const cg::SynthesisResult r = without_gil([&] { return cg::synthesize(object, s, callback); });
-        Synthesis out;
-        for (const auto& g : r.grasps) {
-          SynthGrasp sg;
-          sg.contacts = index_array(g.contacts);
-          sg.float_quality = g.float_quality;
-          sg.exact = make_quality(g.exact, g.contacts.size() * static_cast<std::size_t>(model.primitives_per_contact()));
-          sg.exact.mu_effective = fraction(g.mu_effective);
-          sg.local_optimum_verified = g.local_optimum_verified;
-          sg.mu_effective = fraction(g.mu_effective);
-          sg.restart = g.restart;
-          sg.neighbour_moves_checked = g.neighbour_moves_checked;
-          sg.refinements = g.refinements;
-          out.grasps.append(py::cast(std::move(sg)));
-        }
-        out.arithmetic = cg::to_string(s.certification);
-        out.filter = r.filter;
-        out.evaluations = r.evaluations;
-        out.hull_failures = r.hull_failures;
-        out.exact_evaluations = r.exact_evaluations;
-        out.restarts_done = r.restarts_done;
-        out.local_optima = r.local_optima;
-        out.budget_exhausted = r.budget_exhausted;
-        out.seconds = r.seconds;
-        out.message = r.message;
-        return out;
+        return Synthesis{without_gil([&] { return cg::synthesize(object, s, callback); }), s.certification,
+                         model.primitives_per_contact()};
       },
       py::arg("object"), py::arg("model"), py::arg("fingers"), py::kw_only(), py::arg("seed") = 1,
       py::arg("restarts") = 8, py::arg("max_iterations") = 200, py::arg("time_budget") = 0.0, py::arg("best") = 1,
