@@ -102,22 +102,24 @@ int run(const QualityOptions& o) {
   WrenchSet<Exact> exact_w;  // the wrenches decided (inner side of a sandwich), for dump and cross-check
   WrenchSet<Float> float_w;
   Certifies certified = Certifies::nothing;
+  std::optional<GraspObject> object;  // built once: for the quality and, in float mode, the cross-check
+  std::vector<int> idx;
   if (from_mesh) {
     if (o.contacts.empty()) throw InputError("contacts", "", "--mesh and --cloud need --contacts i,j,k");
     GraspQualitySettings settings{o.model.contact_model(true), parse_quality_linearisation(o.model.linearisation),
                                   u, arith};
-    const GraspObject object = o.model.object();
-    const std::vector<int> idx = parse_index_list(o.contacts, "contacts");
+    object.emplace(o.model.object());
+    idx = parse_index_list(o.contacts, "contacts");
     out[o.model.mesh.empty() ? "cloud" : "mesh"] = o.model.object_path();
     out["contacts"] = idx;
     out["settings"] = o.model.to_json();
-    g = grasp_quality(object, idx, settings);
+    g = grasp_quality(*object, idx, settings);
     certified = g->certifies;
-    out.update(report::grasp_quality_json(object, *g, u));
+    out.update(report::grasp_quality_json(*object, *g, u));
     const QualitySide& main = g->inner ? *g->inner : *g->outer;
     exact_w = main.exact_wrenches;
     float_w = main.float_wrenches;
-    notes = object.notes();
+    notes = object->notes();
     for (const auto& n : report::grasp_quality_notes(*g, u)) notes.push_back(n);
   } else {
     exact_w = read_wrench_file(o.wrenches);
@@ -131,11 +133,11 @@ int run(const QualityOptions& o) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out["seconds"] = seconds;
   if (o.cross) {
+    // Float mode keeps no exact wrenches: the certified generator gives them for the same model.
     const WrenchSet<Exact> cw =
         exact_w.size() > 0 ? exact_w
-                           : primitive_wrenches(o.model.object().contacts<Exact>(parse_index_list(o.contacts, "contacts")),
-                                                (g->inner ? *g->inner : *g->outer).model,
-                                                o.model.object().torque_frame<Exact>());
+                           : primitive_wrenches(object->contacts<Exact>(idx), (g->inner ? *g->inner : *g->outer).model,
+                                                object->torque_frame<Exact>());
     out["cross_check"] = report::cross_check_json(cross_check(cw.wrenches));
   }
   if (!notes.empty()) out["notes"] = notes;
