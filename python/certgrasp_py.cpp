@@ -647,7 +647,7 @@ PYBIND11_MODULE(_certgrasp, m) {
   py::register_exception_translator(&translate);
 
   // Results read back and written by the library's report module.
-  py::class_<cg::FilterStats>(m, "FilterStats", "What the filtered arithmetic did (design.md section 5).")
+  py::class_<cg::FilterStats>(m, "FilterStats", "What the filtered arithmetic did (docs/design.md section 5).")
       .def_readonly("filtered", &cg::FilterStats::filtered, "decisions proved in double")
       .def_readonly("exact_fallbacks", &cg::FilterStats::exact_fallbacks, "decisions left to exact rationals")
       .def_readonly("hulls", &cg::FilterStats::hulls, "hulls computed by the filtered engine")

@@ -403,7 +403,7 @@ TEST(ArithmeticFromExact, ConvertsPerScalar) {
 
 // ---------------------------------------------------------------- directed square roots
 // Each certified root is on its proven side and within 2^-51 of the root (the enclosure lemma
-// of design.md section 5, P5.6), checked by squaring in rationals on random rationals of
+// of docs/design.md section 5, P5.6), checked by squaring in rationals on random rationals of
 // many sizes, including |N|^2-like values in [1, 3] and ratios of large integers.
 TEST(ArithmeticRounding, DirectedRootsBoundAndTight) {
   std::mt19937_64 rng(2024);

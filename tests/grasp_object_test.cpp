@@ -1,7 +1,7 @@
 // Tests of include/certgrasp/grasp_object.hpp: the object model built from data/cube.off (side 2,
 // centred at the origin) and from small meshes written to a temporary directory: exact centre,
 // rho (default, explicit, auto = sqrt(3) rounded up), contact validation, notes, and the
-// open-mesh rule of design.md section 1.
+// open-mesh rule of docs/design.md section 1.
 
 #include "certgrasp/grasp_object.hpp"
 

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// The closed set of arithmetic modes (design.md section 5) and exact rational parsing/printing
-/// (design.md section 8).
+/// The closed set of arithmetic modes (docs/design.md section 5) and exact rational parsing/printing
+/// (docs/design.md section 8).
 ///
 ///   Exact = mpq_class  every decision in GMP rationals; the certified path, no tolerance.
 ///   Float = double     the same algorithms in double; qhull-class speed, no certificate.
@@ -52,7 +52,7 @@ Exact exact_from_double(double x, const std::string& field = "number");
 double to_double(const Exact& q);
 inline double to_double(double x) { return x; }
 
-/// "p/q", or "p" when q = 1 (design.md section 8).
+/// "p/q", or "p" when q = 1 (docs/design.md section 8).
 std::string to_string(const Exact& q);
 /// 17 significant digits, enough to round-trip any double.
 std::string format_double(double x);
@@ -79,7 +79,7 @@ double round_down(const Exact& q);
 /// Certified roundings of square roots, x > 0 (x >= 0 for the first two), as doubles (exact):
 /// a double d with d^2 <= x (sqrt_down), d^2 >= x (sqrt_up), d^2 x <= 1 (inv_sqrt_down) or
 /// d^2 x >= 1 (inv_sqrt_up), each within one ulp plus 2^-128 relatively of the root, so within
-/// 2^-51 (MPFR, directed rounding; design.md section 2.1). For values well inside the double range.
+/// 2^-51 (MPFR, directed rounding; docs/design.md section 2.1). For values well inside the double range.
 Exact sqrt_down(const Exact& x);
 Exact sqrt_up(const Exact& x);
 Exact inv_sqrt_down(const Exact& x);

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// What the `filtered` arithmetic mode did (design.md section 5): how many sign decisions the
+/// What the `filtered` arithmetic mode did (docs/design.md section 5): how many sign decisions the
 /// double filter proved, how many fell back to exact rationals, and whether a whole convex hull
 /// fell back to the exact engine because the double hull could not be certified.
 

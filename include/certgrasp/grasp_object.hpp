@@ -2,7 +2,7 @@
 /// @file
 /// The object model shared by quality, ICR and synthesis: a mesh, its contact points (faces or
 /// vertices) with inward normals and neighbours, the reference point c and the torque scale rho
-/// (design.md section 1). Immutable once built; safe to share between threads.
+/// (docs/design.md section 1). Immutable once built; safe to share between threads.
 
 #include <optional>
 #include <span>
@@ -16,7 +16,7 @@
 
 namespace certgrasp {
 
-/// How a GraspObject is built from a mesh (design.md section 1).
+/// How a GraspObject is built from a mesh (docs/design.md section 1).
 struct ObjectOptions {
   PointKind points = PointKind::faces;
   std::optional<Vec3<Exact>> center;  ///< required for open or inconsistently oriented meshes

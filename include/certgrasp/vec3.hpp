@@ -32,7 +32,7 @@ template <class T>
 T dot(const Vec3<T>& a, const Vec3<T>& b) {
   return T(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
 }
-/// The cross product a x b (right-handed), as in the torque (p - c) x f of design.md section 1.
+/// The cross product a x b (right-handed), as in the torque (p - c) x f of docs/design.md section 1.
 template <class T>
 Vec3<T> cross(const Vec3<T>& a, const Vec3<T>& b) {
   return {T(a[1] * b[2] - a[2] * b[1]), T(a[2] * b[0] - a[0] * b[2]), T(a[0] * b[1] - a[1] * b[0])};

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Wrenches w = (f, tau / rho) in R^6 (design.md section 1) and primitive-wrench sets grouped by
+/// Wrenches w = (f, tau / rho) in R^6 (docs/design.md section 1) and primitive-wrench sets grouped by
 /// contact.
 
 #include <array>

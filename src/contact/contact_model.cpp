@@ -152,7 +152,7 @@ void ContactModel::build() {
 
   // Outer: the ring polygon contains the disc of radius d0 (proven edge by edge, with every
   // edge turning counter-clockwise), then Lambda is chosen so that the scaled model contains
-  // the ideal cross-section (design.md section 2; see primitive_wrenches.cpp for the per-contact
+  // the ideal cross-section (docs/design.md section 2; see primitive_wrenches.cpp for the per-contact
   // half of the argument).
   Exact d0sq = -1;
   for (int j = 0; j < edges_; ++j) {

@@ -1,5 +1,5 @@
 #pragma once
-// The primitive generator of design.md section 2, written once over the number type.
+// The primitive generator of docs/design.md section 2, written once over the number type.
 //
 // generate_primitives<P> holds the formulas (normal scaled to max |N_i| = 1, q N, the tangents
 // q_i T_i, the radius factor, the sphere points, the force scale). The policy P says only what
@@ -9,7 +9,7 @@
 //   FloatRoots     doubles with plain roots, taken as exact (h = 1, lambda = 1): no certificate;
 //   IntervalRoots  CGAL::Interval_nt enclosures of the ExactRoots values: each certified root is
 //                  enclosed by the real root times [1 - 2^-51, 1] or [1, 1 + 2^-51] (lemma of
-//                  design.md section 5, P5.6), so every interval contains the exact path's
+//                  docs/design.md section 5, P5.6), so every interval contains the exact path's
 //                  rational, and a choice the intervals cannot certify (the smallest axis)
 //                  gives no answer.
 // The exact and float results are what the public contact_primitives<Exact|Float> return; the
@@ -114,7 +114,7 @@ struct GeneratedPrimitives {
   S mu_scale;
 };
 
-/// The generator of design.md section 2.1 (inner) / 2.2 (outer) for the inward `normal`.
+/// The generator of docs/design.md section 2.1 (inner) / 2.2 (outer) for the inward `normal`.
 /// Nothing when the policy cannot certify a choice (intervals only). Throws GeometryError for a
 /// zero normal (exact, float); InternalError when an exact self-check fails.
 template <class P>
@@ -126,7 +126,7 @@ inline bool certainly_zero(const Exact& x) { return sgn(x) == 0; }
 inline bool certainly_zero(double x) { return sign_of(x) == 0; }
 inline bool certainly_zero(const Interval& x) { return x.inf() == 0 && x.sup() == 0; }
 
-/// The wrench (f, (r x f + t N) / rho) of one primitive at lever arm r = p - c (design.md
+/// The wrench (f, (r x f + t N) / rho) of one primitive at lever arm r = p - c (docs/design.md
 /// section 1, paper eq. 2).
 template <class S>
 Wrench<S> contact_wrench(const Vec3<S>& r, const Vec3<S>& f, const S& torsion, const Vec3<S>& normal,

@@ -100,11 +100,11 @@ std::optional<GeneratedPrimitives<typename P::Scalar>> generate_primitives(
   const S q2 = inner ? P::inv_sqrt_down(t2s) : P::inv_sqrt_up(t2s / h2);
   const Vec3<S> u1 = q1 * T1, u2 = q2 * T2;
 
-  // inner: lambda^2 <= h^2 gives every model's inequality (design.md section 2);
+  // inner: lambda^2 <= h^2 gives every model's inequality (docs/design.md section 2);
   // outer: the model's proven growth factor Lambda.
   const S scale = inner ? P::sqrt_down(h2) : terms.outer_scale;
   // Normal uncertainty: every primitive shrunk by the model's force scale s <= 1, so that
-  // f.n' <= 1 for every admissible true normal n' (design.md section 7).
+  // f.n' <= 1 for every admissible true normal n' (docs/design.md section 7).
   const S& shrink = terms.shrink;
   if constexpr (P::proves) {
     CERTGRASP_ASSERT(dot(u1, N) == 0 && dot(u2, N) == 0 && dot(u1, u2) == 0, "frame not orthogonal");

@@ -17,7 +17,7 @@ void Uncertainty::validate() const {
 namespace {
 
 // Bounds of sin, cos and tan of an angle in degrees from MPFR (numeric/mpfr.hpp): the angle
-// theta pi / 180 and each function rounded in the direction that keeps the bound (design.md
+// theta pi / 180 and each function rounded in the direction that keeps the bound (docs/design.md
 // section 7, P7.1), at kBits bits; the results are exact dyadic rationals.
 constexpr mpfr_prec_t kBits = 128;
 

@@ -1,5 +1,5 @@
 // The completeness certificate of a 6D convex hull (proof in
-// src/hull/boundary_certificate.hpp and design.md section 3).
+// src/hull/boundary_certificate.hpp and docs/design.md section 3).
 //
 // Every sign in step 1 is first evaluated in double with a proven error bound and only decided in
 // integers when the bound does not settle it (always the case for wrenches exactly on a facet);

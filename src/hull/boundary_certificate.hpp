@@ -1,5 +1,5 @@
 #pragma once
-// The completeness certificate of a 6D convex hull (design.md section 3, proof P3), shared by the
+// The completeness certificate of a 6D convex hull (docs/design.md section 3, proof P3), shared by the
 // exact and the filtered engines: whichever engine proposes the boundary simplices, its facet list
 // is accepted only when this check passes, so neither CGAL nor qhull is taken on trust.
 //

@@ -59,7 +59,7 @@ ConvexHull<Exact> convex_hull<Exact>(const std::vector<Wrench<Exact>>& points) {
 
   // The boundary simplices: the finite vertices of every infinite full cell. CGAL's answer is
   // not taken on trust: the completeness certificate (supporting hyperplanes, oriented cycle,
-  // outward orientation; design.md section 3) proves it, deciding every sign in integers.
+  // outward orientation; docs/design.md section 3) proves it, deciding every sign in integers.
   std::vector<internal::ProposedSimplex> simplices;
   for (auto c = tri.full_cells_begin(); c != tri.full_cells_end(); ++c) {
     if (!tri.is_infinite(c)) continue;

@@ -1,4 +1,4 @@
-// Filtered exact 6D convex hull (design.md section 5): qhull in double proposes the boundary,
+// Filtered exact 6D convex hull (docs/design.md section 5): qhull in double proposes the boundary,
 // the completeness certificate (src/hull/boundary_certificate.hpp: supporting hyperplanes, an
 // oriented cycle, outward orientation) proves it in exact arithmetic with double and interval
 // filters in front, and the exact engine (exact_hull.cpp) rebuilds the hull only when the

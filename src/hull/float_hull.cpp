@@ -1,6 +1,6 @@
 // Float 6D convex hull: reentrant qhull (libqhull_r) in double with its default options (facet
 // merging, 'Qx' pre-merges in 6D), and the affine rank by an SVD with a relative tolerance.
-// No certificate: this is the fast path users compare against (design.md section 5).
+// No certificate: this is the fast path users compare against (docs/design.md section 5).
 //
 // Thread safety: every call owns its qhT, its error stream and its point copy; nothing global
 // is touched, so convex_hull<Float> may run on several threads at once.

@@ -168,7 +168,7 @@ IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSet
   out.qr = sqrt_nearest(out.qr_squared);
 
   const auto& u = s.uncertainty;
-  // What can be proven at all (design.md section 6): inner primitives in a certified mode.
+  // What can be proven at all (docs/design.md section 6): inner primitives in a certified mode.
   std::string base_reason;
   if constexpr (!is_exact_v<T>) {
     base_reason = "float arithmetic decides in double: the regions are not certified";

@@ -1,5 +1,5 @@
 #pragma once
-// MPFR numbers for the certified directed roundings (design.md sections 2, 5, 7). MPFR rounds
+// MPFR numbers for the certified directed roundings (docs/design.md sections 2, 5, 7). MPFR rounds
 // every operation correctly in the requested direction, so a result rounded towards +inf
 // (MPFR_RNDU) is a proven upper bound of the real result and one rounded towards -inf
 // (MPFR_RNDD) a proven lower bound; chaining operations whose directions agree keeps the bound.

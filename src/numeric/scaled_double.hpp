@@ -1,6 +1,6 @@
 #pragma once
 // Integers (and rationals) to double under a common power-of-two scale: the one idiom of the
-// semi-static filters (design.md section 5, P5.2, P5.4, P5.5, P5.6).
+// semi-static filters (docs/design.md section 5, P5.2, P5.4, P5.5, P5.6).
 //
 // A facet normal a of integers can have thousands of bits, far outside the double range, but a
 // sign or a ratio is unchanged when every term is scaled by the same 2^-bits. With bits the bit

@@ -14,7 +14,7 @@ namespace certgrasp {
 // Stays hand-written, not MPFR: a rational enters MPFR only through a rounded mpfr_set_q, and a
 // rounded argument followed by a correctly rounded root is a double rounding, which can miss
 // the correctly rounded sqrt(q) when the root lies near the midpoint of two doubles. The printed
-// Q must be the correctly rounded root of the exact Q^2 (design.md section 8), so the midpoints
+// Q must be the correctly rounded root of the exact Q^2 (docs/design.md section 8), so the midpoints
 // are compared with q in rationals here.
 double sqrt_nearest(const Exact& q) {
   if (sgn(q) < 0) throw InputError("sqrt", to_string(q), "negative argument");

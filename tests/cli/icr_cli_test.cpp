@@ -394,7 +394,7 @@ TEST_F(IcrCli, UncertaintyKeysAndRobustRecheck) {
   EXPECT_EQ(j.at("maximal_regions").size(), 4u);
   // The certified (minimal) regions are re-checked with mu_min and the robust test; the start is
   // tested too under dp > 0.
-  // The minimal primitives are scaled for the tilted normals (design.md section 7): the scale is
+  // The minimal primitives are scaled for the tilted normals (docs/design.md section 7): the scale is
   // the library's certified bound for mu_min and theta = 2 degrees.
   const Exact scale = q(sets[1].at("force_scale"));
   EXPECT_EQ(scale, normal_cone_force_scale(mu_min, Exact(2)));

@@ -1,7 +1,7 @@
 // Tests of the `certgrasp quality` command (src/cli/quality_command.cpp), run as a separate
 // process: the JSON contract, exact Q^2 against the brute-force oracle
 // (tests/oracle/brute_force_hull.hpp) on random rational wrench files, --dump-wrenches checked
-// against design.md with normals and centroids computed here from the OFF file, and every bad
+// against docs/design.md with normals and centroids computed here from the OFF file, and every bad
 // input (non-zero exit, one-line stderr message "certgrasp: error: ...").
 //
 // All files (inputs, dumps) live in a fresh scratch directory (tests/support/temp_dir.hpp); the
@@ -349,7 +349,7 @@ TEST_F(QualityCli, RhoAutoOnCube) {
   EXPECT_LT(prev * prev, 3);
 }
 
-/// Checks a dump file against design.md for a grasp on data/cube.off.
+/// Checks a dump file against docs/design.md for a grasp on data/cube.off.
 void check_cube_dump(const std::string& dump, const std::vector<int>& idx, const ContactModel& model, const Exact& rho) {
   const OffMesh mesh = read_off(kCube);
   const V center{0, 0, 0};  // the cube is symmetric about the origin

@@ -1,5 +1,5 @@
 // Tests of the certified minimal model under normal-direction uncertainty (contact/uncertainty.hpp:
-// normal_cone_force_scale, minimal_model; design.md section 7, proof P7), with ACTUALLY TILTED
+// normal_cone_force_scale, minimal_model; docs/design.md section 7, proof P7), with ACTUALLY TILTED
 // normals: for exactly unit rational nominal normals N, rational unit normals n' within theta of N
 // are built in the worst directions (towards and away from each primitive's tangential part, at
 // the cone's rim) and at random; every minimal primitive must lie in the true friction cone of n'

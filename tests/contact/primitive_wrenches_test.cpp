@@ -1,5 +1,5 @@
 // Tests of include/certgrasp/contact/primitive_wrenches.hpp: the certified generator of
-// design.md sections 1-2, checked against computations written here from the contract.
+// docs/design.md sections 1-2, checked against computations written here from the contract.
 //
 // Inner: for random exact normals (axis-aligned, generic, non-dyadic, scaled by 1e-200 and
 // 1e200), every primitive wrench of primitive_wrenches() is decoded back into (f, t) with the

@@ -1,5 +1,5 @@
 // Tests of src/hull/boundary_certificate.hpp, the completeness certificate both
-// hull engines must pass (design.md section 3, proof P3). A correct boundary is accepted and gives
+// hull engines must pass (docs/design.md section 3, proof P3). A correct boundary is accepted and gives
 // the facets of an independent construction; each broken proposal is rejected by the step of the
 // proof it violates: a missing simplex (no cycle), a duplicated or tripled simplex (a cycle whose
 // non-degenerate members do not all face outwards), a simplex off the boundary (no supporting

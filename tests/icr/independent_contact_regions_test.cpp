@@ -1,5 +1,5 @@
 // Tests of include/certgrasp/icr/independent_contact_regions.hpp: the certification claim of
-// design.md section 4 checked directly. For each object and setting, random grasps with one point
+// docs/design.md section 4 checked directly. For each object and setting, random grasps with one point
 // in each certified region (region boundary points included) and the adversarial grasp of the
 // members farthest from the starts are evaluated with an INDEPENDENT exact hull (cddlib in GMP
 // rationals, tests/oracle/cdd_hull.hpp) on the primitive wrenches of those points (same model,
@@ -7,7 +7,7 @@
 // contact is also displaced by a rational delta with |delta| <= dp (the ball surface included,
 // |delta| = dp exactly) keeping its normal; under kappa / theta the check uses the certified
 // minimal model, and under theta every primitive of every contact is also checked against
-// actually tilted normals at the rim of the cone (design.md section 7). Empty minimal regions
+// actually tilted normals at the rim of the cone (docs/design.md section 7). Empty minimal regions
 // report a reason. Trends (mean region sizes) are printed and recorded as test properties.
 
 #include "certgrasp/icr/independent_contact_regions.hpp"
@@ -368,7 +368,7 @@ TEST(IcrCertification, PositionUncertaintyBoxHard) {
     EXPECT_FALSE(r.nominal.certified);
     EXPECT_EQ(&r.certified(), &*r.minimal);
     if (rule == InclusionRule::paper && r.minimal->empty()) {
-      // The paper rule keeps no start that fails its zone (design.md: the region is empty and
+      // The paper rule keeps no start that fails its zone (docs/design.md: the region is empty and
       // the output says why).
       for (std::size_t i = 0; i < r.minimal->regions.size(); ++i)
         if (r.minimal->regions[i].empty()) {
@@ -488,7 +488,7 @@ TEST(IcrCertification, CombinedUncertaintyBoxHard) {
                                                       sizes_string(r.minimal->regions));
 }
 
-// What the regions prove (design.md section 6): only the inner linearisation in a certified mode
+// What the regions prove (docs/design.md section 6): only the inner linearisation in a certified mode
 // certifies; outer regions (every family) and float regions say why they are not certified.
 TEST(IcrCertification, OnlyInnerRegionsInACertifiedModeAreCertified) {
   IcrSettings s = settings_for(hard4(), kBoxStart, InclusionRule::primitive, rat(4, 5));

@@ -2,7 +2,7 @@
 // components of the zone test around the start (maximality: every mesh neighbour outside a region
 // fails the test, decided both by the library and by the rule written in tests/icr; every region
 // point passes it, except the start kept without position uncertainty), the BFS bookkeeping, and
-// the containment theorems of design.md section 4: `primitive` regions contain `paper` regions,
+// the containment theorems of docs/design.md section 4: `primitive` regions contain `paper` regions,
 // a larger Q_r gives subsets, dp > 0 gives subsets of dp = 0 (and a larger dp smaller ones), for
 // every friction and contact model tried (each on its own start hull; regions of different hulls
 // are not compared). Exact and filtered regions are the same vectors; float regions agree on the
@@ -76,7 +76,7 @@ void check_maximal(const std::string& name, const GraspObject& object, const Icr
   ASSERT_TRUE(cert.zones.has_value()) << "the start must pass under this setting";
   const SearchZones<Exact>& z = *cert.zones;
   // The certified model of these regions: mu_min, and under theta the force primitives scaled
-  // by the bound of design.md section 7 (recomputed here from mu_min and theta).
+  // by the bound of docs/design.md section 7 (recomputed here from mu_min and theta).
   ContactModel model = s.model.with_mu(cert.mu);
   if (sgn(s.uncertainty.theta_degrees) > 0 && cert.kind == "minimal") {
     EXPECT_EQ(cert.force_scale, normal_cone_force_scale(cert.mu, s.uncertainty.theta_degrees));
@@ -716,7 +716,7 @@ TEST(IcrRegionGrowing, MonotoneForEachContactModelRealMeshes) {
 }
 
 // Friction reduction alone (theta = 0): the minimal model is the nominal one with mu / kappa exactly
-// (design.md section 7), so at the same absolute Q_r the minimal regions are the regions grown from
+// (docs/design.md section 7), so at the same absolute Q_r the minimal regions are the regions grown from
 // the hull of mu / kappa, with and without dp; they are certified and the nominal ones are not.
 // (Regions for different kappa come from different hulls and are not nested in general.)
 TEST(IcrRegionGrowing, FrictionReductionIsTheReducedFrictionHull) {

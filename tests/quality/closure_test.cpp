@@ -242,7 +242,7 @@ TYPED_TEST(ClosureTest, DegenerateReportsTheRank) {
     }
   }
   // The rank-5 set contains the origin in its relative interior: still degenerate, not
-  // boundary (design.md section 3: rank < 6 comes first).
+  // boundary (docs/design.md section 3: rank < 6 comes first).
   EXPECT_EQ(closure_of<T>(five).status, ClosureStatus::degenerate);
 }
 

@@ -1,5 +1,5 @@
 // Tests of include/certgrasp/quality/grasp_quality.hpp: what a result certifies about the true
-// grasp (design.md section 6), and the sandwich Q_inner <= Q_true <= Q_outer checked across
+// grasp (docs/design.md section 6), and the sandwich Q_inner <= Q_true <= Q_outer checked across
 // linearisations of different fineness (a lower bound from m edges can never exceed an upper bound
 // from m' edges, whatever m and m'), on real grasps of the project's meshes.
 

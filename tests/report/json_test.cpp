@@ -40,7 +40,7 @@ TEST(ReportJson, ClosureFieldsAreTheResultsFields) {
 }
 
 TEST(ReportJson, ForceClosureFollowsTheCertifiesRule) {
-  // design.md section 6: inner interior proves closure, outer non-interior proves its absence.
+  // docs/design.md section 6: inner interior proves closure, outer non-interior proves its absence.
   EXPECT_EQ(force_closure_json(ClosureStatus::interior, Linearisation::inner), Json(true));
   EXPECT_EQ(force_closure_json(ClosureStatus::boundary, Linearisation::inner), Json(nullptr));
   EXPECT_EQ(force_closure_json(ClosureStatus::interior, Linearisation::outer), Json(nullptr));

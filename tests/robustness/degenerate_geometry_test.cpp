@@ -288,7 +288,7 @@ TEST(DegenerateGeometry, TinyAndHugeFriction) {
     EXPECT_LE(mid.r.quality_squared, h.r.quality_squared);
     EXPECT_TRUE(std::isfinite(h.r.quality));
   }
-  // Outer linearisation with huge mu: Q_inner <= Q_outer (design.md section 6).
+  // Outer linearisation with huge mu: Q_inner <= Q_outer (docs/design.md section 6).
   const Answer in = evaluate(equator(), ContactModel::hard(huge, 4, Linearisation::inner));
   const Answer out = evaluate(equator(), ContactModel::hard(huge, 4, Linearisation::outer));
   EXPECT_EQ(out.r.status, ClosureStatus::interior);

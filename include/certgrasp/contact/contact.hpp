@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// A contact of a grasp (point and inward normal) and the frame torques are taken in
-/// (design.md section 1): the object model hands these to the primitive generator.
+/// (docs/design.md section 1): the object model hands these to the primitive generator.
 
 #include "certgrasp/vec3.hpp"
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Contact models and their linearisations (design.md section 2, paper eqs. 1, 4-7).
+/// Contact models and their linearisations (docs/design.md section 2, paper eqs. 1, 4-7).
 
 #include <array>
 #include <string>
@@ -16,9 +16,9 @@ namespace certgrasp {
 enum class ContactType {
   hard,  ///< hard finger, linearised Coulomb cone with m edges (eq. 1)
   sfl,   ///< soft finger, linear model (eq. 4), eq. 7 primitives: m edges + 2 torsion wrenches
-  sfe    ///< soft finger, elliptic model (eq. 5 in design.md's form), eq. 6 primitives
+  sfe    ///< soft finger, elliptic model (eq. 5 in docs/design.md's form), eq. 6 primitives
 };
-/// How the ideal (non-linear) contact set is replaced by finitely many primitives (design.md
+/// How the ideal (non-linear) contact set is replaced by finitely many primitives (docs/design.md
 /// section 6: Q_inner <= Q_true <= Q_outer).
 enum class Linearisation {
   inner,  ///< every primitive inside the ideal contact set (certified force closure)
@@ -74,7 +74,7 @@ public:
   /// Same model with the other linearisation (the two halves of a sandwich).
   ContactModel with_linearisation(Linearisation lin) const;
   /// Inner model whose every primitive (force and torsion) is multiplied by the rational scale
-  /// 0 < s <= 1: the truncation f.n' <= 1 for tilted normals under normal uncertainty (design.md
+  /// 0 < s <= 1: the truncation f.n' <= 1 for tilted normals under normal uncertainty (docs/design.md
   /// section 7). Throws InputError for s outside (0, 1] or an outer model.
   ContactModel with_force_scale(const Exact& s) const;
   /// The force primitives only: a soft model (SFL, SFE) becomes the hard cone of its m (or J)

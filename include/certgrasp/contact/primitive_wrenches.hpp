@@ -1,10 +1,10 @@
 #pragma once
 /// @file
-/// Primitive wrenches of a grasp (design.md sections 1-2): for each contact point p with inward
+/// Primitive wrenches of a grasp (docs/design.md sections 1-2): for each contact point p with inward
 /// normal N (not unit), the model's primitive forces f and torsions tau about n, mapped to
 /// w = (f, ((p - c) x f + tau n_hat) / rho).
 ///
-/// Exact mode certifies the generator (design.md section 2): n_hat is replaced by q N with a
+/// Exact mode certifies the generator (docs/design.md section 2): n_hat is replaced by q N with a
 /// rational q proven <= 1/|N| (inner) or >= 1/|N| (outer); tangents q1 (N x a), q2 (N x (N x a))
 /// are exactly orthogonal to N with norms proven <= 1 (inner) or >= q|N| (outer); the inner radius
 /// factor lambda satisfies lambda^2 <= q^2 |N|^2. Every primitive is then re-checked against the
@@ -44,7 +44,7 @@ template <class T>
 ContactPrimitives<T> contact_primitives(const Vec3<T>& normal, const ContactModel& model);
 
 /// Appends the wrenches w = (f, ((p - c) x f + tau) / rho) of one contact to `out` under contact
-/// index `contact_index` (design.md section 1; paper eq. 2).
+/// index `contact_index` (docs/design.md section 1; paper eq. 2).
 template <class T>
 void append_contact_wrenches(const Contact<T>& contact, const ContactPrimitives<T>& prims,
                              const TorqueFrame<T>& frame, int contact_index, WrenchSet<T>& out);

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Friction and normal-direction uncertainty as pseudo friction coefficients (paper eqs. 3, 12,
-/// 13; design.md section 7), with certified rational bounds.
+/// 13; docs/design.md section 7), with certified rational bounds.
 
 #include <optional>
 #include <string>
@@ -39,14 +39,14 @@ std::optional<Exact> certified_mu_min(const Exact& mu, const Uncertainty& u);
 /// not certified; the bound only makes them no smaller); nullopt when atan(mu) + theta >= 90 deg.
 std::optional<Exact> mu_max_upper(const Exact& mu, const Uncertainty& u);
 
-/// The force scale of the minimal model under normal uncertainty theta (design.md section 7,
+/// The force scale of the minimal model under normal uncertainty theta (docs/design.md section 7,
 /// proof P7): a rational s, 0 < s <= 1, with s <= cos(beta) / cos(max(beta - theta, 0)) where
 /// beta = atan(mu_min), proven exactly. Then a primitive f = h n_hat + t (h <= 1, |t| <= mu_min h)
 /// scaled by s satisfies s f.n' <= 1 for every unit n' within theta of n_hat. s = 1 for theta = 0.
 Exact normal_cone_force_scale(const Exact& mu_min, const Exact& theta_degrees);
 
 /// The certified model of minimal regions and of a single grasp's quality under uncertainty u
-/// (design.md section 7): the nominal (inner) model with mu_min, and under theta > 0 also the
+/// (docs/design.md section 7): the nominal (inner) model with mu_min, and under theta > 0 also the
 /// force scale of normal_cone_force_scale and, for SFL and SFE, the force primitives only
 /// (ContactModel::force_only). Its primitives lie in the true contact set, truncated at f.n' <= 1,
 /// of every normal n' within theta and every friction >= mu / kappa. nullopt when no friction is

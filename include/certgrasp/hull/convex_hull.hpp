@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The convex hull CH(W) of a set of 6D wrenches (design.md section 3): its affine rank and, when
+/// The convex hull CH(W) of a set of 6D wrenches (docs/design.md section 3): its affine rank and, when
 /// the rank is 6, its distinct facet hyperplanes with the wrenches lying on each.
 ///
 /// Exact (T = Exact): CGAL dD triangulation with exact predicates for the combinatorics, facet

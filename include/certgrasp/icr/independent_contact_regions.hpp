@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Independent contact regions, Algorithm 1 end to end (paper section II-C, III, IV; design.md
+/// Independent contact regions, Algorithm 1 end to end (paper section II-C, III, IV; docs/design.md
 /// section 4): nominal regions, and under uncertainty certified minimal regions and (normal
 /// uncertainty) optimistic maximal regions.
 
@@ -34,13 +34,13 @@ struct IcrSettings {
 template <class T>
 struct RegionSet {
   std::string kind;                 ///< "nominal", "minimal" or "maximal"
-  /// Proven (design.md section 6): inner linearisation, a certified arithmetic mode (T = Exact),
+  /// Proven (docs/design.md section 6): inner linearisation, a certified arithmetic mode (T = Exact),
   /// and the minimal regions, or the nominal ones without uncertainty.
   bool certified = false;
   std::string not_certified_reason; ///< why not, empty when certified
   Exact mu;                         ///< friction coefficient used
   /// Normal uncertainty: the force scale s of the minimal primitives (1 otherwise), and whether
-  /// the torsion primitives of a soft model were left out (design.md section 7).
+  /// the torsion primitives of a soft model were left out (docs/design.md section 7).
   Exact force_scale = 1;
   bool torsion_dropped = false;
   Exact dp = 0;                     ///< position uncertainty used in the zone tests

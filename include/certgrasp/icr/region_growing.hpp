@@ -30,7 +30,7 @@ bool point_in_zone(const GraspObject& object, const ContactModel& model, const S
                    int contact, int index);
 
 /// ICR_i grown from `start` (a point index). The start is kept without testing when
-/// `keep_start` (design.md section 4: no position uncertainty), otherwise it must pass the rule
+/// `keep_start` (docs/design.md section 4: no position uncertainty), otherwise it must pass the rule
 /// and the region is empty when it does not. Returns point indices in BFS order, start first.
 template <class T>
 std::vector<int> grow_region(const GraspObject& object, const ContactModel& model,

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Search zones of Algorithm 1 (paper step 4a, design.md section 4) and the exact zone tests.
+/// Search zones of Algorithm 1 (paper step 4a, docs/design.md section 4) and the exact zone tests.
 ///
 /// A facet k of CH(W) is a . x = b with a pointing out of the hull; its zone half-space is
 /// H_k = {x : a . x > Q_r |a|}, decided without roots as a . x > 0 and (a . x)^2 > Q_r^2 |a|^2.

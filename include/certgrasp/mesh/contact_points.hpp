@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Candidate contact points on a mesh with their inward normals and neighbourhoods
-/// (design.md section 1): face centroids (the default) or mesh vertices. Point clouds build the
+/// (docs/design.md section 1): face centroids (the default) or mesh vertices. Point clouds build the
 /// same structure in certgrasp/mesh/point_cloud.hpp (kind `cloud`).
 
 #include <cstddef>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Exact solid volume and centroid of a closed mesh (design.md section 1, reference point c), the
+/// Exact solid volume and centroid of a closed mesh (docs/design.md section 1, reference point c), the
 /// outward orientation repair, and the automatic torque scale rho.
 
 #include "certgrasp/arithmetic.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// A triangle mesh as read from a file (design.md section 1) and its edge topology.
+/// A triangle mesh as read from a file (docs/design.md section 1) and its edge topology.
 ///
 /// Vertex coordinates are doubles and are exact rationals from there on: nothing in certgrasp
 /// perturbs them. Faces are index triples into `vertices`; a face (a, b, c) is counter-clockwise

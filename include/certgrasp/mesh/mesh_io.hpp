@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Reading triangle meshes (OFF, OBJ, PLY, STL) and writing ASCII PLY (design.md section 1).
+/// Reading triangle meshes (OFF, OBJ, PLY, STL) and writing ASCII PLY (docs/design.md section 1).
 
 #include <array>
 #include <iosfwd>

@@ -7,7 +7,7 @@
 /// A cloud's normals are taken as given: they are estimates (whatever produced the file), not
 /// exact surface normals, and every output that uses them must say so. Coordinates are read as
 /// the nearest double (text) or as stored (binary) and are exact rationals from there on, as for
-/// meshes (design.md section 1).
+/// meshes (docs/design.md section 1).
 
 #include <iosfwd>
 #include <string>
@@ -115,7 +115,7 @@ ContactPointSet<T> cloud_contact_points(const PointCloud& cloud, const CloudOpti
 
 /// The exact arithmetic mean of the points: the reference point c for clouds.
 ///
-/// The paper (and design.md section 1, for meshes) uses the object's centre of mass. A cloud has
+/// The paper (and docs/design.md section 1, for meshes) uses the object's centre of mass. A cloud has
 /// no solid, hence no centre of mass; the mean of the sample points is the substitute (it equals
 /// the centre of mass only for suitably uniform samples of suitably symmetric objects). Users
 /// who know the centre of mass should give it (ObjectOptions::center). Throws GeometryError for an

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Force-closure status and Ferrari-Canny quality (design.md section 3).
+/// Force-closure status and Ferrari-Canny quality (docs/design.md section 3).
 
 #include <cstddef>
 #include <string>

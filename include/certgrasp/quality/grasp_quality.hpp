@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// What a quality result proves about the TRUE (non-linearised) contact model, and the quality of
-/// one grasp on an object by the inner, the outer or both linearisations (design.md section 6).
+/// one grasp on an object by the inner, the outer or both linearisations (docs/design.md section 6).
 ///
 /// Q_inner <= Q_true <= Q_outer, Q_true the Ferrari-Canny quality of the ideal contact sets
 /// truncated at f.n <= 1 (proofs P6.1, P6.2). Inner force closure proves true force closure; outer
@@ -64,7 +64,7 @@ struct GraspQualitySettings {
   ContactModel model;
   QualityLinearisation linearisation = QualityLinearisation::inner;
   /// Friction (kappa) and normal-direction (theta) uncertainty: the inner side then uses the
-  /// certified minimal model (minimal_model, design.md section 7). dp must be 0. Only with
+  /// certified minimal model (minimal_model, docs/design.md section 7). dp must be 0. Only with
   /// linearisation inner.
   Uncertainty uncertainty;
   Arithmetic arithmetic = Arithmetic::filtered;
@@ -95,13 +95,13 @@ struct GraspQuality {
   FilterStats filter;
 };
 
-/// The quality of the grasp `contacts` (point indices) on `object` (design.md sections 3, 6, 7).
+/// The quality of the grasp `contacts` (point indices) on `object` (docs/design.md sections 3, 6, 7).
 /// Throws InputError for bad indices, outer or sandwich with uncertainty, or dp > 0, and
 /// GeometryError when no friction is left under the uncertainty.
 GraspQuality grasp_quality(const GraspObject& object, const std::vector<int>& contacts,
                            const GraspQualitySettings& settings);
 
-/// The quality of a given wrench set (a wrench file is its own contact model, design.md
+/// The quality of a given wrench set (a wrench file is its own contact model, docs/design.md
 /// section 3): the closure of CH(W) in the exact member (certified modes) or, in float mode, of
 /// the wrenches rounded to double, and what it proves (certifies_wrench_set).
 struct WrenchSetQuality {

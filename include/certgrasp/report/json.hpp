@@ -29,14 +29,14 @@ Json exact_json(const Exact& q);
 /// Three exact rationals as strings.
 Json vec3_json(const Vec3<Exact>& v);
 
-/// The counts of the filtered mode (design.md section 5) and the reason of a hull rebuild.
+/// The counts of the filtered mode (docs/design.md section 5) and the reason of a hull rebuild.
 Json filter_json(const FilterStats& s);
 
-/// status, force_closure, rank, quality, quality_squared (exact only), facets (design.md section 3).
+/// status, force_closure, rank, quality, quality_squared (exact only), facets (docs/design.md section 3).
 template <class T>
 Json closure_json(const ClosureResult<T>& r);
 
-/// The force_closure field: what is proven about the true grasp (design.md section 6), or, in
+/// The force_closure field: what is proven about the true grasp (docs/design.md section 6), or, in
 /// float mode, the same rule applied to the double answer: true for an interior inner hull,
 /// false for a non-interior outer hull; for a wrench set (no linearisation) interior or not.
 Json force_closure_json(ClosureStatus status, std::optional<Linearisation> lin);
@@ -58,7 +58,7 @@ Json wrench_set_quality_json(const WrenchSetQuality& q);
 /// agree, exact, float (absent when the float engine failed), disagreements.
 Json cross_check_json(const CrossCheck& c);
 
-/// The zones of every contact of an ICR computation with every hyperplane (eq. of design.md
+/// The zones of every contact of an ICR computation with every hyperplane (eq. of docs/design.md
 /// section 4), so that each membership decision can be re-checked.
 template <class T>
 Json search_zones_json(const SearchZones<T>& z);

@@ -5,13 +5,13 @@
 /// force-closure grasps" (2009), the first step of Algorithm 1 ("find a starting grasp").
 ///
 /// The search evaluates candidates with the fast float quality (qhull); only the returned grasps
-/// are certified in exact arithmetic (design.md section 3): their exact status and Q^2, and an
+/// are certified in exact arithmetic (docs/design.md section 3): their exact status and Q^2, and an
 /// exact check that no single neighbour move improves Q^2.
 ///
 /// Search, precisely:
 /// - Points. A point is usable when its exact normal and its double normal are both non-zero
 ///   (degenerate faces are never chosen). Moves follow the object's neighbour lists (faces that
-///   share an edge, design.md section 1).
+///   share an edge, docs/design.md section 1).
 /// - Score. A candidate's float score is the minimum over the float hull's facets of the offset
 ///   b_k (qhull's facet normals are unit): it equals the float Ferrari-Canny Q when the origin is
 ///   inside CH(W), and it is <= 0 otherwise (minus the largest facet violation), so that climbing
@@ -67,7 +67,7 @@
 
 namespace certgrasp {
 
-/// Settings of synthesize(); the contact model is that of the quality (design.md section 2).
+/// Settings of synthesize(); the contact model is that of the quality (docs/design.md section 2).
 struct SynthesisSettings {
   ContactModel model;
   int fingers;                        ///< n >= 2 contacts, at most the number of usable points
@@ -83,7 +83,7 @@ struct SynthesisSettings {
   Arithmetic certification = Arithmetic::filtered;
 };
 
-/// One returned grasp with its exact certificate (Ferrari-Canny Q^2, design.md section 3).
+/// One returned grasp with its exact certificate (Ferrari-Canny Q^2, docs/design.md section 3).
 struct SynthesizedGrasp {
   std::vector<int> contacts;          ///< point indices, ascending
   double float_quality = 0;           ///< float Q of the grasp (qhull)
