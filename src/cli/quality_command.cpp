@@ -7,7 +7,6 @@
 #include <memory>
 #include <optional>
 
-#include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/quality/closure.hpp"
 #include "certgrasp/quality/cross_check.hpp"
 #include "certgrasp/errors.hpp"
@@ -133,12 +132,10 @@ int run(const QualityOptions& o) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out["seconds"] = seconds;
   if (o.cross) {
-    // Float mode keeps no exact wrenches: the certified generator gives them for the same model.
-    const WrenchSet<Exact> cw =
-        exact_w.size() > 0 ? exact_w
-                           : primitive_wrenches(object->contacts<Exact>(idx), (g->inner ? *g->inner : *g->outer).model,
-                                                object->torque_frame<Exact>());
-    out["cross_check"] = report::cross_check_json(cross_check(cw.wrenches));
+    // Float mode keeps no exact wrenches: the library builds them for the same model.
+    out["cross_check"] = report::cross_check_json(
+        exact_w.size() > 0 ? cross_check(exact_w.wrenches)
+                           : cross_check(*object, idx, (g->inner ? *g->inner : *g->outer).model));
   }
   if (!notes.empty()) out["notes"] = notes;
 

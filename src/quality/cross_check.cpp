@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/errors.hpp"
 
 namespace certgrasp {
@@ -37,6 +38,12 @@ CrossCheck cross_check(const std::vector<Wrench<Exact>>& wrenches, double relati
   if (std::fabs(qe - qf) > relative_tolerance * std::fmax(qe, 1e-300))
     r.disagreements.push_back("quality: exact " + format_double(qe) + ", float " + format_double(qf));
   return r;
+}
+
+CrossCheck cross_check(const GraspObject& object, const std::vector<int>& contacts, const ContactModel& model,
+                       double relative_tolerance) {
+  const WrenchSet<Exact> w = primitive_wrenches(object.contacts<Exact>(contacts), model, object.torque_frame<Exact>());
+  return cross_check(w.wrenches, relative_tolerance);
 }
 
 }  // namespace certgrasp

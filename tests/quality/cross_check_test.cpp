@@ -17,6 +17,8 @@
 #include <vector>
 
 #include "certgrasp/errors.hpp"
+#include "certgrasp/quality/grasp_quality.hpp"
+#include "icr/icr_test_support.hpp"
 #include "oracle/brute_force_hull.hpp"
 #include "support/wrench_fixtures.hpp"
 
@@ -194,6 +196,22 @@ TEST(CrossCheck, ZeroToleranceReportsOnlyQualityDifferences) {
   EXPECT_EQ(oracle::oracle_quality_squared(pts), rat(1, 41));
   EXPECT_EQ(c.floating.status, ClosureStatus::interior);
   for (const auto& d : c.disagreements) EXPECT_EQ(d.rfind("quality:", 0), 0u) << d;
+}
+
+// The grasp overload sees the grasp's certified primitive wrenches: its exact side is what
+// grasp_quality decides in exact mode, and a well-conditioned box grasp agrees in double.
+TEST(CrossCheck, GraspOverloadDecidesWhatGraspQualityDecides) {
+  const std::vector<int> grasp{2140, 2212, 2408, 2646};
+  for (const ContactModel& model :
+       {ContactModel::hard(icr_test::rat(1, 2), 8), ContactModel::hard(icr_test::rat(1, 5), 4)}) {
+    const GraspQualitySettings s{.model = model, .arithmetic = Arithmetic::exact};
+    const GraspQuality g = grasp_quality(icr_test::box(), grasp, s);
+    const CrossCheck c = cross_check(icr_test::box(), grasp, model);
+    EXPECT_EQ(c.exact.status, g.inner->exact.status);
+    EXPECT_EQ(c.exact.quality_squared, g.inner->exact.quality_squared);
+    EXPECT_TRUE(c.agree()) << c.disagreements.front();
+  }
+  EXPECT_THROW(cross_check(icr_test::box(), {0, -1}, ContactModel::hard(icr_test::rat(1, 2), 4)), InputError);
 }
 
 }  // namespace

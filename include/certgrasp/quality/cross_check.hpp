@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "certgrasp/contact/contact_model.hpp"
+#include "certgrasp/grasp_object.hpp"
 #include "certgrasp/quality/closure.hpp"
 
 namespace certgrasp {
@@ -22,5 +24,11 @@ struct CrossCheck {
 /// Exact vs float on `wrenches`. Qualities disagree when |Q_float - Q_exact| > relative_tolerance
 /// * max(Q_exact, 1e-300); statuses, ranks and facet counts are compared as they are.
 CrossCheck cross_check(const std::vector<Wrench<Exact>>& wrenches, double relative_tolerance = 1e-9);
+
+/// Exact vs float on the certified primitive wrenches (eq. 2) of the grasp `contacts` (point
+/// indices of `object`) under `model`. Throws InputError for an index out of range and
+/// GeometryError for a contact with a zero normal.
+CrossCheck cross_check(const GraspObject& object, const std::vector<int>& contacts, const ContactModel& model,
+                       double relative_tolerance = 1e-9);
 
 }  // namespace certgrasp
