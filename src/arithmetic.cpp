@@ -1,5 +1,6 @@
 #include "certgrasp/arithmetic.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -9,6 +10,8 @@
 #include <limits>
 
 #include "certgrasp/errors.hpp"
+#include "certgrasp/io/input_limits.hpp"
+#include "io/input_bytes.hpp"
 #include "numeric/mpfr.hpp"
 
 namespace certgrasp {
@@ -22,9 +25,18 @@ bool all_digits(std::string_view s) {
   return true;
 }
 
+// The digits of the numerator or the denominator of a number, within limits.number_digits.
+void check_digits(std::size_t count, std::string_view whole, const std::string& field, const InputLimits& limits) {
+  if (count > limits.number_digits)
+    throw InputError(field, internal::shown(whole),
+                     (count == std::numeric_limits<std::size_t>::max() ? std::string("more than 10^18")
+                                                                       : std::to_string(count)) +
+                         " digits, more than " + internal::limit_text("number_digits", limits.number_digits));
+}
+
 // Exact value of a decimal literal [sign] digits [. digits] [e|E [sign] digits].
-Exact parse_decimal(std::string_view s, std::string_view whole, const std::string& field) {
-  auto fail = [&](const char* why) -> Exact { throw InputError(field, std::string(whole), why); };
+Exact parse_decimal(std::string_view s, std::string_view whole, const std::string& field, const InputLimits& limits) {
+  auto fail = [&](const char* why) -> Exact { throw InputError(field, internal::shown(whole), why); };
   bool negative = false;
   if (!s.empty() && (s[0] == '+' || s[0] == '-')) {
     negative = s[0] == '-';
@@ -51,13 +63,17 @@ Exact parse_decimal(std::string_view s, std::string_view whole, const std::strin
       eneg = exponent[0] == '-';
       exponent.remove_prefix(1);
     }
-    if (!all_digits(exponent) || exponent.size() > 6) return fail("exponent malformed or too large");
+    if (!all_digits(exponent)) return fail("exponent malformed");
+    while (exponent.size() > 1 && exponent[0] == '0') exponent.remove_prefix(1);
+    if (exponent.size() > 18) check_digits(std::numeric_limits<std::size_t>::max(), whole, field, limits);
     exp10 = std::stol(std::string(exponent));
     if (eneg) exp10 = -exp10;
   }
   std::string digits = std::string(int_part) + std::string(frac_part);
   exp10 -= static_cast<long>(frac_part.size());
-  if (exp10 > 100000 || exp10 < -100000) return fail("exponent too large");
+  // The digits of the numerator and of the denominator of digits * 10^exp10 (before reduction).
+  const std::size_t shift = static_cast<std::size_t>(exp10 < 0 ? -exp10 : exp10);
+  check_digits(exp10 >= 0 ? digits.size() + shift : std::max(digits.size(), shift + 1), whole, field, limits);
   mpz_class num(digits.empty() ? std::string("0") : digits, 10);
   mpz_class pow10;
   mpz_ui_pow_ui(pow10.get_mpz_t(), 10, static_cast<unsigned long>(exp10 < 0 ? -exp10 : exp10));
@@ -69,25 +85,30 @@ Exact parse_decimal(std::string_view s, std::string_view whole, const std::strin
 }  // namespace
 
 Exact parse_rational(std::string_view text, const std::string& field) {
+  return parse_rational(text, field, InputLimits::from_environment());
+}
+
+Exact parse_rational(std::string_view text, const std::string& field, const InputLimits& limits) {
   std::string_view s = text;
   while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
   while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
-  if (s.empty()) throw InputError(field, std::string(text), "empty number");
+  if (s.empty()) throw InputError(field, internal::shown(text), "empty number");
   if (auto slash = s.find('/'); slash != std::string_view::npos) {
     std::string_view p = s.substr(0, slash), q = s.substr(slash + 1);
     std::string_view pd = p;
     if (!pd.empty() && (pd[0] == '-' || pd[0] == '+')) pd.remove_prefix(1);
     if (!all_digits(pd) || !all_digits(q))
-      throw InputError(field, std::string(text), "a rational must be p/q with integers p and q");
+      throw InputError(field, internal::shown(text), "a rational must be p/q with integers p and q");
+    check_digits(std::max(pd.size(), q.size()), text, field, limits);
     mpz_class den(std::string(q), 10);
-    if (den == 0) throw InputError(field, std::string(text), "zero denominator");
+    if (den == 0) throw InputError(field, internal::shown(text), "zero denominator");
     std::string pn(p);
     if (!pn.empty() && pn[0] == '+') pn.erase(0, 1);
     Exact r(mpz_class(pn, 10), den);
     r.canonicalize();
     return r;
   }
-  return parse_decimal(s, text, field);
+  return parse_decimal(s, text, field, limits);
 }
 
 Exact exact_from_double(double x, const std::string& field) {

@@ -21,6 +21,8 @@
 
 namespace certgrasp {
 
+struct InputLimits;
+
 using Exact = mpq_class;
 using Float = double;
 
@@ -42,8 +44,12 @@ template <class T>
 inline constexpr bool is_exact_v = std::is_same_v<T, Exact>;
 
 /// Parses a decimal ("0.3", "-1.5e-3", "7") or a rational "p/q" exactly: "0.3" is 3/10.
-/// Throws InputError(field, text, reason) on anything else (empty, nan, inf, junk, q = 0).
+/// Throws InputError(field, text, reason) on anything else (empty, nan, inf, junk, q = 0) and
+/// beyond the limit number_digits of InputLimits::from_environment()
+/// (certgrasp/io/input_limits.hpp; the text in the error is cut to its first 40 bytes).
 Exact parse_rational(std::string_view text, const std::string& field = "number");
+/// Same, within `limits` (number_digits).
+Exact parse_rational(std::string_view text, const std::string& field, const InputLimits& limits);
 
 /// The exact rational value of a finite double. Throws InputError for NaN or infinity.
 Exact exact_from_double(double x, const std::string& field = "number");

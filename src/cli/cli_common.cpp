@@ -52,6 +52,12 @@ std::vector<int> parse_index_list(const std::string& text, const std::string& fi
   return out;
 }
 
+std::vector<int> parse_contacts(const std::string& text, const ContactModel& model) {
+  std::vector<int> out = parse_index_list(text, "contacts");
+  check_grasp_size(out.size(), static_cast<std::size_t>(model.primitives_per_contact()));
+  return out;
+}
+
 Vec3<Exact> parse_point(const std::string& text, const std::string& field) {
   std::vector<std::string> parts;
   std::stringstream ss(text);
@@ -79,9 +85,7 @@ ContactModel ModelOptions::contact_model(bool allow_sandwich) const {
       return ContactModel::sfl(m, torsion(), parse_int(edges, "edges", 3, 4096), lin);
     case ContactType::sfe: {
       const int j = parse_int(J, "J", 3, 4096), k = parse_int(K, "K", 1, 512);
-      if ((2L * k - 1) * j + 2 > limits::kMaxPrimitivesPerContact)
-        throw InputError("J", J + " (K " + K + ")", "(2K - 1) J + 2 primitives per contact exceed the limit of " +
-                                                      std::to_string(limits::kMaxPrimitivesPerContact));
+      check_grasp_size(0, static_cast<std::size_t>((2L * k - 1) * j + 2));
       return ContactModel::sfe(m, torsion(), j, k, lin);
     }
   }

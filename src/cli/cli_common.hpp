@@ -52,6 +52,8 @@ struct ModelOptions {
 
 int parse_int(const std::string& text, const std::string& field, long lo, long hi);
 std::vector<int> parse_index_list(const std::string& text, const std::string& field);
+/// The contact indices of a grasp, within the input limits of its hull size (check_grasp_size).
+std::vector<int> parse_contacts(const std::string& text, const ContactModel& model);
 Vec3<Exact> parse_point(const std::string& text, const std::string& field);
 
 /// Writes JSON to `path` atomically (or to stdout when path is "-").

@@ -38,7 +38,7 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
   const auto t0 = std::chrono::steady_clock::now();
   const ContactModel model = o.model.contact_model();
   const bool auto_contacts = o.contacts == "auto";
-  IcrSettings s{model, auto_contacts ? std::vector<int>{} : parse_index_list(o.contacts, "contacts"), {}, {},
+  IcrSettings s{model, auto_contacts ? std::vector<int>{} : parse_contacts(o.contacts, model), {}, {},
                 parse_inclusion_rule(o.rule), {}};
   if (!o.alpha.empty()) s.alpha = parse_rational(o.alpha, "alpha");
   if (!o.qr.empty()) s.qr = parse_rational(o.qr, "qr");

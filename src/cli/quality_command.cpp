@@ -108,7 +108,7 @@ int run(const QualityOptions& o) {
     GraspQualitySettings settings{o.model.contact_model(true), parse_quality_linearisation(o.model.linearisation),
                                   u, arith};
     object.emplace(o.model.object());
-    idx = parse_index_list(o.contacts, "contacts");
+    idx = parse_contacts(o.contacts, settings.model);
     out[o.model.mesh.empty() ? "cloud" : "mesh"] = o.model.object_path();
     out["contacts"] = idx;
     out["settings"] = o.model.to_json();

@@ -152,7 +152,8 @@ std::optional<double> binary_value(std::string_view text, std::size_t& pos, std:
 
 }  // namespace
 
-void check_ply_mesh_lists(const std::string& name, std::string_view text, const PlyHeader& header) {
+void check_ply_mesh_lists(const std::string& name, std::string_view text, const PlyHeader& header,
+                          const InputLimits& limits) {
   if constexpr (!kGuardCgalReaders) return;
   struct Property {
     std::string count_type;  // empty: a scalar
@@ -177,8 +178,8 @@ void check_ply_mesh_lists(const std::string& name, std::string_view text, const 
       throw FileError(name, 0, "a PLY element declares " + std::to_string(count) + " records" +
                                    (props.empty() ? " and no properties" : ", more than the file can hold"));
   for (const PlyElement& e : header.elements) {
-    if (e.name == "vertex") check_mesh_counts(name, e.count, 0);
-    if (e.name == "face") check_mesh_counts(name, 0, e.count);
+    if (e.name == "vertex") check_mesh_counts(name, e.count, 0, limits);
+    if (e.name == "face") check_mesh_counts(name, 0, e.count, limits);
   }
   if (!header.ended) return;
   // The format as the last format line with a word gives it.

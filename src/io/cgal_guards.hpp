@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "certgrasp/io/input_limits.hpp"
 #include "io/ply_header.hpp"
 
 namespace certgrasp::internal {
@@ -60,7 +61,8 @@ void check_ply_vertex_coordinate_types(const std::string& name, const PlyHeader&
 /// for an element without properties, more records or a list longer than the file can hold,
 /// and vertex or face counts beyond the mesh limits. Anything else wrong is left to CGAL and the
 /// scanner (the walk just stops).
-void check_ply_mesh_lists(const std::string& name, std::string_view text, const PlyHeader& header);
+void check_ply_mesh_lists(const std::string& name, std::string_view text, const PlyHeader& header,
+                          const InputLimits& limits);
 
 /// The same CGAL resize in the point-cloud reader, in a binary PLY whose header is well formed
 /// (parse_ply_header found no problem), also in the elements the cloud ignores. Throws

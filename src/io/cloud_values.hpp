@@ -9,6 +9,7 @@
 #include "certgrasp/errors.hpp"
 #include "certgrasp/io/input_limits.hpp"
 #include "certgrasp/vec3.hpp"
+#include "io/input_bytes.hpp"
 
 namespace certgrasp::internal {
 
@@ -25,11 +26,11 @@ inline std::string format_vec(const Vec3<double>& v) {
   return "(" + format_double(v[0]) + ", " + format_double(v[1]) + ", " + format_double(v[2]) + ")";
 }
 
-/// Throws FileError(path, line, ...) when a cloud has more than limits::kMaxCloudPoints points.
-inline void check_cloud_size(const std::string& path, int line, unsigned long long points) {
-  if (points > limits::kMaxCloudPoints)
-    throw FileError(path, line, "the cloud has " + std::to_string(points) + " points; the limit is " +
-                                    std::to_string(limits::kMaxCloudPoints) + " (certgrasp::limits::kMaxCloudPoints)");
+/// Throws FileError(path, line, ...) when a cloud has more than limits.cloud_points points.
+inline void check_cloud_size(const std::string& path, int line, unsigned long long points, const InputLimits& limits) {
+  if (points > limits.cloud_points)
+    throw FileError(path, line, "the cloud has " + std::to_string(points) + " points, more than " +
+                                    limit_text("cloud_points", limits.cloud_points));
 }
 
 }  // namespace certgrasp::internal

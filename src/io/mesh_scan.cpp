@@ -3,7 +3,7 @@
 #include <cctype>
 
 #include "certgrasp/errors.hpp"
-#include "certgrasp/io/input_limits.hpp"
+#include "io/input_bytes.hpp"
 
 namespace certgrasp::internal {
 
@@ -27,11 +27,13 @@ std::string index_error(std::size_t face, long long index, std::size_t nv, bool 
 
 int line_of(const std::vector<int>& lines, std::size_t i) { return i < lines.size() ? lines[i] : 0; }
 
-void check_mesh_counts(const std::string& name, unsigned long long vertices, unsigned long long faces) {
-  if (vertices > limits::kMaxMeshVertices || faces > limits::kMaxMeshFaces)
-    throw FileError(name, 0, "the mesh has " + std::to_string(vertices) + " vertices and " + std::to_string(faces) +
-                                 " faces; the limit is " + std::to_string(limits::kMaxMeshVertices) + " vertices and " +
-                                 std::to_string(limits::kMaxMeshFaces) + " faces (certgrasp::limits)");
+void check_mesh_counts(const std::string& name, unsigned long long vertices, unsigned long long faces,
+                       const InputLimits& limits) {
+  const std::string counts = "the mesh has " + std::to_string(vertices) + " vertices and " + std::to_string(faces) + " faces";
+  if (vertices > limits.mesh_vertices)
+    throw FileError(name, 0, counts + ", more vertices than " + limit_text("mesh_vertices", limits.mesh_vertices));
+  if (faces > limits.mesh_faces)
+    throw FileError(name, 0, counts + ", more faces than " + limit_text("mesh_faces", limits.mesh_faces));
 }
 
 std::pair<unsigned long long, unsigned long long> count_text_records(std::string_view text, bool obj) {

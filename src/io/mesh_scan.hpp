@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "certgrasp/io/input_limits.hpp"
+
 namespace certgrasp::internal {
 
 struct MeshScan {
@@ -27,9 +29,10 @@ std::string index_error(std::size_t face, long long index, std::size_t nv, bool 
 /// lines[i], or 0 when there is no such line.
 int line_of(const std::vector<int>& lines, std::size_t i);
 
-/// Throws FileError(name, 0, ...) when vertices or faces exceed limits::kMaxMeshVertices /
-/// kMaxMeshFaces (input_limits.hpp).
-void check_mesh_counts(const std::string& name, unsigned long long vertices, unsigned long long faces);
+/// Throws FileError(name, 0, ...) when vertices or faces exceed limits.mesh_vertices /
+/// limits.mesh_faces.
+void check_mesh_counts(const std::string& name, unsigned long long vertices, unsigned long long faces,
+                       const InputLimits& limits);
 
 /// Vertex and face records of a text OBJ or STL file, counted without parsing them: lines whose
 /// first token is "v" / "f" (OBJ) or "facet" (STL faces; its merged vertices are checked after

@@ -136,7 +136,7 @@ MeshScan scan_off(std::string_view text) {
   return s;
 }
 
-void check_off_counts(const std::string& name, std::string_view text) {
+void check_off_counts(const std::string& name, std::string_view text, const InputLimits& limits) {
   BufferStream in(text);
   std::string kw;
   long long nv = -1, nf = -1;
@@ -147,7 +147,7 @@ void check_off_counts(const std::string& name, std::string_view text) {
   if (kw.size() >= 3 && kw.substr(kw.size() - 3) == "OFF" && in >> std::ws && in.get(c)) {
     in.unget();
     if (std::isdigit(static_cast<unsigned char>(c)) && (in >> nv >> nf)) {
-      if (nv >= 0 && nf >= 0) check_mesh_counts(name, static_cast<unsigned long long>(nv), static_cast<unsigned long long>(nf));
+      if (nv >= 0 && nf >= 0) check_mesh_counts(name, static_cast<unsigned long long>(nv), static_cast<unsigned long long>(nf), limits);
       const auto bytes = static_cast<long double>(text.size());
       if (nv * 6.0L + nf * 8.0L > bytes + (1 << 20))
         throw FileError(name, 0, "the header announces " + std::to_string(nv) + " vertices and " +

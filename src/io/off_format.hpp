@@ -19,6 +19,6 @@ MeshScan scan_off(std::string_view text);
 /// the bytes (a vertex needs at least 6 bytes, a face 8; the slack of 1 MiB leaves small
 /// truncated files to the scanner's more precise message), before CGAL allocates them.
 /// Throws FileError(name, 0, ...).
-void check_off_counts(const std::string& name, std::string_view text);
+void check_off_counts(const std::string& name, std::string_view text, const InputLimits& limits);
 
 }  // namespace certgrasp::internal

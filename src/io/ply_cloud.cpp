@@ -26,9 +26,11 @@ using Vector = Kernel::Vector_3;
 
 }  // namespace
 
-PointCloud read_ply_cloud(const std::string& path, std::string_view text) {
+PointCloud read_ply_cloud(const std::string& path, std::string_view text, const InputLimits& limits) {
   PointCloud cloud;
   const PlyHeader h = parse_ply_header(text);
+  if (h.ended) check_text_lines(path, text.substr(0, h.data_offset), limits);
+  if (h.ended && h.format == "ascii") check_text_lines(path, text.substr(h.data_offset), limits, h.header_lines + 1);
   if (h.problem) throw FileError(path, h.problem->line, h.problem->message);
 
   // The vertex element and its properties.
@@ -64,7 +66,7 @@ PointCloud read_ply_cloud(const std::string& path, std::string_view text) {
                                          "; point coordinates and normals must be float or double");
   if (vertex->count == 0) throw FileError(path, vertex->line, "the file holds no points");
   if (vertex->count >= INT_MAX) throw FileError(path, vertex->line, "too many points (more than 2^31 - 1)");
-  check_cloud_size(path, vertex->line, static_cast<unsigned long long>(vertex->count));
+  check_cloud_size(path, vertex->line, static_cast<unsigned long long>(vertex->count), limits);
 
   const bool ascii = h.format == "ascii";
   std::vector<int> vertex_lines;

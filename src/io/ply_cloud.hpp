@@ -15,6 +15,6 @@ namespace certgrasp::internal {
 /// lacks x y z or nx ny nz or declares them with a non-float type, an ASCII record is
 /// malformed, a list is longer than the file can hold, CGAL cannot parse the data, a value is
 /// not finite, a normal is zero, or the cloud is empty or beyond the limits.
-PointCloud read_ply_cloud(const std::string& path, std::string_view text);
+PointCloud read_ply_cloud(const std::string& path, std::string_view text, const InputLimits& limits);
 
 }  // namespace certgrasp::internal

@@ -12,7 +12,7 @@
 
 namespace certgrasp::internal {
 
-PointCloud read_xyz_cloud(const std::string& path, std::string_view text) {
+PointCloud read_xyz_cloud(const std::string& path, std::string_view text, const InputLimits& limits) {
   PointCloud cloud;
   std::vector<std::string_view> tokens;
   std::optional<std::pair<int, long long>> count_line;  // (line, value) of a leading count line
@@ -50,6 +50,7 @@ PointCloud read_xyz_cloud(const std::string& path, std::string_view text) {
     if (zero(n)) throw FileError(path, number, "the normal " + format_vec(n) + " is the zero vector");
     if (cloud.points.size() >= static_cast<std::size_t>(INT_MAX))
       throw FileError(path, number, "too many points (more than 2^31 - 1)");
+    check_cloud_size(path, number, cloud.points.size() + 1, limits);
     cloud.points.push_back(p);
     cloud.normals.push_back(n);
     return true;

@@ -12,6 +12,6 @@ namespace certgrasp::internal {
 /// Reads the cloud in `text`; `path` names it in messages. Throws FileError(path, line, ...)
 /// for a wrong number of columns, a malformed, NaN or infinite number, a zero normal, a wrong
 /// leading count line, too many points, or no point at all.
-PointCloud read_xyz_cloud(const std::string& path, std::string_view text);
+PointCloud read_xyz_cloud(const std::string& path, std::string_view text, const InputLimits& limits);
 
 }  // namespace certgrasp::internal

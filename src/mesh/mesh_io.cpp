@@ -83,30 +83,40 @@ bool cgal_read(MeshFormat f, std::string_view bytes, std::vector<Point>& points,
 
 // Reads a mesh of `format` from its bytes; `name` is the file name (or what stands for it) in
 // messages. The checks that must precede CGAL (limits, the guards of io/cgal_guards.hpp, the
-// OFF scanner) run first, on the same bytes.
-Mesh read_mesh_bytes(const std::string& name, MeshFormat format, std::string_view text) {
+// OFF scanner) run first, on the same bytes. A NUL byte or a line beyond the limit in the text
+// of a text format is refused before anything else reads it.
+Mesh read_mesh_bytes(const std::string& name, MeshFormat format, std::string_view text, const InputLimits& limits) {
+  // A UTF-8 byte order mark: skipped by the text formats (an ASCII STL only; a binary STL
+  // header is 80 arbitrary bytes).
+  if (const std::string_view t = internal::skip_bom(text);
+      format != MeshFormat::stl || t.substr(0, 5) == "solid")
+    text = t;
   std::optional<MeshScan> scanned;
   std::optional<internal::PlyHeader> ply;
+  if (format == MeshFormat::obj) internal::check_text_lines(name, text, limits);
   if (format == MeshFormat::off) {
-    internal::check_off_counts(name, text);
+    internal::check_off_counts(name, text, limits);
     scanned = internal::scan_off(text);
+    if (!scanned->binary) internal::check_text_lines(name, text, limits);
     if (!scanned->error.empty()) throw FileError(name, scanned->error_line, scanned->error);
     if (scanned->binary) internal::check_binary_off(name, text);
   }
   if (format == MeshFormat::ply) {
     ply = internal::parse_ply_header(text);
+    if (ply->ended) internal::check_text_lines(name, text.substr(0, ply->data_offset), limits);
+    if (ply->ended && ply->format == "ascii") internal::check_text_lines(name, text.substr(ply->data_offset), limits, ply->header_lines + 1);
     internal::check_ply_property_order(name, *ply);
-    internal::check_ply_mesh_lists(name, text, *ply);
+    internal::check_ply_mesh_lists(name, text, *ply, limits);
     internal::check_ply_vertex_coordinate_types(name, *ply);
   }
   if (format == MeshFormat::stl) {
     internal::check_binary_stl(name, text);
     if (const auto facets = internal::binary_stl_facets(text))
-      internal::check_mesh_counts(name, 0, *facets);  // corners are merged: vertices are checked after reading
+      internal::check_mesh_counts(name, 0, *facets, limits);  // corners are merged: vertices are checked after reading
   }
   if (format == MeshFormat::obj || (format == MeshFormat::stl && !internal::binary_stl_facets(text))) {
     const auto [v, f] = internal::count_text_records(text, format == MeshFormat::obj);
-    internal::check_mesh_counts(name, v, f);
+    internal::check_mesh_counts(name, v, f, limits);
   }
   // The scanner's findings, for messages once CGAL or the validation below refuses the file.
   auto scan = [&]() -> const MeshScan& {
@@ -150,7 +160,7 @@ Mesh read_mesh_bytes(const std::string& name, MeshFormat format, std::string_vie
     throw FileError(name, line, why);
   };
 
-  internal::check_mesh_counts(name, points.size(), polygons.size());
+  internal::check_mesh_counts(name, points.size(), polygons.size(), limits);
   Mesh mesh;
   if (points.size() > static_cast<std::size_t>(INT_MAX) || polygons.size() > static_cast<std::size_t>(INT_MAX) / 3)
     throw FileError(name, 0, "the mesh is too large (more than 2^31 vertices or faces)");
@@ -188,13 +198,13 @@ Mesh read_mesh_bytes(const std::string& name, MeshFormat format, std::string_vie
 
 }  // namespace
 
-Mesh read_mesh(const std::string& path) {
+Mesh read_mesh(const std::string& path, const InputLimits& limits) {
   const MeshFormat format = mesh_format_of(path);
-  return read_mesh_bytes(path, format, internal::read_input_file(path, "mesh"));
+  return read_mesh_bytes(path, format, internal::read_input_file(path, "mesh", limits, format != MeshFormat::stl), limits);
 }
 
-Mesh read_mesh(std::istream& in, MeshFormat format, const std::string& name_for_messages) {
-  return read_mesh_bytes(name_for_messages, format, internal::read_input_stream(in, name_for_messages));
+Mesh read_mesh(std::istream& in, MeshFormat format, const std::string& name_for_messages, const InputLimits& limits) {
+  return read_mesh_bytes(name_for_messages, format, internal::read_input_stream(in, name_for_messages, limits, true, format != MeshFormat::stl), limits);
 }
 
 }  // namespace certgrasp

@@ -76,22 +76,27 @@ CloudFormat cloud_format_of(const std::string& path) {
 
 namespace {
 
-PointCloud read_cloud_bytes(const std::string& name, CloudFormat format, std::string_view bytes) {
-  PointCloud cloud =
-      format == CloudFormat::ply ? internal::read_ply_cloud(name, bytes) : internal::read_xyz_cloud(name, bytes);
-  internal::check_cloud_size(name, 0, cloud.points.size());
+PointCloud read_cloud_bytes(const std::string& name, CloudFormat format, std::string_view bytes,
+                            const InputLimits& limits) {
+  bytes = internal::skip_bom(bytes);
+  if (format == CloudFormat::xyz) internal::check_text_lines(name, bytes, limits);
+  PointCloud cloud = format == CloudFormat::ply ? internal::read_ply_cloud(name, bytes, limits)
+                                                : internal::read_xyz_cloud(name, bytes, limits);
+  internal::check_cloud_size(name, 0, cloud.points.size(), limits);
   return cloud;
 }
 
 }  // namespace
 
-PointCloud read_point_cloud(const std::string& path) {
+PointCloud read_point_cloud(const std::string& path, const InputLimits& limits) {
   const CloudFormat format = cloud_format_of(path);
-  return read_cloud_bytes(path, format, internal::read_input_file(path, "point-cloud"));
+  return read_cloud_bytes(path, format, internal::read_input_file(path, "point-cloud", limits, true), limits);
 }
 
-PointCloud read_point_cloud(std::istream& in, CloudFormat format, const std::string& name_for_messages) {
-  return read_cloud_bytes(name_for_messages, format, internal::read_input_stream(in, name_for_messages));
+PointCloud read_point_cloud(std::istream& in, CloudFormat format, const std::string& name_for_messages,
+                            const InputLimits& limits) {
+  return read_cloud_bytes(name_for_messages, format, internal::read_input_stream(in, name_for_messages, limits, true, true),
+                          limits);
 }
 
 Vec3<Exact> cloud_centroid(const PointCloud& cloud) {

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "certgrasp/io/input_limits.hpp"
 #include "certgrasp/mesh/mesh.hpp"
 
 namespace certgrasp {
@@ -31,17 +32,20 @@ MeshFormat mesh_format_of(const std::string& path);
 /// Throws FileError(path, line, reason) (line 0 when unknown or binary) when the file is missing
 /// or unreadable, the extension is unknown, parsing fails, there is no face, a face is not a
 /// triangle (the message gives its index and vertex count), a vertex index is out of range, or a
-/// coordinate is NaN or infinite. Vertices no face uses are kept.
-Mesh read_mesh(const std::string& path);
+/// coordinate is NaN or infinite, a text file holds a NUL byte (the message gives its line and
+/// column), and beyond `limits` (file_bytes or stream_bytes, line_bytes, mesh_vertices, mesh_faces). A UTF-8
+/// byte order mark at the start of a text file is skipped. Vertices no face uses are kept.
+Mesh read_mesh(const std::string& path, const InputLimits& limits = InputLimits::from_environment());
 
 /// Reads a triangle mesh of `format` from the rest of `in` (read to its end once, then parsed
 /// as read_mesh(path) parses a file's bytes: same result, same errors). `name_for_messages`
 /// stands for the file name in errors (e.g. "<stdin>"). A binary format needs a stream that
 /// does not translate bytes.
 /// Throws FileError(name_for_messages, line, reason) when reading the stream fails, more than
-/// limits::kMaxFileBytes bytes are left in it, and in every case in which read_mesh(path)
+/// limits.stream_bytes bytes are left in it (the reading stops there), and in every case in which read_mesh(path)
 /// throws for the same bytes.
-Mesh read_mesh(std::istream& in, MeshFormat format, const std::string& name_for_messages);
+Mesh read_mesh(std::istream& in, MeshFormat format, const std::string& name_for_messages,
+               const InputLimits& limits = InputLimits::from_environment());
 
 /// Writes `mesh` as ASCII PLY (double coordinates printed with 17 significant digits, so they
 /// read back exactly), with per-face `red green blue` when face_colors is given (one per face)

@@ -16,6 +16,7 @@
 
 #include "certgrasp/arithmetic.hpp"
 #include "certgrasp/enum_names.hpp"
+#include "certgrasp/io/input_limits.hpp"
 #include "certgrasp/mesh/contact_points.hpp"
 #include "certgrasp/vec3.hpp"
 
@@ -55,16 +56,19 @@ CloudFormat cloud_format_of(const std::string& path);
 /// or unreadable, the extension is unknown, the file holds no point, a line has the wrong number
 /// of columns (three columns: "no normals"), a number is malformed, NaN or infinite (or
 /// overflows a double), the PLY vertex element lacks nx/ny/nz or x/y/z (or declares them with
-/// an integer type), the PLY data ends early, or a normal is the zero vector.
-PointCloud read_point_cloud(const std::string& path);
+/// an integer type), the PLY data ends early, a normal is the zero vector, a text file holds a NUL
+/// byte (the message gives its line and column), and beyond `limits` (file_bytes or stream_bytes, line_bytes,
+/// cloud_points). A UTF-8 byte order mark at the start is skipped.
+PointCloud read_point_cloud(const std::string& path, const InputLimits& limits = InputLimits::from_environment());
 
 /// Reads a point cloud of `format` from the rest of `in` (read to its end once, then parsed as
 /// read_point_cloud(path) parses a file's bytes: same result, same errors).
 /// `name_for_messages` stands for the file name in errors.
 /// Throws FileError(name_for_messages, line, reason) when reading the stream fails, more than
-/// limits::kMaxFileBytes bytes are left in it, and in every case in which read_point_cloud(path)
+/// limits.stream_bytes bytes are left in it (the reading stops there), and in every case in which read_point_cloud(path)
 /// throws for the same bytes.
-PointCloud read_point_cloud(std::istream& in, CloudFormat format, const std::string& name_for_messages);
+PointCloud read_point_cloud(std::istream& in, CloudFormat format, const std::string& name_for_messages,
+                            const InputLimits& limits = InputLimits::from_environment());
 
 /// How the normals of a cloud file are oriented.
 enum class CloudNormals {
