@@ -126,6 +126,10 @@ def main():
     put("wrench_file", "bad-nan.txt", "1 2 3 nan 5 6\n")
     put("wrench_file", "bad-contact.txt", "-1 1 2 3 4 5 6\n")
     put("wrench_file", "bad-zero-denominator.txt", "1/0 2 3 4 5 6\n")
+    put("wrench_file", "ok-byte-order-mark.txt", "\ufeff1 0 0 0 0 0\n0 1 0 0 0 0\n")
+    put("wrench_file", "bad-mixed-columns.txt", "1 0 0 0 0 0\n0 0 1 0 0 0 0\n")
+    put("wrench_file", "bad-nul.txt", "1 0 0\x00 0 0 0\n")
+    put("wrench_file", "bad-long-number.txt", "1" * 5000 + " 0 0 0 0 0\n")
 
     # --- OFF ----------------------------------------------------------------------------------
     put("mesh_off", "ok-tetra.off", off(TET_V, TET_F))

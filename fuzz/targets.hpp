@@ -26,6 +26,11 @@
 //                      round_up/round_down/sqrt_nearest brackets; and the keyword option
 //                      parsers (arith, model, linearisation, points, cloud normals).
 //
+// Every reader target reads the input a second time as a pipe or a device gives it (PipeBuf: no
+// seeking, no size, a few bytes per read) under tight limits derived from the input
+// (tight_limits): it must refuse with a certgrasp::Error or read exactly what the first read
+// gave (a limit only ever refuses, it never changes what is read).
+//
 // No target writes files: the readers take the input bytes as a stream.
 
 #include <algorithm>
@@ -35,9 +40,11 @@
 #include <cstring>
 #include <exception>
 #include <functional>
+#include <istream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <streambuf>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -48,6 +55,7 @@
 #include "certgrasp/errors.hpp"
 #include "certgrasp/grasp_object.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
+#include "certgrasp/io/input_limits.hpp"
 #include "certgrasp/io/wrench_file.hpp"
 #include "certgrasp/mesh/contact_points.hpp"
 #include "certgrasp/mesh/mass_properties.hpp"
@@ -83,6 +91,56 @@ inline std::istringstream input_stream(const std::uint8_t* data, std::size_t siz
   return std::istringstream(std::string(reinterpret_cast<const char*>(data), size));
 }
 
+/// The bytes as a pipe or a device delivers them: no seeking, no size, at most 7 bytes per read.
+class PipeBuf : public std::streambuf {
+public:
+  PipeBuf(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
+
+protected:
+  int_type underflow() override {
+    if (pos_ >= size_) return traits_type::eof();
+    const std::size_t n = std::min<std::size_t>(sizeof buf_, size_ - pos_);
+    std::memcpy(buf_, data_ + pos_, n);
+    pos_ += n;
+    setg(buf_, buf_, buf_ + n);
+    return traits_type::to_int_type(buf_[0]);
+  }
+
+private:
+  const std::uint8_t* data_;
+  std::size_t size_, pos_ = 0;
+  char buf_[7];
+};
+
+/// Small limits, varied with the input, so that every refusal is reached: one byte under the
+/// input's size for a third of the inputs, short lines, few digits, few records.
+inline InputLimits tight_limits(std::size_t size) {
+  InputLimits l;
+  l.file_bytes = l.stream_bytes = size > 0 && size % 3 == 0 ? size - 1 : size + 1;
+  l.line_bytes = 16 + size % 97;
+  l.number_digits = 4 + size % 13;
+  l.mesh_vertices = 4 + size % 5;
+  l.mesh_faces = 4 + size % 7;
+  l.cloud_points = 2 + size % 5;
+  l.wrenches = 6 + size % 9;
+  return l;
+}
+
+/// Reads the input again through PipeBuf under tight_limits with `read(stream, limits)`: a
+/// certgrasp::Error (a refusal) or `same(result)` must hold.
+template <class Read, class Same>
+void expect_limits_only_refuse(const std::uint8_t* data, std::size_t size, Read read, Same same) {
+  PipeBuf buf(data, size);
+  std::istream pipe(&buf);
+  try {
+    expect(same(read(pipe, tight_limits(size))), "a read under tight limits or from a pipe gave another result");
+  } catch (const InternalError&) {
+    throw;
+  } catch (const Error&) {
+    // Refused: the documented outcome of an input beyond a limit.
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Target bodies (exceptions propagate; see run_guarded)
 
@@ -98,6 +156,9 @@ inline void wrench_file_target(const std::uint8_t* data, std::size_t size) {
     max_contact = std::max(max_contact, c);
   }
   expect(w.num_contacts == max_contact + 1, "num_contacts is not 1 + the largest contact index");
+  expect_limits_only_refuse(
+      data, size, [](std::istream& s, const InputLimits& l) { return parse_wrenches(s, "fuzz-pipe", l); },
+      [&](const WrenchSet<Exact>& v) { return v.wrenches == w.wrenches && v.contact_of == w.contact_of; });
   std::size_t max_bits = 0;
   for (const auto& x : w.wrenches)
     for (const Exact& v : x) {
@@ -140,6 +201,9 @@ inline void mesh_target(const std::uint8_t* data, std::size_t size, MeshFormat f
   std::istringstream in = input_stream(data, size);
   const Mesh m = read_mesh(in, format, "fuzz-input");
   check_mesh_postconditions(m);
+  expect_limits_only_refuse(
+      data, size, [&](std::istream& s, const InputLimits& l) { return read_mesh(s, format, "fuzz-pipe", l); },
+      [&](const Mesh& v) { return v.vertices == m.vertices && v.faces == m.faces; });
 
   const MeshTopology t = mesh_topology(m);
   expect(t.face_neighbour_offsets.size() == m.faces.size() + 1, "face CSR offsets have the wrong size");
@@ -190,6 +254,9 @@ inline void point_cloud_target(const std::uint8_t* data, std::size_t size, Cloud
       expect(std::isfinite(c.points[i][k]) && std::isfinite(c.normals[i][k]), "non-finite point or normal");
     expect(!(c.normals[i][0] == 0 && c.normals[i][1] == 0 && c.normals[i][2] == 0), "zero normal returned");
   }
+  expect_limits_only_refuse(
+      data, size, [&](std::istream& s, const InputLimits& l) { return read_point_cloud(s, format, "fuzz-pipe", l); },
+      [&](const PointCloud& v) { return v.points == c.points && v.normals == c.normals; });
   if (c.size() < 2 || c.size() > kMaxCloudPoints) return;
   CloudOptions o;
   o.neighbours = static_cast<int>(std::min<std::size_t>(8, c.size() - 1));
@@ -247,6 +314,11 @@ inline void rational_target(const std::uint8_t* data, std::size_t size) {
   const Exact q = parse_rational(s, "fuzz");
   expect(q.get_den() > 0 && gcd(q.get_num(), q.get_den()) == 1, "parse_rational returned a non-canonical rational");
   expect(parse_rational(to_string(q), "fuzz") == q, "to_string / parse_rational round trip changed the value");
+  try {
+    expect(parse_rational(s, "fuzz", tight_limits(size)) == q, "parse_rational under tight limits gave another value");
+  } catch (const InputError&) {
+    // Beyond number_digits.
+  }
 
   // Trimmed decimal literal: the nearest double must agree with glibc's correctly rounded strtod.
   std::string_view t = s;
