@@ -7,6 +7,7 @@
 
 #include "certgrasp/errors.hpp"
 #include "certgrasp/icr/independent_contact_regions.hpp"
+#include "certgrasp/io/output_path.hpp"
 #include "certgrasp/report/json.hpp"
 #include "certgrasp/report/region_ply.hpp"
 #include "certgrasp/synthesis/grasp_search.hpp"
@@ -92,6 +93,7 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
 int run(const IcrOptions& o) {
   if (o.alpha.empty() == o.qr.empty()) throw InputError("icr", "", "give exactly one of --alpha A or --qr Q");
   if (o.out.empty()) throw InputError("out", "", "--out RESULT.json is required ('-' for stdout)");
+  check_output_paths({o.model.mesh, o.model.cloud}, {o.out == "-" ? "" : o.out, o.ply});
   const Arithmetic arith = parse_arithmetic(o.arith);
   return is_certified(arith) ? run_mode<Exact>(o, arith) : run_mode<Float>(o, arith);
 }

@@ -11,6 +11,7 @@
 #include "certgrasp/quality/cross_check.hpp"
 #include "certgrasp/errors.hpp"
 #include "certgrasp/io/atomic_file.hpp"
+#include "certgrasp/io/output_path.hpp"
 #include "certgrasp/io/wrench_file.hpp"
 #include "certgrasp/quality/grasp_quality.hpp"
 #include "cli_common.hpp"
@@ -87,6 +88,7 @@ int run(const QualityOptions& o) {
   const bool from_mesh = o.model.has_object();
   if (from_mesh == !o.wrenches.empty())
     throw InputError("quality", "", "give exactly one of --wrenches FILE, --mesh FILE or --cloud FILE");
+  check_output_paths({o.model.mesh, o.model.cloud, o.wrenches}, {o.dump});
   Uncertainty u;
   u.kappa = parse_rational(o.kappa, "kappa");
   u.theta_degrees = parse_rational(o.theta, "normal-uncertainty");

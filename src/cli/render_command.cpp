@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "certgrasp/errors.hpp"
+#include "certgrasp/io/output_path.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 
@@ -113,11 +114,8 @@ int run(const RenderOptions& o) {
     throw InputError("views", o.views, "must be auto, 1 or 2");
   if (o.regions != "certified" && o.regions != "nominal" && o.regions != "maximal")
     throw InputError("regions", o.regions, "must be certified, nominal or maximal");
-  {
-    std::error_code ec;
-    const fs::path dir = fs::absolute(o.png).parent_path();
-    if (!fs::is_directory(dir, ec)) throw FileError(o.png, 0, "the output directory does not exist");
-  }
+  // The object named inside RESULT.json is checked by the renderer, which reads it.
+  check_output_paths({o.result, o.mesh, o.cloud}, {o.png});
   // Values as --option=VALUE and the result after "--": any text (a leading '-' included) is data.
   std::vector<std::string> args{o.python, "-m", "certgrasp.render", "--png=" + o.png,
                                 "--size=" + std::to_string(width) + "x" + std::to_string(height),
