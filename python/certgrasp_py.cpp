@@ -33,6 +33,8 @@
 #include "certgrasp/grasp_object.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
 #include "certgrasp/icr/independent_contact_regions.hpp"
+#include "certgrasp/io/atomic_file.hpp"
+#include "certgrasp/io/output_path.hpp"
 #include "certgrasp/io/wrench_file.hpp"
 #include "certgrasp/mesh/mesh.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
@@ -715,6 +717,29 @@ PYBIND11_MODULE(_certgrasp, m) {
       },
       py::arg("path"), py::arg("object"), py::arg("regions"), py::arg("contacts"),
       "Writes the object with one colour per region and the contacts dark, as PLY (the file of `icr --ply`).");
+
+  // Output files (docs/robustness.md, "Output files").
+  m.def("check_output_paths",
+        [](const std::vector<std::string>& inputs, const std::vector<std::string>& outputs) {
+          without_gil([&] {
+            cg::check_output_paths(inputs, outputs);
+            return 0;
+          });
+        },
+        py::arg("inputs"), py::arg("outputs"),
+        "Raises FileError when an output cannot be written or is the same file as an input or another output "
+        "(empty paths are skipped).");
+  m.def("write_output_file",
+        [](const std::string& path, const py::bytes& data) {
+          const std::string bytes = data;
+          without_gil([&] {
+            cg::write_file_atomically(path, [&](std::ostream& o) { o.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
+            return 0;
+          });
+        },
+        py::arg("path"), py::arg("data"),
+        "Writes bytes to `path` as the library writes its outputs: a regular file atomically (a symbolic link "
+        "through to its target), a device or FIFO directly; raises FileError for a directory or on I/O failure.");
 
   // Meshes.
   py::class_<cg::Mesh>(m, "Mesh", "A triangle mesh: vertices (n x 3 float64) and faces (m x 3 vertex indices).")

@@ -27,12 +27,12 @@ numpy missing, 128 + signal when interrupted (the PNG is then whole or absent). 
 line on stderr starting with ``certgrasp: error:``.
 """
 
+import io
 import json
 import math
 import os
 import signal
 import sys
-import tempfile
 
 EXIT_INPUT = 2
 EXIT_MISSING = 5
@@ -290,8 +290,10 @@ def _draw_view(ax, scene, elev, azim, np, zoom=1.5, far_labels=True):
 
 
 def render_scene(scene, png_path, elev=None, azim=None, size=(800, 600), title=None, legend=True, views=None):
-    """Draws `scene` (see the module docstring) into the PNG file `png_path`, atomically (a
-    temporary file in the same directory, renamed over the target).
+    """Draws `scene` (see the module docstring) into the PNG file `png_path`, written as the
+    library writes its outputs (certgrasp.write_output_file): a regular file atomically (a
+    temporary file in the same directory, renamed over the target; a symbolic link is written
+    through to its target), a device or FIFO directly; a directory is refused (FileError).
 
     `elev` and `azim` are degrees (matplotlib's view_init) of the first view; a missing one is
     chosen by default_views. `views` is 1 or 2 pictures side by side, None to add the second one
@@ -377,20 +379,12 @@ def render_scene(scene, png_path, elev=None, azim=None, size=(800, 600), title=N
     if text:
         fig.suptitle(text, fontsize=max(8, min(13, int(11 * width / 800))), y=0.985)
 
-    directory = os.path.dirname(os.path.abspath(png_path))
-    fd, tmp = tempfile.mkstemp(prefix=".certgrasp-render-", suffix=".png", dir=directory)
+    import certgrasp
+
     try:
-        with os.fdopen(fd, "wb") as f:
-            fig.savefig(f, format="png", dpi=dpi)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, png_path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+        png = io.BytesIO()
+        fig.savefig(png, format="png", dpi=dpi)
+        certgrasp.write_output_file(os.fspath(png_path), png.getvalue())
     finally:
         plt.close(fig)
     return angles
@@ -546,7 +540,11 @@ def main(argv=None):
         except ImportError as e:
             return _error(f"render: {e}", EXIT_MISSING)
         try:
-            scene = scene_from_result(args.result, args.regions, args.mesh, args.cloud)
+            # Before any work: the PNG is neither an input nor where no file can be written.
+            result = certgrasp.read_result_file(args.result)
+            certgrasp.check_output_paths(
+                [args.result, args.mesh or args.cloud or result.resolved_object_path()], [args.png])
+            scene = scene_from_result(result, args.regions, args.mesh, args.cloud)
             views = None if args.views == "auto" else int(args.views)
             angles = render_scene(scene, args.png, args.elev, args.azim, _parse_size(args.size), args.title,
                                   not args.no_legend, views)

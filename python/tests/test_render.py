@@ -5,8 +5,8 @@ matplotlib is not importable.
 The picture is checked from its pixels, read back with matplotlib: its size, and for every
 finger's region a clearly visible patch of that region's hue, also without the legend, so a
 picture without the regions fails. Also: a failed render leaves no file, a missing matplotlib or
-python3 gives exit code 5 and one line, and a signal leaves a whole PNG or none and no temporary
-file.
+python3 gives exit code 5 and one line, a signal leaves a whole PNG or none and no temporary
+file, and the PNG is never an input, a directory or a replaced link or device.
 
 Environment (set by python/CMakeLists.txt): CERTGRASP_CLI, CERTGRASP_PYTHON_DIR (the directory
 holding the built package certgrasp/), CERTGRASP_SOURCE_DIR.
@@ -199,6 +199,53 @@ class RenderTest(unittest.TestCase):
         self.assertEqual(p.stderr.count("\n"), 1, p.stderr)
         self.assertIn("contacts", p.stderr)
         self.assertFalse(os.path.exists(self.path("never.png")))
+
+    def test_output_files(self):
+        # python3 -m certgrasp.render checks its PNG as the library does (docs/robustness.md,
+        # "Output files"): never an input (RESULT.json or the object it names), never a
+        # directory; a symbolic link is written through, a device written, not replaced.
+        import shutil
+        import stat
+
+        env = dict(os.environ, PYTHONPATH=PYTHON_DIR)
+
+        def render(result, png):
+            return subprocess.run([sys.executable, "-m", "certgrasp.render", result, "--png", png, "--views", "1",
+                                   "--size", "200x150", "--quiet"], capture_output=True, text=True, env=env,
+                                  timeout=600)
+
+        work = tempfile.mkdtemp(dir=self.tmp.name)
+        mesh = os.path.join(work, "box.off")
+        shutil.copyfile(BOX, mesh)
+        result = os.path.join(work, "r.json")
+        with open(result, "w") as f:
+            json.dump(dict(self.icr, mesh=mesh), f)
+        with open(result, "rb") as f:
+            result_bytes = f.read()
+        with open(mesh, "rb") as f:
+            mesh_bytes = f.read()
+        for png, words in ((result, "same file as the input"), (os.path.join(work, ".", "box.off"), "same file as the input"),
+                           (work, "is a directory"), (os.path.join(work, "no", "x.png"), "does not exist")):
+            with self.subTest(png=png):
+                p = render(result, png)
+                self.assertEqual(p.returncode, 2, p.stderr)
+                self.assertTrue(p.stderr.startswith("certgrasp: error: "), p.stderr)
+                self.assertIn(words, p.stderr)
+        with open(result, "rb") as f:
+            self.assertEqual(f.read(), result_bytes)
+        with open(mesh, "rb") as f:
+            self.assertEqual(f.read(), mesh_bytes)
+        link = os.path.join(work, "latest.png")
+        os.symlink("pictures.png", link)
+        p = render(result, link)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertTrue(os.path.islink(link))
+        self.assertEqual(self.read_png(os.path.join(work, "pictures.png")).shape[:2], (150, 200))
+        p = render(result, "/dev/null")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertTrue(stat.S_ISCHR(os.lstat("/dev/null").st_mode))
+        self.assertEqual(sorted(os.listdir(work)), ["box.off", "latest.png", "pictures.png", "r.json"])
+        shutil.rmtree(work)
 
 
 if __name__ == "__main__":
