@@ -1,6 +1,7 @@
 // Writing ASCII PLY (the public write_ply and write_points_ply of certgrasp/mesh/mesh_io.hpp).
 
 #include <array>
+#include <cmath>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -34,13 +35,42 @@ void append_color(std::string& out, const std::array<unsigned char, 3>& c) {
 
 constexpr const char* kColorProperties = "property uchar red\nproperty uchar green\nproperty uchar blue\n";
 
+// Colours are given one per element: `count` of them for `elements` faces, vertices or points.
+void check_color_count(const char* field, std::size_t count, std::size_t elements, const char* element,
+                       const char* elements_name) {
+  if (count != elements)
+    throw InputError(field, std::to_string(count) + " colours",
+                     std::string("one colour per ") + element + " is needed: there are " + std::to_string(elements) +
+                         " " + elements_name);
+}
+
+// A mesh or point set built by hand may hold any index or coordinate: the file would then not be
+// one that read_mesh reads (it refuses non-finite coordinates).
+void check_finite(const std::vector<Vec3<double>>& points, const char* field, const char* element) {
+  for (std::size_t i = 0; i < points.size(); ++i)
+    for (double x : points[i])
+      if (!std::isfinite(x))
+        throw InputError(field, format_double(x),
+                         std::string(element) + " " + std::to_string(i) + " has a non-finite coordinate");
+}
+
+void check_face_indices(const Mesh& mesh) {
+  const std::size_t n = mesh.vertices.size();
+  for (std::size_t j = 0; j < mesh.faces.size(); ++j)
+    for (int v : mesh.faces[j])
+      if (v < 0 || static_cast<std::size_t>(v) >= n)
+        throw InputError("mesh", std::to_string(v),
+                         "face " + std::to_string(j) + " has a vertex index outside [0, " + std::to_string(n) + ")");
+}
+
 // The ASCII PLY text of a mesh.
 std::string mesh_ply(const Mesh& mesh, const std::vector<std::array<unsigned char, 3>>* face_colors,
                      const std::vector<std::array<unsigned char, 3>>* vertex_colors) {
-  CERTGRASP_ASSERT(face_colors == nullptr || face_colors->size() == mesh.faces.size(),
-                   "write_ply: one colour per face required");
-  CERTGRASP_ASSERT(vertex_colors == nullptr || vertex_colors->size() == mesh.vertices.size(),
-                   "write_ply: one colour per vertex required");
+  if (face_colors) check_color_count("face colours", face_colors->size(), mesh.faces.size(), "face", "faces");
+  if (vertex_colors) check_color_count("vertex colours", vertex_colors->size(), mesh.vertices.size(), "vertex",
+                                       "vertices");
+  check_finite(mesh.vertices, "mesh", "vertex");
+  check_face_indices(mesh);
   std::string out;
   out.reserve(64 * (mesh.vertices.size() + mesh.faces.size()) + 512);
   out += "ply\nformat ascii 1.0\ncomment written by certgrasp\n";
@@ -67,8 +97,8 @@ std::string mesh_ply(const Mesh& mesh, const std::vector<std::array<unsigned cha
 
 // The ASCII PLY text of a point set.
 std::string points_ply(const std::vector<Vec3<double>>& points, const std::vector<std::array<unsigned char, 3>>& colors) {
-  CERTGRASP_ASSERT(colors.empty() || colors.size() == points.size(),
-                   "write_points_ply: one colour per point (or none) required");
+  if (!colors.empty()) check_color_count("point colours", colors.size(), points.size(), "point", "points");
+  check_finite(points, "points", "point");
   const bool with_colors = !colors.empty();
   std::string out;
   out.reserve(64 * points.size() + 256);

@@ -531,7 +531,51 @@ TEST_F(MeshIo, WritePlyRoundTripsExactly) {
   EXPECT_EQ(entries, 1);
   EXPECT_THROW(write_ply(dir_.string() + "/no/such/dir/out.ply", m), FileError);
   std::vector<std::array<unsigned char, 3>> wrong(2);
-  EXPECT_THROW(write_ply(p, m, &wrong), InternalError);
+  EXPECT_THROW(write_ply(p, m, &wrong), InputError);
+}
+
+// Colours and faces come from the caller (Python passes arrays of any length): a mismatch is an
+// InputError carrying the counts (was an InternalError), and nothing is written.
+TEST_F(MeshIo, WritePlyRefusesColoursOrIndicesThatDoNotFitTheMesh) {
+  Mesh m;
+  m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  m.faces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  const std::string p = path("never.ply");
+  using Colors = std::vector<std::array<unsigned char, 3>>;
+  // The InputError of write_ply (the stream variant must refuse alike, writing nothing).
+  auto refusal = [&](const Mesh& mesh, const Colors* fc, const Colors* vc) -> InputError {
+    std::ostringstream s;
+    EXPECT_THROW(write_ply(s, mesh, fc, vc), InputError);
+    EXPECT_EQ(s.str(), "");
+    try {
+      write_ply(p, mesh, fc, vc);
+    } catch (const InputError& e) {
+      return e;
+    }
+    ADD_FAILURE() << "no InputError";
+    return InputError("", "", "");
+  };
+  const Colors three(3), four(4), five(5);
+  InputError e = refusal(m, &three, nullptr);
+  EXPECT_EQ(e.field(), "face colours");
+  EXPECT_EQ(e.value(), "3 colours");
+  EXPECT_NE(std::string(e.what()).find("one colour per face is needed: there are 4 faces"), std::string::npos)
+      << e.what();
+  e = refusal(m, nullptr, &five);
+  EXPECT_EQ(e.field(), "vertex colours");
+  EXPECT_EQ(e.value(), "5 colours");
+  EXPECT_NE(std::string(e.what()).find("there are 4 vertices"), std::string::npos) << e.what();
+  EXPECT_EQ(refusal(m, &four, &three).field(), "vertex colours");  // right face colours, wrong vertex ones
+  Mesh bad = m;
+  bad.faces[2][1] = 4;
+  e = refusal(bad, nullptr, nullptr);
+  EXPECT_EQ(e.field(), "mesh");
+  EXPECT_EQ(e.value(), "4");
+  EXPECT_NE(std::string(e.what()).find("face 2 has a vertex index outside [0, 4)"), std::string::npos) << e.what();
+  bad.faces[2][1] = -1;
+  EXPECT_EQ(refusal(bad, &four, nullptr).value(), "-1");
+  EXPECT_FALSE(fs::exists(p));
+  EXPECT_TRUE(fs::is_empty(dir_)) << "no temporary file left";
 }
 
 TEST_F(MeshIo, WritePlyOfGeneratedMesh) {

@@ -711,7 +711,14 @@ TEST_F(CloudFiles, WritePointsPly) {
   EXPECT_EQ(entries, 1) << "no temporary file left";
   EXPECT_THROW(write_points_ply(dir_.string() + "/no/such/dir/p.ply", ref.points, colors), FileError);
   std::vector<std::array<unsigned char, 3>> wrong(3);
-  EXPECT_THROW(write_points_ply(p, ref.points, wrong), InternalError);
+  try {
+    write_points_ply(p, ref.points, wrong);
+    ADD_FAILURE() << "3 colours for 4 points were written";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "point colours");
+    EXPECT_EQ(e.value(), "3 colours");
+    EXPECT_TRUE(contains(e.what(), "one colour per point is needed: there are 4 points")) << e.what();
+  }
   write_points_ply(p, {}, {});
   EXPECT_TRUE(contains(slurp(p), "element vertex 0\n"));
 }

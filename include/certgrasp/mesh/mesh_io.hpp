@@ -48,15 +48,16 @@ Mesh read_mesh(std::istream& in, MeshFormat format, const std::string& name_for_
 /// and per-vertex `red green blue` when vertex_colors is given (one per vertex; for regions of
 /// vertex contact points). Either, both or neither may be given.
 /// Atomic: writes path + ".tmp-XXXXXX" in the same directory, then renames it over `path`.
-/// Throws FileError when the file cannot be written, InternalError when a colour vector has the
-/// wrong size.
+/// Throws FileError when the file cannot be written, InputError (carrying the counts) when a colour
+/// vector does not have one colour per face / vertex, a face has a vertex index out of range or a
+/// vertex a non-finite coordinate.
 void write_ply(const std::string& path, const Mesh& mesh,
                const std::vector<std::array<unsigned char, 3>>* face_colors = nullptr,
                const std::vector<std::array<unsigned char, 3>>* vertex_colors = nullptr);
 
 /// Writes the same bytes as write_ply(path, ...) to `out` (not atomic: the caller owns the
-/// stream). Throws FileError("<stream>", 0, ...) when the stream fails, InternalError when a
-/// colour vector has the wrong size.
+/// stream). Throws FileError("<stream>", 0, ...) when the stream fails, InputError as
+/// write_ply(path, ...).
 void write_ply(std::ostream& out, const Mesh& mesh,
                const std::vector<std::array<unsigned char, 3>>* face_colors = nullptr,
                const std::vector<std::array<unsigned char, 3>>* vertex_colors = nullptr);
@@ -64,13 +65,13 @@ void write_ply(std::ostream& out, const Mesh& mesh,
 /// Writes a point set as ASCII PLY: a vertex element with double x y z (17 significant digits)
 /// and, when `colors` is not empty, uchar red green blue (one colour per point). No faces; for
 /// point-cloud regions, viewable in MeshLab. Atomic as write_ply. Throws FileError when the file
-/// cannot be written, InternalError when colors is neither empty nor of points.size().
+/// cannot be written, InputError (carrying the counts) when colors is neither empty nor of
+/// points.size(), or a point has a non-finite coordinate.
 void write_points_ply(const std::string& path, const std::vector<Vec3<double>>& points,
                       const std::vector<std::array<unsigned char, 3>>& colors);
 
 /// Writes the same bytes as write_points_ply(path, ...) to `out` (not atomic). Throws
-/// FileError("<stream>", 0, ...) when the stream fails, InternalError when colors is neither
-/// empty nor of points.size().
+/// FileError("<stream>", 0, ...) when the stream fails, InputError as write_points_ply(path, ...).
 void write_points_ply(std::ostream& out, const std::vector<Vec3<double>>& points,
                       const std::vector<std::array<unsigned char, 3>>& colors);
 
