@@ -140,6 +140,7 @@ IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSet
     throw InputError("alpha", to_string(*s.alpha), "must be in (0, 1]");
   if (s.qr && sgn(*s.qr) <= 0) throw InputError("qr", to_string(*s.qr), "must be > 0");
   if (s.contacts.size() < 2) throw InputError("contacts", "", "at least two contacts are needed");
+  if (s.threads < 0) throw InputError("threads", std::to_string(s.threads), "must be >= 0 (0: all cores)");
 
   IcrResult<T> out;
   // Nominal start grasp: must be force closure.

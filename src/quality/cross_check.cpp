@@ -8,6 +8,8 @@
 namespace certgrasp {
 
 CrossCheck cross_check(const std::vector<Wrench<Exact>>& wrenches, double relative_tolerance) {
+  if (!std::isfinite(relative_tolerance) || relative_tolerance < 0)
+    throw InputError("relative tolerance", format_double(relative_tolerance), "must be a finite number >= 0");
   CrossCheck r;
   r.exact = evaluate_closure(convex_hull(wrenches));
   std::vector<Wrench<Float>> rounded;

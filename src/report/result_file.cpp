@@ -1,6 +1,8 @@
 #include "certgrasp/report/result_file.hpp"
 
 #include <cerrno>
+#include <climits>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +23,10 @@ std::vector<int> int_list(const Json& j, const std::string& file, const std::str
   std::vector<int> out;
   for (const auto& v : j) {
     if (!v.is_number_integer()) throw FileError(file, 0, what + " holds a value that is not an integer");
+    // get<int> would wrap 4294967304 to 8: an index outside int is no point of any object.
+    if (v.is_number_unsigned() ? v.get<std::uint64_t>() > INT_MAX
+                               : v.get<std::int64_t>() < INT_MIN || v.get<std::int64_t>() > INT_MAX)
+      throw FileError(file, 0, what + " holds " + v.dump() + ", which is no point index");
     out.push_back(v.get<int>());
   }
   return out;
@@ -66,7 +72,9 @@ ResultFile parse_result_file(const Json& r, const std::string& path) {
     if (!r["settings"].is_object()) throw FileError(path, 0, "settings is not an object");
     out.settings = r["settings"];
   }
-  if (r.contains("center") && r["center"].is_array() && r["center"].size() == 3) {
+  if (r.contains("center")) {
+    if (!r["center"].is_array() || r["center"].size() != 3)
+      throw FileError(path, 0, "center is not three exact numbers");
     Vec3<Exact> c;
     for (int k = 0; k < 3; ++k) {
       if (!r["center"][k].is_string()) throw FileError(path, 0, "center is not three exact numbers");
@@ -75,7 +83,9 @@ ResultFile parse_result_file(const Json& r, const std::string& path) {
     out.center = c;
   }
   if (r.contains("num_points")) {
-    if (!r["num_points"].is_number_integer()) throw FileError(path, 0, "num_points is not an integer");
+    // (beyond INT64_MAX, get<int64_t> is negative)
+    if (!r["num_points"].is_number_integer() || r["num_points"].get<std::int64_t>() < 0)
+      throw FileError(path, 0, "num_points is not a number of points");
     out.num_points = r["num_points"].get<long>();
   }
   if (out.command == "grasp") {

@@ -71,8 +71,8 @@ struct IcrResult {
 };
 
 /// Runs Algorithm 1. Throws InputError for bad settings (alpha outside (0, 1], Q_r <= 0,
-/// Q_r > Q_s, kappa < 1, theta < 0, dp < 0) and GeometryError when the starting grasp is not
-/// force closure (the message gives its status and rank).
+/// Q_r > Q_s, kappa < 1, theta < 0, dp < 0, threads < 0) and GeometryError when the starting
+/// grasp is not force closure (the message gives its status and rank).
 template <class T>
 IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSettings& settings);
 

@@ -22,12 +22,13 @@ struct CrossCheck {
 };
 
 /// Exact vs float on `wrenches`. Qualities disagree when |Q_float - Q_exact| > relative_tolerance
-/// * max(Q_exact, 1e-300); statuses, ranks and facet counts are compared as they are.
+/// * max(Q_exact, 1e-300); statuses, ranks and facet counts are compared as they are. Throws
+/// InputError when relative_tolerance is negative or not finite.
 CrossCheck cross_check(const std::vector<Wrench<Exact>>& wrenches, double relative_tolerance = 1e-9);
 
 /// Exact vs float on the certified primitive wrenches (eq. 2) of the grasp `contacts` (point
-/// indices of `object`) under `model`. Throws InputError for an index out of range and
-/// GeometryError for a contact with a zero normal.
+/// indices of `object`) under `model`. Throws InputError for an index out of range or a bad
+/// relative_tolerance and GeometryError for a contact with a zero normal.
 CrossCheck cross_check(const GraspObject& object, const std::vector<int>& contacts, const ContactModel& model,
                        double relative_tolerance = 1e-9);
 
