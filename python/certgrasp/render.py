@@ -22,9 +22,10 @@ Three ways in:
   ``contact_normals`` (inward, any length), and optionally ``title`` and ``labels`` (one legend
   text per finger).
 
-Exit codes of the program: 0 written, 2 bad input (RESULT.json, object, option), 5 matplotlib or
-numpy missing, 128 + signal when interrupted (the PNG is then whole or absent). Errors are one
-line on stderr starting with ``certgrasp: error:``.
+Exit codes of the program: 0 written, 2 bad input (RESULT.json, object, option), 4 internal error
+(a bug; please report), 5 matplotlib or numpy missing, 128 + signal when interrupted (the PNG is
+then whole or absent). Errors are one line on stderr starting with ``certgrasp: error:`` (``certgrasp:
+internal error`` for exit code 4).
 """
 
 import json
@@ -35,7 +36,13 @@ import sys
 import tempfile
 
 EXIT_INPUT = 2
+EXIT_INTERNAL = 4
 EXIT_MISSING = 5
+
+# The longest title in characters: longer ones do not fit a picture of at most 8000 pixels, and
+# matplotlib fails to draw the title's bitmap from about 2,000 characters on (the limit of
+# `certgrasp render --title`, src/cli/render_command.cpp).
+MAX_TITLE_CHARACTERS = 500
 
 # The colours of `certgrasp icr --ply` (ColorBrewer Set1 and a teal), one per finger.
 PALETTE = [(228, 26, 28), (55, 126, 184), (77, 175, 74), (152, 78, 163),
@@ -296,8 +303,9 @@ def render_scene(scene, png_path, elev=None, azim=None, size=(800, 600), title=N
     `elev` and `azim` are degrees (matplotlib's view_init) of the first view; a missing one is
     chosen by default_views. `views` is 1 or 2 pictures side by side, None to add the second one
     only when the first shows some region poorly (see default_views); a second view given
-    angles is the opposite side, (-elev, azim + 180). `size` is (width, height) in pixels.
-    Returns the list of (elev, azim) used."""
+    angles is the opposite side, (-elev, azim + 180). `size` is (width, height) in pixels; a
+    title longer than MAX_TITLE_CHARACTERS raises SceneError. Returns the list of (elev, azim)
+    used."""
     np, matplotlib = _import_plotting()
     import matplotlib.pyplot as plt
     from matplotlib.lines import Line2D
@@ -333,9 +341,11 @@ def render_scene(scene, png_path, elev=None, azim=None, size=(800, 600), title=N
         scene["_cp"] = cp
         scene["_cn"] = cn / np.maximum(np.linalg.norm(cn, axis=1), 1e-300)[:, None]
 
+    text = title if title is not None else scene.get("title")
+    if text is not None and len(str(text)) > MAX_TITLE_CHARACTERS:
+        raise SceneError(f"title: at most {MAX_TITLE_CHARACTERS} characters fit a picture (got {len(str(text))})")
     dpi = 100
     fig = plt.figure(figsize=(width / dpi, height / dpi), dpi=dpi)
-    text = title if title is not None else scene.get("title")
     if text is None and "result" in scene:
         text = default_title(scene["result"], scene["result"].get("region_set", "certified"))
     hidden = False
@@ -396,17 +406,21 @@ def render_scene(scene, png_path, elev=None, azim=None, size=(800, 600), title=N
     return angles
 
 
-def scene_from_result(result, region_set="certified", mesh_path=None, cloud_path=None):
+def scene_from_result(result, region_set=None, mesh_path=None, cloud_path=None):
     """The scene of a RESULT.json of `certgrasp icr` (or the JSON of `certgrasp grasp --json`),
     given as a path or as a certgrasp.ResultFile, read and its object rebuilt by the library so
     that point indices mean what they meant to the computation.
 
-    `region_set` is "certified" (the key ``regions``), "nominal" or "maximal"; a mesh file
-    `mesh_path` or a point-cloud file `cloud_path` replaces the object path stored in the result. Raises certgrasp.FileError or
+    `region_set` is "certified" (the key ``regions``, the default for None), "nominal" or
+    "maximal"; a result of grasp has no regions, so a region_set for it raises SceneError; a mesh
+    file `mesh_path` or a point-cloud file `cloud_path` replaces the object path stored in the result. Raises certgrasp.FileError or
     certgrasp.InputError for a malformed result or object."""
     import certgrasp
 
     r = certgrasp.read_result_file(os.fspath(result)) if isinstance(result, (str, os.PathLike)) else result
+    if r.command != "icr" and region_set is not None:
+        raise SceneError(f"regions: a result of {r.command} has no regions (got {region_set!r})")
+    region_set = region_set or "certified"
     regions = r.regions_named(region_set) if r.command == "icr" else []
     if cloud_path:
         obj = r.object(cloud_path, cloud=True)
@@ -447,7 +461,7 @@ def default_labels(contacts, regions, kind):
     return out
 
 
-def render_result(result, png_path, elev=None, azim=None, size=(800, 600), region_set="certified",
+def render_result(result, png_path, elev=None, azim=None, size=(800, 600), region_set=None,
                   mesh_path=None, title=None, legend=True, views=None):
     """Renders a RESULT.json of `certgrasp icr` (or the JSON of `certgrasp grasp`) to `png_path`
     (see render_scene); needs the `certgrasp` module. Returns the list of (elev, azim) used."""
@@ -514,6 +528,12 @@ def _error(message, code):
     return code
 
 
+def _internal_error(e):
+    text = f"{type(e).__name__}: {e}".replace("\n", " ")
+    print(f"certgrasp: internal error (please report): {text}", file=sys.stderr)
+    return EXIT_INTERNAL
+
+
 def main(argv=None):
     """`certgrasp render`: draws RESULT.json into a PNG; returns the exit code."""
     import argparse
@@ -530,8 +550,8 @@ def main(argv=None):
     p.add_argument("--azim", type=float, help="camera azimuth of the first view, degrees")
     p.add_argument("--size", default="800x600", help="WIDTHxHEIGHT in pixels")
     p.add_argument("--views", choices=("auto", "1", "2"), default="auto", help="pictures side by side")
-    p.add_argument("--regions", choices=("certified", "nominal", "maximal"), default="certified",
-                   help="which regions")
+    p.add_argument("--regions", choices=("certified", "nominal", "maximal"),
+                   help="which regions (default: certified)")
     group = p.add_mutually_exclusive_group()
     group.add_argument("--mesh", help="the object mesh (default: the path in RESULT.json)")
     group.add_argument("--cloud", help="the object point cloud (default: the path in RESULT.json)")
@@ -550,8 +570,12 @@ def main(argv=None):
             views = None if args.views == "auto" else int(args.views)
             angles = render_scene(scene, args.png, args.elev, args.azim, _parse_size(args.size), args.title,
                                   not args.no_legend, views)
+        except certgrasp.InternalError as e:
+            return _internal_error(e)
         except (certgrasp.Error, SceneError, OSError) as e:
             return _error(e, EXIT_INPUT)
+        except Exception as e:  # a bug of the renderer (or of matplotlib): one line, not a traceback
+            return _internal_error(e)
     except KeyboardInterrupt:
         return _error("interrupted by a signal; unfinished output files removed", 128 + signal.SIGINT)
     except _Terminated as t:

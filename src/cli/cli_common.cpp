@@ -11,6 +11,7 @@
 namespace certgrasp::cli {
 
 void ModelOptions::add_to(CLI::App& app, bool object_required) {
+  this->app = &app;
   auto* m = app.add_option("--mesh", mesh, "object mesh (OFF, OBJ, PLY, STL)");
   auto* c = app.add_option("--cloud", cloud, "object as a point cloud with normals (PLY with nx ny nz, or x y z nx ny nz text)");
   m->excludes(c);
@@ -32,6 +33,40 @@ void ModelOptions::add_to(CLI::App& app, bool object_required) {
       ->capture_default_str();
   app.add_option("--rho", rho, "torque scale (length unit of the mesh) or 'auto'")->capture_default_str();
   app.add_option("--center", center, "reference point x,y,z (default: exact solid centroid)");
+}
+
+const std::vector<std::string>& ModelOptions::option_names() {
+  static const std::vector<std::string> names{
+      "--mesh",  "--cloud",      "--neighbours", "--cloud-normals", "--points",         "--model", "--mu",
+      "--edges", "--mu-torsion", "--J",          "--K",             "--linearisation", "--rho",   "--center"};
+  return names;
+}
+
+void ModelOptions::refuse_options_that_do_not_apply() const {
+  if (cloud.empty()) {
+    refuse_if_given(*app, "--neighbours", "it is an option of point clouds (--cloud)");
+    refuse_if_given(*app, "--cloud-normals", "it is an option of point clouds (--cloud)");
+  } else {
+    refuse_if_given(*app, "--points", "the contact points of a point cloud are its points");
+  }
+  switch (parse_contact_type(model)) {
+    case ContactType::hard:
+      refuse_if_given(*app, "--mu-torsion", "the hard model has no torsional friction (sfl and sfe have)");
+      refuse_if_given(*app, "--J", "J is a parameter of the sfe model");
+      refuse_if_given(*app, "--K", "K is a parameter of the sfe model");
+      break;
+    case ContactType::sfl:
+      refuse_if_given(*app, "--J", "J is a parameter of the sfe model");
+      refuse_if_given(*app, "--K", "K is a parameter of the sfe model");
+      break;
+    case ContactType::sfe:
+      refuse_if_given(*app, "--edges", "the sfe model's primitives are set by --J and --K");
+      break;
+  }
+}
+
+void refuse_if_given(const CLI::App& app, const std::string& option, const std::string& why) {
+  if (app.count(option) > 0) throw CLI::ValidationError(option + " does not apply: " + why);
 }
 
 int parse_int(const std::string& text, const std::string& field, long lo, long hi) {

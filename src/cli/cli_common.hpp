@@ -41,7 +41,15 @@ struct ModelOptions {
   std::string rho = "1";
   std::string center;
 
+  CLI::App* app = nullptr;  ///< the subcommand add_to added the options to
+
   void add_to(CLI::App& app, bool object_required);
+  /// Throws CLI::ValidationError (exit 1) for an option given that the object or the model does
+  /// not use: cloud options with --mesh, --points with --cloud, --edges with sfe, --mu-torsion
+  /// with hard, --J / --K with hard or sfl.
+  void refuse_options_that_do_not_apply() const;
+  /// The names of the options add_to declares (for a command that builds no model or object).
+  static const std::vector<std::string>& option_names();
   bool has_object() const { return !mesh.empty() || !cloud.empty(); }
   std::string object_path() const { return mesh.empty() ? cloud : mesh; }
   /// The model; `allow_sandwich` accepts --linearisation sandwich (quality) as the inner model.
@@ -49,6 +57,10 @@ struct ModelOptions {
   GraspObject object() const;
   Json to_json() const;
 };
+
+/// Throws CLI::ValidationError (exit 1, a bad command line) "OPTION does not apply: WHY" when the
+/// user gave `option` to `app` (whatever its value: an option left out keeps its default).
+void refuse_if_given(const CLI::App& app, const std::string& option, const std::string& why);
 
 int parse_int(const std::string& text, const std::string& field, long lo, long hi);
 std::vector<int> parse_index_list(const std::string& text, const std::string& field);

@@ -53,6 +53,9 @@ std::string status_word(const SynthesizedGrasp& g) {
 int run(const GraspOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   if (o.fingers.empty()) throw InputError("fingers", "", "--fingers N is required");
+  o.model.refuse_options_that_do_not_apply();
+  if (parse_int(o.best, "best", 1, 1000000) == 1)
+    refuse_if_given(*o.model.app, "--min-spacing", "it is the distance between returned grasps and --best is 1");
   const ContactModel model = o.model.contact_model();
   const GraspObject object = o.model.object();
   SynthesisSettings s{.model = model, .fingers = parse_int(o.fingers, "fingers", 2, 1000000)};

@@ -90,6 +90,11 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
 }
 
 int run(const IcrOptions& o) {
+  o.model.refuse_options_that_do_not_apply();
+  if (o.contacts != "auto")
+    for (const char* name : {"--fingers", "--seed", "--restarts"})
+      refuse_if_given(*o.model.app, name, "it sets the synthesis of the starting grasp, which runs only with "
+                                          "--contacts auto");
   if (o.alpha.empty() == o.qr.empty()) throw InputError("icr", "", "give exactly one of --alpha A or --qr Q");
   if (o.out.empty()) throw InputError("out", "", "--out RESULT.json is required ('-' for stdout)");
   const Arithmetic arith = parse_arithmetic(o.arith);

@@ -87,12 +87,20 @@ int run(const QualityOptions& o) {
   const bool from_mesh = o.model.has_object();
   if (from_mesh == !o.wrenches.empty())
     throw InputError("quality", "", "give exactly one of --wrenches FILE, --mesh FILE or --cloud FILE");
+  if (from_mesh) {
+    o.model.refuse_options_that_do_not_apply();
+  } else {
+    std::vector<std::string> grasp_options = ModelOptions::option_names();
+    grasp_options.insert(grasp_options.end(), {"--contacts", "--kappa", "--normal-uncertainty"});
+    for (const auto& name : grasp_options)
+      refuse_if_given(*o.model.app, name,
+                      "it describes a grasp on an object (--mesh or --cloud); a wrench file is its own contact "
+                      "model");
+  }
   Uncertainty u;
   u.kappa = parse_rational(o.kappa, "kappa");
   u.theta_degrees = parse_rational(o.theta, "normal-uncertainty");
   u.validate();
-  if (!from_mesh && u.friction_changes())
-    throw InputError("normal-uncertainty", o.theta, "uncertainty needs a grasp on an object (--mesh or --cloud)");
   Json out;
   out["arithmetic"] = to_string(arith);
   const auto t0 = std::chrono::steady_clock::now();

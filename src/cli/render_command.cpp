@@ -1,10 +1,16 @@
 // certgrasp render: a PNG of a RESULT.json (regions in colour, starting contacts marked). This
-// file checks the options, then replaces the process by Debian's python3 running the renderer of
-// the Python package (`python3 -m certgrasp.render`, python/certgrasp/render.py), which reads
+// file checks the options and that the interpreter imports the package (check_helper), then
+// replaces the process by Debian's python3 running the renderer of the Python package (`python3 -m certgrasp.render`, python/certgrasp/render.py), which reads
 // RESULT.json through the library's reader, rebuilds the object and writes the PNG atomically.
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -34,6 +40,14 @@ namespace fs = std::filesystem;
 /// Exit code when python3, matplotlib or the Python package is missing (documented in the README).
 constexpr int kMissingTool = 5;
 
+/// The longest title in characters (Unicode code points): longer ones do not fit a picture of at
+/// most 8000 pixels, and matplotlib fails to draw the title's bitmap from about 2,000 characters on.
+/// The limit of python/certgrasp/render.py's MAX_TITLE_CHARACTERS.
+constexpr std::size_t kMaxTitleCharacters = 500;
+
+/// How long the helper's check (check_helper) may take.
+constexpr int kHelperCheckSeconds = 60;
+
 struct RenderOptions {
   std::string result;
   std::string png;
@@ -46,6 +60,7 @@ struct RenderOptions {
   bool no_legend = false;
   std::string python = CERTGRASP_RENDER_PYTHON;
   bool quiet = false;
+  const CLI::App* app = nullptr;  ///< the subcommand, for the options the user gave
 };
 
 /// The subcommand ends with `code` and the one-line message (after "certgrasp: error: ").
@@ -97,6 +112,87 @@ std::pair<int, int> parse_size(const std::string& text) {
   return {parse_int(text.substr(0, x), "size", 64, 8000), parse_int(text.substr(x + 1), "size", 64, 8000)};
 }
 
+/// The number of Unicode code points of UTF-8 text (bytes that do not continue a sequence).
+std::size_t code_points(const std::string& text) {
+  std::size_t n = 0;
+  for (unsigned char c : text) n += (c & 0xC0) != 0x80;
+  return n;
+}
+
+/// One line of at most 200 characters of what a program printed: its last non-empty line.
+std::string last_line(const std::string& output) {
+  std::string line, last;
+  for (char c : output + "\n") {
+    if (c == '\n') {
+      if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
+      line.clear();
+    } else {
+      line += static_cast<unsigned char>(c) < 0x20 ? ' ' : c;
+    }
+  }
+  return last.size() > 200 ? last.substr(0, 200) + "..." : last;
+}
+
+/// Runs `python -c "import certgrasp.render; print(...)"` (PYTHONPATH already set) and throws
+/// ToolExit(kMissingTool) unless it prints the expected line and exits 0: a program that is not
+/// a Python able to import the package (a wrong --python, a Python without the extension) is
+/// reported here as a missing helper instead of ending `certgrasp render` with its own exit code
+/// after the exec.
+void check_helper(const std::string& python) {
+  static const std::string kAnswer = "certgrasp.render importable";
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) throw ToolExit(kMissingTool, std::string("pipe: ") + std::strerror(errno));
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], STDERR_FILENO);
+  std::vector<std::string> args{python, "-c", "import certgrasp.render; print('" + kAnswer + "')"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int spawned = ::posix_spawnp(&pid, python.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(fds[1]);
+  if (spawned != 0) {
+    ::close(fds[0]);
+    throw ToolExit(kMissingTool, "cannot run " + python + ": " + std::strerror(spawned));
+  }
+  // Read what it prints (at most 64 KiB) until it closes its output or the time is up.
+  std::string output;
+  bool timed_out = false;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(kHelperCheckSeconds);
+  for (char buf[4096];;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    pollfd p{fds[0], POLLIN, 0};
+    const int ready = left.count() > 0 ? ::poll(&p, 1, static_cast<int>(left.count())) : 0;
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready <= 0 || output.size() > 65536) {
+      timed_out = ready == 0;
+      ::kill(pid, SIGKILL);
+      break;
+    }
+    const ssize_t got = ::read(fds[0], buf, sizeof buf);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) break;
+    output.append(buf, static_cast<std::size_t>(got));
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && output.find(kAnswer + "\n") != std::string::npos) return;
+  std::string how = timed_out ? "did not answer within " + std::to_string(kHelperCheckSeconds) + " s"
+                    : WIFSIGNALED(status) ? "was ended by signal " + std::to_string(WTERMSIG(status))
+                    : WEXITSTATUS(status) != 0 ? "exited with status " + std::to_string(WEXITSTATUS(status))
+                                               : "did not print what a Python would";
+  const std::string said = last_line(output);
+  throw ToolExit(kMissingTool, python + " is not a Python that can import the package certgrasp (the check `" +
+                                   python + " -c 'import certgrasp.render'` " + how +
+                                   (said.empty() ? "" : ": " + said) + ")");
+}
+
 std::string degrees_text(double d) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", d);
@@ -109,6 +205,9 @@ int run(const RenderOptions& o) {
   std::optional<double> elev, azim;
   if (!o.elev.empty()) elev = parse_degrees(o.elev, "elev", 90);
   if (!o.azim.empty()) azim = parse_degrees(o.azim, "azim", 360);
+  if (code_points(o.title) > kMaxTitleCharacters)
+    throw InputError("title", std::to_string(code_points(o.title)) + " characters",
+                     "at most " + std::to_string(kMaxTitleCharacters) + " characters fit a picture");
   if (o.views != "auto" && o.views != "1" && o.views != "2")
     throw InputError("views", o.views, "must be auto, 1 or 2");
   if (o.regions != "certified" && o.regions != "nominal" && o.regions != "maximal")
@@ -121,7 +220,9 @@ int run(const RenderOptions& o) {
   // Values as --option=VALUE and the result after "--": any text (a leading '-' included) is data.
   std::vector<std::string> args{o.python, "-m", "certgrasp.render", "--png=" + o.png,
                                 "--size=" + std::to_string(width) + "x" + std::to_string(height),
-                                "--views=" + o.views, "--regions=" + o.regions};
+                                "--views=" + o.views};
+  // Only when given: the renderer refuses it for a result that has no regions (grasp).
+  if (o.app->count("--regions") > 0) args.push_back("--regions=" + o.regions);
   if (elev) args.push_back("--elev=" + degrees_text(*elev));
   if (azim) args.push_back("--azim=" + degrees_text(*azim));
   if (!o.mesh.empty()) args.push_back("--mesh=" + o.mesh);
@@ -136,6 +237,7 @@ int run(const RenderOptions& o) {
   const std::string python_path = package_dir + (old_path && *old_path ? ":" + std::string(old_path) : "");
   if (::setenv("PYTHONPATH", python_path.c_str(), 1) != 0)
     throw InternalError(std::string("setenv PYTHONPATH: ") + std::strerror(errno));
+  check_helper(o.python);
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -179,10 +281,13 @@ void register_render(CLI::App& app, int& result) {
   auto* m = sub->add_option("--mesh", opts->mesh, "the object mesh (default: the path in RESULT.json)");
   auto* c = sub->add_option("--cloud", opts->cloud, "the object point cloud (default: the path in RESULT.json)");
   m->excludes(c);
-  sub->add_option("--title", opts->title, "title line (default: object, model, mu, Q_s and Q_r)");
+  sub->add_option("--title", opts->title,
+                  "title line, at most " + std::to_string(kMaxTitleCharacters) +
+                      " characters (default: object, model, mu, Q_s and Q_r)");
   sub->add_flag("--no-legend", opts->no_legend, "no legend");
   sub->add_option("--python", opts->python, "the Python interpreter with matplotlib")->capture_default_str();
   sub->add_flag("--quiet,-q", opts->quiet, "no summary on stderr");
+  opts->app = sub;
   sub->callback([opts, &result]() {
     try {
       result = run(*opts);
