@@ -15,6 +15,7 @@
 #include <pybind11/stl.h>
 
 #include <climits>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <sstream>
@@ -178,6 +179,11 @@ std::vector<cg::Vec3<double>> to_vec3_list(py::handle h, const std::string& fiel
 cg::Mesh mesh_from_arrays(py::handle vertices, py::handle faces) {
   cg::Mesh mesh;
   mesh.vertices = to_vec3_list(vertices, "vertices");
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
+    for (double x : mesh.vertices[i])
+      if (!std::isfinite(x))
+        throw cg::InputError("vertices", cg::format_double(x),
+                             "vertex " + std::to_string(i) + " has a non-finite coordinate");
   py::array f = py::array::ensure(faces);
   if (!f || f.ndim() != 2 || f.shape(1) != 3 || (f.size() > 0 && f.dtype().kind() != 'i' && f.dtype().kind() != 'u'))
     throw cg::InputError("faces", "", "expected an n x 3 array of integer vertex indices");
@@ -258,7 +264,20 @@ struct Wrenches {
 cg::WrenchSet<Exact> to_exact_wrenches(py::handle h, py::handle contact_of = py::none()) {
   if (py::isinstance<Wrenches>(h)) return h.cast<const Wrenches&>().as_exact();
   std::vector<int> contacts;
-  if (!contact_of.is_none()) contacts = contact_of.cast<std::vector<int>>();
+  if (!contact_of.is_none()) {
+    if (py::isinstance<py::str>(contact_of) || !py::isinstance<py::sequence>(contact_of))
+      throw cg::InputError("contact_of", "", "expected one contact index per wrench");
+    for (py::handle c : py::reinterpret_borrow<py::sequence>(contact_of)) {
+      if (PyBool_Check(c.ptr()) || !PyIndex_Check(c.ptr()))
+        throw cg::InputError("contact_of", py::str(c).cast<std::string>(), "contact indices are integers");
+      const py::int_ i(py::reinterpret_borrow<py::object>(c));
+      int overflow = 0;
+      const long long v = PyLong_AsLongLongAndOverflow(i.ptr(), &overflow);
+      if (overflow != 0 || v < INT_MIN || v > INT_MAX)
+        throw cg::InputError("contact_of", py::str(c).cast<std::string>(), "contact index out of range");
+      contacts.push_back(static_cast<int>(v));
+    }
+  }
   cg::WrenchSet<Exact> out;
   auto add = [&](const cg::Wrench<Exact>& w) {
     const std::size_t k = out.size();
@@ -747,11 +766,21 @@ PYBIND11_MODULE(_certgrasp, m) {
       [](const std::string& path, const cg::Mesh& mesh, py::object face_colors, py::object vertex_colors) {
         auto colors = [](py::object h, const char* field) {
           std::vector<std::array<unsigned char, 3>> out;
-          auto a = py::array_t<unsigned char, py::array::c_style | py::array::forcecast>::ensure(h);
-          if (!a || a.ndim() != 2 || a.shape(1) != 3)
-            throw cg::InputError(field, "", "expected an n x 3 array of uint8 colours");
+          // Integers 0..255 only: a cast to uint8 would wrap 256 to 0 and truncate 0.5 to 0.
+          const py::array raw = py::array::ensure(h);
+          if (!raw || raw.ndim() != 2 || raw.shape(1) != 3 ||
+              (raw.size() > 0 && raw.dtype().kind() != 'i' && raw.dtype().kind() != 'u'))
+            throw cg::InputError(field, "", "expected an n x 3 array of integer colours 0..255");
+          auto a = py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(raw);
           auto r = a.unchecked<2>();
-          for (py::ssize_t i = 0; i < a.shape(0); ++i) out.push_back({r(i, 0), r(i, 1), r(i, 2)});
+          for (py::ssize_t i = 0; i < a.shape(0); ++i) {
+            for (int k = 0; k < 3; ++k)
+              if (r(i, k) < 0 || r(i, k) > 255)
+                throw cg::InputError(field, std::to_string(r(i, k)),
+                                     "row " + std::to_string(i) + " has a colour component outside 0..255");
+            out.push_back({static_cast<unsigned char>(r(i, 0)), static_cast<unsigned char>(r(i, 1)),
+                           static_cast<unsigned char>(r(i, 2))});
+          }
           return out;
         };
         std::optional<std::vector<std::array<unsigned char, 3>>> fc, vc;
@@ -911,22 +940,35 @@ PYBIND11_MODULE(_certgrasp, m) {
       "Soft finger, elliptic model (SFE): mu, mu_e, J points per latitude, K latitudes ((2K-1)J + 2 primitives).");
   m.def(
       "contact_model",
-      [](const std::string& type, py::object mu, int edges, py::object mu_torsion, int J, int K, const std::string& lin) {
+      [](const std::string& type, py::object mu, std::optional<int> edges, py::object mu_torsion,
+         std::optional<int> J, std::optional<int> K, const std::string& lin) {
         const Exact m_ = to_exact(mu, "mu");
+        const cg::ContactType t = cg::parse_contact_type(type);
         auto torsion = [&] {
           if (mu_torsion.is_none()) throw cg::InputError("mu_torsion", "", "soft-finger models need mu_torsion");
           return to_exact(mu_torsion, "mu_torsion");
         };
-        switch (cg::parse_contact_type(type)) {
-          case cg::ContactType::hard: return cg::ContactModel::hard(m_, edges, linearisation(lin));
-          case cg::ContactType::sfl: return cg::ContactModel::sfl(m_, torsion(), edges, linearisation(lin));
-          case cg::ContactType::sfe: return cg::ContactModel::sfe(m_, torsion(), J, K, linearisation(lin));
+        // A parameter the model does not use is refused, not ignored.
+        auto unused = [&](const char* name, bool given) {
+          if (given)
+            throw cg::InputError(name, "", std::string("is not a parameter of the ") + cg::to_string(t) + " model");
+        };
+        unused("mu_torsion", t == cg::ContactType::hard && !mu_torsion.is_none());
+        unused("edges", t == cg::ContactType::sfe && edges.has_value());
+        unused("J", t != cg::ContactType::sfe && J.has_value());
+        unused("K", t != cg::ContactType::sfe && K.has_value());
+        switch (t) {
+          case cg::ContactType::hard: return cg::ContactModel::hard(m_, edges.value_or(8), linearisation(lin));
+          case cg::ContactType::sfl: return cg::ContactModel::sfl(m_, torsion(), edges.value_or(8), linearisation(lin));
+          case cg::ContactType::sfe: return cg::ContactModel::sfe(m_, torsion(), J.value_or(8), K.value_or(3), linearisation(lin));
         }
         throw cg::InternalError("unknown contact type");
       },
-      py::arg("type"), py::arg("mu"), py::arg("edges") = 8, py::arg("mu_torsion") = py::none(), py::arg("J") = 8,
-      py::arg("K") = 3, py::arg("linearisation") = "inner",
-      "The model named as on the command line: type 'hard', 'sfl' or 'sfe' with the CLI's options.");
+      py::arg("type"), py::arg("mu"), py::arg("edges") = py::none(), py::arg("mu_torsion") = py::none(),
+      py::arg("J") = py::none(), py::arg("K") = py::none(), py::arg("linearisation") = "inner",
+      "The model named as on the command line: type 'hard', 'sfl' or 'sfe' with the CLI's options (edges 8, J 8, "
+      "K 3 unless given); a parameter the model does not use (mu_torsion for hard, edges for sfe, J and K for hard "
+      "and sfl) raises InputError.");
 
   // Wrenches and quality.
   py::class_<Wrenches>(m, "Wrenches",

@@ -355,6 +355,113 @@ class ErrorTest(unittest.TestCase):
             certgrasp.object_from_arrays(np.eye(3), np.array([[0, 1, 2]]))
 
 
+class UserErrorTest(unittest.TestCase):
+    """A mistake in the arguments is a certgrasp.InputError / FileError carrying the offending data,
+    never an InternalError or another RuntimeError, and never silently ignored (each was a finding:
+    docs/robustness.md, section "User errors and exit codes")."""
+
+    CUBE = os.path.join(SOURCE_DIR, "data", "cube.off")
+
+    def assert_input_error(self, call, field, *fragments):
+        with self.assertRaises(certgrasp.InputError) as e:
+            call()
+        self.assertEqual(e.exception.field, field, str(e.exception))
+        for f in fragments:
+            self.assertIn(f, str(e.exception))
+        return e.exception
+
+    def test_write_ply_colours_that_do_not_fit_the_mesh(self):
+        mesh = certgrasp.read_mesh(self.CUBE)  # 8 vertices, 12 faces
+        with tempfile.TemporaryDirectory() as d:
+            p = os.path.join(d, "never.ply")
+            e = self.assert_input_error(lambda: certgrasp.write_ply(p, mesh, face_colors=np.zeros((3, 3), dtype=np.uint8)),
+                                        "face colours", "one colour per face is needed: there are 12 faces")
+            self.assertEqual(e.value, "3 colours")
+            # np.zeros((3, 3)) is float64: refused for its type before its count
+            self.assert_input_error(lambda: certgrasp.write_ply(p, mesh, face_colors=np.zeros((3, 3))),
+                                    "face_colors", "integer colours 0..255")
+            self.assert_input_error(lambda: certgrasp.write_ply(p, mesh, vertex_colors=[[1, 2, 3]] * 2),
+                                    "vertex colours", "there are 8 vertices")
+            self.assert_input_error(lambda: certgrasp.write_ply(p, mesh, face_colors=np.full((12, 3), 0.5)),
+                                    "face_colors", "integer colours 0..255")  # was truncated to 0
+            e = self.assert_input_error(lambda: certgrasp.write_ply(p, mesh, face_colors=np.full((12, 3), 256)),
+                                        "face_colors", "row 0 has a colour component outside 0..255")  # was 0
+            self.assertEqual(e.value, "256")
+            self.assertEqual(os.listdir(d), [])
+            certgrasp.write_ply(p, mesh, face_colors=np.full((12, 3), 255), vertex_colors=[[0, 0, 0]] * 8)
+            self.assertEqual(certgrasp.read_mesh(p).num_faces, 12)
+
+    def test_mesh_with_a_non_finite_vertex(self):
+        for x in (float("nan"), float("inf")):
+            self.assert_input_error(lambda: certgrasp.Mesh([[0, 0, 0], [1, 0, x], [0, 1, 0]], [[0, 1, 2]]),
+                                    "vertices", "vertex 1 has a non-finite coordinate")
+
+    def test_contact_model_refuses_parameters_the_model_does_not_use(self):
+        self.assert_input_error(lambda: certgrasp.contact_model("hard", "1/2", mu_torsion="1/5"), "mu_torsion",
+                                "is not a parameter of the hard model")
+        self.assert_input_error(lambda: certgrasp.contact_model("sfe", "1/2", mu_torsion="1/5", edges=6), "edges",
+                                "is not a parameter of the sfe model")
+        self.assert_input_error(lambda: certgrasp.contact_model("sfl", "1/2", mu_torsion="1/5", J=4), "J")
+        self.assert_input_error(lambda: certgrasp.contact_model("hard", "1/2", K=2), "K")
+        sfe = certgrasp.contact_model("sfe", "1/2", mu_torsion="1/5", J=4, K=2)
+        self.assertEqual(repr(sfe), repr(certgrasp.soft_finger_elliptic("1/2", "1/5", J=4, K=2)))
+        self.assertEqual(repr(certgrasp.contact_model("sfe", "1/2", mu_torsion="1/5")),
+                         repr(certgrasp.soft_finger_elliptic("1/2", "1/5")))
+        self.assertEqual(certgrasp.contact_model("hard", "1/2").edges, 8)
+
+    def test_contact_of_out_of_range(self):
+        for bad in (2 ** 40, 2 ** 70):
+            self.assert_input_error(lambda: certgrasp.Wrenches(np.eye(6), contact_of=[bad] * 6), "contact_of",
+                                    "contact index out of range")
+        self.assert_input_error(lambda: certgrasp.Wrenches(np.eye(6), contact_of=[0.5] * 6), "contact_of")
+        self.assertEqual(certgrasp.Wrenches(np.eye(6), contact_of=np.arange(6)).num_contacts, 6)
+
+    def test_cross_check_tolerance(self):
+        for bad in (float("nan"), float("inf"), -1.0):
+            self.assert_input_error(lambda: certgrasp.cross_check(cross_polytope(), relative_tolerance=bad),
+                                    "relative tolerance", "must be a finite number >= 0")
+
+    def test_icr_negative_threads(self):
+        obj = certgrasp.load_object(self.CUBE)
+        self.assert_input_error(
+            lambda: certgrasp.independent_contact_regions(obj, [8, 10, 0, 2, 4, 6], certgrasp.hard_finger("1/2"),
+                                                          alpha="1/2", threads=-1),
+            "threads", "must be >= 0")
+
+    def test_result_file_values_that_are_no_point_index(self):
+        base = {"command": "icr", "mesh": self.CUBE, "contacts": [8, 10, 0, 2, 4, 6],
+                "regions": [[8], [10], [0], [2], [4], [6]]}
+        cases = [
+            (dict(base, contacts=[2 ** 32 + 8, 10, 0, 2, 4, 6]), "4294967304, which is no point index"),  # was 8
+            (dict(base, regions=[[2 ** 32]]), "regions[0] holds 4294967296"),  # was 0
+            (dict(base, center=["0", "0"]), "center is not three exact numbers"),  # was ignored
+            (dict(base, center="0,0,0"), "center is not three exact numbers"),
+            (dict(base, num_points=-1), "num_points is not a number of points"),
+            (dict(base, num_points=2 ** 63), "num_points is not a number of points"),
+        ]
+        with tempfile.TemporaryDirectory() as d:
+            p = os.path.join(d, "r.json")
+            for doc, fragment in cases:
+                with open(p, "w") as f:
+                    json.dump(doc, f)
+                with self.assertRaises(certgrasp.FileError) as e:
+                    certgrasp.read_result_file(p)
+                self.assertIn(fragment, str(e.exception))
+                self.assertEqual(e.exception.path, p)
+
+    @unittest.skipUnless(__import__("importlib").util.find_spec("matplotlib"), "matplotlib not importable")
+    def test_render_title_is_limited(self):
+        from certgrasp import render
+
+        scene = {"kind": "faces", "vertices": np.eye(3), "faces": [[0, 1, 2]]}
+        with tempfile.TemporaryDirectory() as d:
+            p = os.path.join(d, "never.png")
+            with self.assertRaises(render.SceneError) as e:
+                render.render_scene(scene, p, elev=30, azim=-60, size=(64, 64), title="a" * 100000)
+            self.assertIn("title: at most 500 characters fit a picture (got 100000)", str(e.exception))
+            self.assertEqual(os.listdir(d), [])
+
+
 class ReadmeExampleTest(unittest.TestCase):
     def test_python_readme_example(self):
         with open(os.path.join(SOURCE_DIR, "python", "README.md")) as f:
