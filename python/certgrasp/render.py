@@ -528,6 +528,15 @@ def _error(message, code):
     return code
 
 
+def _interrupted(e):
+    """Whether a KeyboardInterrupt is in the chain of causes of exception `e`."""
+    while e is not None:
+        if isinstance(e, KeyboardInterrupt):
+            return True
+        e = e.__cause__ or e.__context__
+    return False
+
+
 def _internal_error(e):
     text = f"{type(e).__name__}: {e}".replace("\n", " ")
     print(f"certgrasp: internal error (please report): {text}", file=sys.stderr)
@@ -560,10 +569,14 @@ def main(argv=None):
     p.add_argument("--quiet", "-q", action="store_true", help="no summary on stderr")
     args = p.parse_args(argv)
     try:
+        # `certgrasp render` execs this program with these signals blocked: delivered from here on.
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM, signal.SIGHUP})
         try:
             _import_plotting()
             import certgrasp
         except ImportError as e:
+            if _interrupted(e):  # numpy turns a Ctrl-C during its import into an ImportError
+                raise KeyboardInterrupt from None
             return _error(f"render: {e}", EXIT_MISSING)
         try:
             scene = scene_from_result(args.result, args.regions, args.mesh, args.cloud)

@@ -243,8 +243,17 @@ int run(const RenderOptions& o) {
   argv.push_back(nullptr);
   std::cout.flush();
   std::cerr.flush();
+  // The signals wait, blocked across the exec, until the renderer's handlers are in place (its
+  // main unblocks them): a Ctrl-C while the interpreter starts and imports the package is then
+  // handled like a later one (exit 130, no file), not a traceback.
+  sigset_t signals;
+  sigemptyset(&signals);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&signals, sig);
+  ::sigprocmask(SIG_BLOCK, &signals, nullptr);
   ::execvp(argv[0], argv.data());  // returns only on failure
-  throw ToolExit(kMissingTool, "cannot run " + o.python + ": " + std::strerror(errno));
+  const int exec_error = errno;
+  ::sigprocmask(SIG_UNBLOCK, &signals, nullptr);
+  throw ToolExit(kMissingTool, "cannot run " + o.python + ": " + std::strerror(exec_error));
 }
 
 }  // namespace
