@@ -156,9 +156,9 @@ TEST_F(UserErrorCli, RenderTitleIsLimitedTo500Characters) {
 
 TEST_F(UserErrorCli, RenderRegionsOfAGraspResultAreRefused) {
   if (!matplotlib_importable()) GTEST_SKIP() << "matplotlib not importable by /usr/bin/python3";
-  const std::string grasp = path("grasp.json");
-  CliRun r = cli("grasp --mesh data/box.off --fingers 4 --mu 1/2 --restarts 1 -q --json > '" + grasp + "'");
+  CliRun r = cli("grasp --mesh data/box.off --fingers 4 --mu 1/2 --restarts 1 -q --json");
   ASSERT_EQ(r.code, 0) << r.err;
+  const std::string grasp = write("grasp.json", r.out);
   const std::string png = path("g.png");
   expect_refused("render '" + grasp + "' --png '" + png + "' --regions nominal", 2,
                  "regions: a result of grasp has no regions (got 'nominal')");
