@@ -750,8 +750,8 @@ TEST_F(CloudFiles, WritePlyWithVertexColours) {
   write_ply(p, m);
   EXPECT_FALSE(contains(slurp(p), "red"));
   std::vector<std::array<unsigned char, 3>> wrong(3);
-  EXPECT_THROW(write_ply(p, m, nullptr, &wrong), InternalError);
-  EXPECT_THROW(write_ply(p, m, &wrong, &vc), InternalError);
+  EXPECT_THROW(write_ply(p, m, nullptr, &wrong), InputError);  // a user error (was InternalError)
+  EXPECT_THROW(write_ply(p, m, &wrong, &vc), InputError);
 }
 
 }  // namespace
