@@ -60,6 +60,12 @@ public:
   using Error::Error;
 };
 
+/// The computation was stopped by its RunControl's token (run_control.hpp) before it finished.
+class Cancelled : public Error {
+public:
+  Cancelled() : Error("the computation was cancelled") {}
+};
+
 /// An internal invariant was violated: a bug in certgrasp, never a user error.
 class InternalError : public Error {
 public:

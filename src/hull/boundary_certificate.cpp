@@ -19,6 +19,7 @@
 #include "certgrasp/errors.hpp"
 #include "hull/integer_hyperplane.hpp"
 #include "numeric/scaled_double.hpp"
+#include "run_stage.hpp"
 
 namespace certgrasp::internal {
 
@@ -137,8 +138,9 @@ struct CertifiedFacet {
 class Certifier {
 public:
   Certifier(const std::vector<Wrench<Exact>>& points, const std::vector<ProposedSimplex>& proposed,
-            bool use_filters, FilterStats& stats)
-      : points_(points), ipts_(points), dpts_(points), use_filters_(use_filters), stats_(stats) {
+            bool use_filters, FilterStats& stats, const RunControl& control)
+      : points_(points), ipts_(points), dpts_(points), use_filters_(use_filters), stats_(stats),
+        stage_(control, "certificate", proposed.size()) {
     for (const ProposedSimplex& p : proposed) {
       Simplex s;
       s.v = p.vertices;
@@ -160,7 +162,9 @@ public:
           reason = "a proposed simplex does not have six distinct input points";
           return false;
         }
-    if (!certify_planes(reason)) return false;
+    const bool planes = certify_planes(reason);
+    stage_.finish(placed_);
+    if (!planes) return false;
     if (!certify_cycle(reason)) return false;
     hull.num_points = points_.size();
     hull.affine_rank = 6;  // a simplex of non-zero volume exists (checked in certify_cycle)
@@ -192,6 +196,7 @@ private:
         int facet = -1;
         std::vector<int> rest;
         for (int s : pending) {
+          stage_.step(placed_);
           if (facet < 0) {
             IntegerHyperplane h;
             if (!internal::hyperplane_if_independent(ipts_, simplices_[s].v, h)) {
@@ -205,11 +210,13 @@ private:
         }
         if (facet < 0) {
           // Every remaining simplex has zero volume: each must lie on a facet found elsewhere.
-          for (int s : rest)
+          for (int s : rest) {
+            stage_.step(placed_);
             if (!place_on_any(s)) {
               reason = "a zero-volume simplex lies on no certified facet";
               return false;
             }
+          }
           break;
         }
         pending.swap(rest);
@@ -267,6 +274,7 @@ private:
     for (int p : simplex.v)
       if (!facet.on[p]) return false;
     simplex.facet = f;
+    ++placed_;
     const int k = facet.normal_index;
     const int c = cofactor_sign(simplex.v, k);
     simplex.degenerate = c == 0;
@@ -408,6 +416,8 @@ private:
   DoublePoints dpts_;
   bool use_filters_;
   FilterStats& stats_;
+  RunStage stage_;
+  std::size_t placed_ = 0;  ///< simplices placed on a certified facet
   std::vector<Simplex> simplices_;
   std::vector<CertifiedFacet> facets_;
   std::map<std::array<mpz_class, 7>, int> index_;
@@ -416,9 +426,10 @@ private:
 }  // namespace
 
 bool certify_boundary(const std::vector<Wrench<Exact>>& points, const std::vector<ProposedSimplex>& simplices,
-                      bool use_filters, ConvexHull<Exact>& hull, std::string& reason, FilterStats& stats) {
+                      bool use_filters, ConvexHull<Exact>& hull, std::string& reason, FilterStats& stats,
+                      const RunControl& control) {
   hull = ConvexHull<Exact>{};
-  Certifier certifier(points, simplices, use_filters, stats);
+  Certifier certifier(points, simplices, use_filters, stats, control);
   if (certifier.run(hull, reason)) return true;
   hull = ConvexHull<Exact>{};
   return false;

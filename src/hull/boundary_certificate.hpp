@@ -33,7 +33,9 @@ struct ProposedSimplex {
 /// fills `hull` (rank 6, the distinct facets with exact incidence, canonical order) and returns
 /// true; otherwise returns false with `reason`. `use_filters`: signs are first evaluated in double
 /// or intervals with proven error bounds (counted in `stats`); false decides all in integers.
+/// `control` is polled per proposed simplex (stage "certificate"; throws Cancelled).
 bool certify_boundary(const std::vector<Wrench<Exact>>& points, const std::vector<ProposedSimplex>& simplices,
-                      bool use_filters, ConvexHull<Exact>& hull, std::string& reason, FilterStats& stats);
+                      bool use_filters, ConvexHull<Exact>& hull, std::string& reason, FilterStats& stats,
+                      const RunControl& control = {});
 
 }  // namespace certgrasp::internal

@@ -16,6 +16,7 @@
 #include "certgrasp/hull/convex_hull.hpp"
 #include "hull/boundary_certificate.hpp"
 #include "hull/integer_hyperplane.hpp"
+#include "run_stage.hpp"
 
 namespace certgrasp {
 
@@ -41,20 +42,23 @@ Kernel::Point_d to_cgal(const Wrench<Exact>& w) {
 }  // namespace
 
 template <>
-ConvexHull<Exact> convex_hull<Exact>(const std::vector<Wrench<Exact>>& points) {
+ConvexHull<Exact> convex_hull<Exact>(const std::vector<Wrench<Exact>>& points, const RunControl& control) {
   ConvexHull<Exact> hull;
   hull.num_points = points.size();
-  hull.affine_rank = internal::exact_affine_rank(points);
+  hull.affine_rank = internal::exact_affine_rank(points, control);
   if (hull.affine_rank < 6) return hull;
 
   Triangulation tri(6);
   Triangulation::Full_cell_handle hint;
+  internal::RunStage stage(control, "exact hull", points.size());
   for (int i = 0; i < static_cast<int>(points.size()); ++i) {
+    stage.step(static_cast<std::size_t>(i));
     const std::size_t before = tri.number_of_vertices();
     Triangulation::Vertex_handle v = tri.insert(to_cgal(points[i]), hint);
     if (tri.number_of_vertices() != before) v->data() = i;
     hint = v->full_cell();
   }
+  stage.finish(points.size());
   CERTGRASP_ASSERT(tri.current_dimension() == 6, "CGAL and the exact rank disagree on dimension");
 
   // The boundary simplices: the finite vertices of every infinite full cell. CGAL's answer is
@@ -77,7 +81,7 @@ ConvexHull<Exact> convex_hull<Exact>(const std::vector<Wrench<Exact>>& points) {
   }
   std::string reason;
   FilterStats unused;
-  if (!internal::certify_boundary(points, simplices, false, hull, reason, unused))
+  if (!internal::certify_boundary(points, simplices, false, hull, reason, unused, control))
     throw InternalError("exact hull: CGAL's boundary failed the completeness certificate: " + reason);
   return hull;
 }
@@ -91,10 +95,10 @@ void sort_facets(ConvexHull<Exact>& hull) {
 }
 
 ConvexHull<Exact> certified_convex_hull(const std::vector<Wrench<Exact>>& points, Arithmetic mode,
-                                        FilterStats* stats) {
+                                        FilterStats* stats, const RunControl& control) {
   switch (mode) {
-    case Arithmetic::exact: return convex_hull<Exact>(points);
-    case Arithmetic::filtered: return filtered_convex_hull(points, stats);
+    case Arithmetic::exact: return convex_hull<Exact>(points, control);
+    case Arithmetic::filtered: return filtered_convex_hull(points, stats, control);
     case Arithmetic::floating: break;
   }
   throw InternalError("certified_convex_hull: the float mode is not certified");

@@ -23,7 +23,7 @@ namespace {
 
 /// qhull's triangulated boundary of the wrenches rounded to double, or false with the reason.
 bool qhull_simplices(const std::vector<Wrench<Exact>>& points, std::vector<internal::ProposedSimplex>& out,
-                     std::string& reason) {
+                     std::string& reason, const RunControl& control) {
   std::vector<coordT> coords(points.size() * 6);
   for (std::size_t p = 0; p < points.size(); ++p) {
     for (int i = 0; i < 6; ++i) {
@@ -34,12 +34,14 @@ bool qhull_simplices(const std::vector<Wrench<Exact>>& points, std::vector<inter
       }
     }
   }
-  internal::MessageStream messages;
+  internal::MessageStream messages(control);
   internal::QhullRun run(messages.file());
   qhT* qh = run.get();
-  char command[] = "qhull Qt";
-  const int exitcode = qh_new_qhull(qh, 6, static_cast<int>(points.size()), coords.data(), False, command,
+  messages.watch(qh);
+  std::string command = std::string("qhull Qt") + messages.options();
+  const int exitcode = qh_new_qhull(qh, 6, static_cast<int>(points.size()), coords.data(), False, command.data(),
                                     nullptr, messages.file());
+  control.check();
   if (exitcode != 0) {
     reason = "qhull: " + internal::first_error_line(messages.text());
     return false;
@@ -66,7 +68,8 @@ bool qhull_simplices(const std::vector<Wrench<Exact>>& points, std::vector<inter
 
 }  // namespace
 
-ConvexHull<Exact> filtered_convex_hull(const std::vector<Wrench<Exact>>& points, FilterStats* stats) {
+ConvexHull<Exact> filtered_convex_hull(const std::vector<Wrench<Exact>>& points, FilterStats* stats,
+                                       const RunControl& control) {
   FilterStats local;
   FilterStats& s = stats ? *stats : local;
   ++s.hulls;
@@ -76,13 +79,13 @@ ConvexHull<Exact> filtered_convex_hull(const std::vector<Wrench<Exact>>& points,
   } else {
     std::vector<internal::ProposedSimplex> simplices;
     ConvexHull<Exact> hull;
-    if (qhull_simplices(points, simplices, reason) &&
-        internal::certify_boundary(points, simplices, true, hull, reason, s))
+    if (qhull_simplices(points, simplices, reason, control) &&
+        internal::certify_boundary(points, simplices, true, hull, reason, s, control))
       return hull;
   }
   ++s.hull_fallbacks;
   s.hull_fallback_reason = reason;
-  return convex_hull<Exact>(points);
+  return convex_hull<Exact>(points, control);
 }
 
 }  // namespace certgrasp

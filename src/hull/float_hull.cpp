@@ -71,7 +71,7 @@ int affine_rank<Float>(const std::vector<Wrench<Float>>& points) {
 }
 
 template <>
-ConvexHull<Float> convex_hull<Float>(const std::vector<Wrench<Float>>& points) {
+ConvexHull<Float> convex_hull<Float>(const std::vector<Wrench<Float>>& points, const RunControl& control) {
   ConvexHull<Float> hull;
   hull.num_points = points.size();
   hull.affine_rank = affine_rank<Float>(points);
@@ -81,12 +81,14 @@ ConvexHull<Float> convex_hull<Float>(const std::vector<Wrench<Float>>& points) {
   for (std::size_t p = 0; p < points.size(); ++p)
     for (int i = 0; i < 6; ++i) coords[6 * p + i] = points[p][i];
 
-  MessageStream messages;
+  MessageStream messages(control);
   QhullRun run(messages.file());
   qhT* qh = run.get();
-  char command[] = "qhull";
+  messages.watch(qh);
+  std::string command = std::string("qhull") + messages.options();
   const int exitcode = qh_new_qhull(qh, 6, static_cast<int>(points.size()), coords.data(), False,
-                                    command, nullptr, messages.file());
+                                    command.data(), nullptr, messages.file());
+  control.check();
   if (exitcode != 0) {
     const std::string text = messages.text();
     const std::string line = first_error_line(text);

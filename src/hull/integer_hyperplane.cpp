@@ -135,7 +135,7 @@ int side(const IntegerPoints& pts, std::size_t p, const IntegerHyperplane& h) {
   return sgn(s);
 }
 
-int exact_affine_rank(const std::vector<Wrench<Exact>>& points) {
+int exact_affine_rank(const std::vector<Wrench<Exact>>& points, const RunControl& control) {
   if (points.empty()) return -1;
   std::vector<std::array<Exact, 6>> rows;
   rows.reserve(points.size() - 1);
@@ -151,6 +151,7 @@ int exact_affine_rank(const std::vector<Wrench<Exact>>& points) {
     if (piv == rows.size()) continue;
     std::swap(rows[rank], rows[piv]);
     for (std::size_t r = rank + 1; r < rows.size(); ++r) {
+      control.check();
       if (rows[r][col] == 0) continue;
       Exact f = rows[r][col] / rows[rank][col];
       for (int j = col; j < 6; ++j) rows[r][j] -= f * rows[rank][j];

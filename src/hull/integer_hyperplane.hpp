@@ -5,6 +5,7 @@
 #include <array>
 #include <vector>
 
+#include "certgrasp/run_control.hpp"
 #include "certgrasp/wrench.hpp"
 
 namespace certgrasp::internal {
@@ -38,7 +39,8 @@ int determinant_sign(std::array<std::array<mpz_class, 6>, 6>& m);
 /// Sign of a.x - b for point p: +1 above, 0 on, -1 below.
 int side(const IntegerPoints& pts, std::size_t p, const IntegerHyperplane& h);
 
-/// Dimension of the affine hull of the points (0..6), -1 if empty. Exact rational elimination.
-int exact_affine_rank(const std::vector<Wrench<Exact>>& points);
+/// Dimension of the affine hull of the points (0..6), -1 if empty. Exact rational elimination,
+/// polling `control` per eliminated row (throws Cancelled).
+int exact_affine_rank(const std::vector<Wrench<Exact>>& points, const RunControl& control = {});
 
 }  // namespace certgrasp::internal

@@ -2,23 +2,42 @@
 // Shared by the float and the filtered hull engines: one reentrant qhull run that owns its qhT
 // and an in-memory stream for qhull's messages (the library never prints), and the reading of
 // qhull's error text.
+//
+// Cancellation: qhull has no callback, but with option 'TF1' it reports its progress on its
+// message stream after every point it adds. For a run with a cancellation token the stream is a
+// custom one (fopencookie) whose write function, on such a report, looks at the token and, when
+// a stop was requested, sets qhull's own 'TAn' limit (qh->STOPadd) so that qhull stops adding
+// points and returns; the caller then throws Cancelled. The reports change nothing in qhull's
+// computation and are not kept in the message text.
 
 #include <libqhull_r/qhull_ra.h>  // declares its functions extern "C" itself
 
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "certgrasp/errors.hpp"
+#include "certgrasp/run_control.hpp"
 
 namespace certgrasp::internal {
 
-/// An in-memory FILE* for qhull's messages (open_memstream), closed on scope exit.
+/// An in-memory FILE* for qhull's messages, closed on scope exit: open_memstream, or with a
+/// cancellation token a stream that also stops the qhull run (see the top of this file).
 class MessageStream {
 public:
-  MessageStream() : file_(open_memstream(&buffer_, &size_)) {
+  explicit MessageStream(const RunControl& control = {}) {
+    if (control.token) {
+      token_ = *control.token;
+      cookie_io_functions_t io{};
+      io.write = &MessageStream::write;
+      file_ = fopencookie(this, "w", io);
+      if (file_) std::setvbuf(file_, nullptr, _IONBF, 0);
+    } else {
+      file_ = open_memstream(&buffer_, &size_);
+    }
     if (!file_) throw HullError("float hull: cannot open an in-memory stream for qhull messages");
   }
   MessageStream(const MessageStream&) = delete;
@@ -28,16 +47,35 @@ public:
     std::free(buffer_);
   }
   FILE* file() const { return file_; }
-  /// Everything written so far.
+  /// The qhull options that make the stream see qhull's progress: "" without a token.
+  const char* options() const { return token_ ? " TF1" : ""; }
+  /// The run to stop when the token asks (set before qh_new_qhull).
+  void watch(qhT* qh) { qh_ = qh; }
+  /// Everything written so far (without the progress reports).
   std::string text() {
     std::fflush(file_);
+    if (token_) return cookie_text_;
     return buffer_ ? std::string(buffer_, size_) : std::string();
   }
 
 private:
+  static ssize_t write(void* cookie, const char* data, std::size_t size) {
+    auto* self = static_cast<MessageStream*>(cookie);
+    const std::string_view chunk(data, size);
+    if (chunk.starts_with("\nAt ") && chunk.find("qhull has created") != std::string_view::npos) {
+      if (self->qh_ && self->token_->stop_requested()) self->qh_->STOPadd = 1;  // stop before the next point
+    } else {
+      self->cookie_text_.append(chunk);
+    }
+    return static_cast<ssize_t>(size);
+  }
+
   char* buffer_ = nullptr;
   std::size_t size_ = 0;
   FILE* file_ = nullptr;
+  std::optional<CancellationToken> token_;
+  qhT* qh_ = nullptr;
+  std::string cookie_text_;
 };
 
 /// The line of qhull's output that states the error: the first line carrying an error code

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <mutex>
 #include <thread>
 
 #include "certgrasp/contact/primitive_wrenches.hpp"
@@ -37,13 +38,13 @@ Exact quality_squared_exact(const ClosureResult<T>& r) {
 template <class T>
 std::pair<ConvexHull<T>, WrenchSet<T>> start_hull(const GraspObject& object, const ContactModel& model,
                                                   const std::vector<int>& contacts, Arithmetic mode,
-                                                  FilterStats& stats) {
+                                                  FilterStats& stats, const RunControl& control) {
   WrenchSet<T> w = primitive_wrenches(object.contacts<T>(contacts), model, object.torque_frame<T>());
   if constexpr (is_exact_v<T>) {
-    ConvexHull<T> hull = certified_convex_hull(w.wrenches, mode, &stats);
+    ConvexHull<T> hull = certified_convex_hull(w.wrenches, mode, &stats, control);
     return {std::move(hull), std::move(w)};
   } else {
-    ConvexHull<T> hull = convex_hull(w.wrenches);
+    ConvexHull<T> hull = convex_hull(w.wrenches, control);
     return {std::move(hull), std::move(w)};
   }
 }
@@ -62,7 +63,7 @@ ClosureResult<T> closure_of(const ConvexHull<T>& hull, Arithmetic mode, FilterSt
 template <class T>
 RegionSet<T> region_set(const GraspObject& object, const IcrSettings& s, const ContactModel& model,
                         const std::string& kind, const std::string& not_certified_reason,
-                        const Exact& qr_squared, const Exact& dp, FilterStats& filter,
+                        const Exact& qr_squared, const Exact& dp, FilterStats& filter, const RunControl& control,
                         std::optional<std::pair<ConvexHull<T>, WrenchSet<T>>> given = {}) {
   RegionSet<T> rs;
   rs.kind = kind;
@@ -77,7 +78,8 @@ RegionSet<T> region_set(const GraspObject& object, const IcrSettings& s, const C
   rs.empty_reasons.assign(n, "");
   rs.stats.assign(n, {});
   auto t0 = Clock::now();
-  auto [hull, w] = given ? std::move(*given) : start_hull<T>(object, model, s.contacts, s.arithmetic, filter);
+  auto [hull, w] =
+      given ? std::move(*given) : start_hull<T>(object, model, s.contacts, s.arithmetic, filter, control);
   rs.start = closure_of(hull, s.arithmetic, filter);
   rs.seconds_hull = since(t0);
   if (!rs.start.force_closure()) {
@@ -93,7 +95,7 @@ RegionSet<T> region_set(const GraspObject& object, const IcrSettings& s, const C
     return rs;
   }
   t0 = Clock::now();
-  rs.zones = search_zones(hull, w, qr_squared, s.rule, Exact(dp / object.rho()));
+  rs.zones = search_zones(hull, w, qr_squared, s.rule, Exact(dp / object.rho()), control);
   rs.zones->use_filters = s.arithmetic == Arithmetic::filtered;
   rs.seconds_zones = since(t0);
   t0 = Clock::now();
@@ -104,13 +106,23 @@ RegionSet<T> region_set(const GraspObject& object, const IcrSettings& s, const C
                                              : std::max(1u, std::thread::hardware_concurrency()));
   std::vector<std::exception_ptr> errors(n);
   std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  // The workers' progress reports, one at a time and named after the family ("nominal region 2").
+  std::mutex progress_mutex;
+  RunControl worker_control = control;
+  if (control.progress)
+    worker_control.progress = [&](std::string_view stage, std::size_t done, std::size_t total) {
+      const std::lock_guard lock(progress_mutex);
+      control.progress(kind + " " + std::string(stage), done, total);
+    };
   auto work = [&] {
-    for (std::size_t i = next++; i < n; i = next++) {
+    for (std::size_t i = next++; i < n && !failed; i = next++) {
       try {
         rs.regions[i] = grow_region(object, model, *rs.zones, static_cast<int>(i), s.contacts[i], keep_start,
-                                    &rs.stats[i]);
+                                    &rs.stats[i], worker_control);
       } catch (...) {
         errors[i] = std::current_exception();
+        failed = true;
       }
     }
   };
@@ -132,7 +144,7 @@ RegionSet<T> region_set(const GraspObject& object, const IcrSettings& s, const C
 }  // namespace
 
 template <class T>
-IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSettings& s) {
+IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSettings& s, const RunControl& control) {
   s.uncertainty.validate();
   if (s.alpha.has_value() == s.qr.has_value())
     throw InputError("quality", "", "give exactly one of alpha (Q_r = alpha Q_s) or an absolute Q_r");
@@ -144,7 +156,7 @@ IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSet
   IcrResult<T> out;
   // Nominal start grasp: must be force closure.
   const auto t_hull = Clock::now();
-  auto nominal_hull = start_hull<T>(object, s.model, s.contacts, s.arithmetic, out.filter);
+  auto nominal_hull = start_hull<T>(object, s.model, s.contacts, s.arithmetic, out.filter, control);
   out.start = closure_of(nominal_hull.first, s.arithmetic, out.filter);
   const double nominal_hull_seconds = since(t_hull);
   if (!out.start.force_closure())
@@ -182,7 +194,7 @@ IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSet
       : u.any()            ? std::string("nominal regions ignore the declared uncertainty (the minimal ones are certified)")
                            : std::string();
   out.nominal = region_set<T>(object, s, s.model, "nominal", nominal_reason, out.qr_squared, Exact(0),
-                              out.filter, std::move(nominal_hull));
+                              out.filter, control, std::move(nominal_hull));
   out.nominal.seconds_hull += nominal_hull_seconds;
   if (!u.any()) return out;
 
@@ -211,19 +223,21 @@ IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSet
     const ContactModel m = s.model.linearisation() == Linearisation::inner ? *minimal_model(s.model, u)
                            : u.friction_changes()                          ? s.model.with_mu(*out.mu_min)
                                                                            : s.model;
-    out.minimal = region_set<T>(object, s, m, "minimal", base_reason, out.qr_squared, u.dp, out.filter);
+    out.minimal = region_set<T>(object, s, m, "minimal", base_reason, out.qr_squared, u.dp, out.filter, control);
   }
   if (sgn(u.theta_degrees) > 0 && out.mu_max) {
     out.maximal = region_set<T>(object, s, s.model.with_mu(*out.mu_max), "maximal",
                                 "maximal regions use mu_max, an optimistic bound: not certified", out.qr_squared,
-                                Exact(0), out.filter);
+                                Exact(0), out.filter, control);
   }
   return out;
 }
 
 template struct RegionSet<Exact>;
 template struct RegionSet<Float>;
-template IcrResult<Exact> independent_contact_regions<Exact>(const GraspObject&, const IcrSettings&);
-template IcrResult<Float> independent_contact_regions<Float>(const GraspObject&, const IcrSettings&);
+template IcrResult<Exact> independent_contact_regions<Exact>(const GraspObject&, const IcrSettings&,
+                                                             const RunControl&);
+template IcrResult<Float> independent_contact_regions<Float>(const GraspObject&, const IcrSettings&,
+                                                             const RunControl&);
 
 }  // namespace certgrasp

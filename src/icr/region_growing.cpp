@@ -9,6 +9,7 @@
 #include "certgrasp/errors.hpp"
 #include "contact/generator.hpp"
 #include "numeric/scaled_double.hpp"
+#include "run_stage.hpp"
 
 namespace certgrasp {
 
@@ -157,7 +158,7 @@ bool point_in_zone(const GraspObject& object, const ContactModel& model, const S
 template <class T>
 std::vector<int> grow_region(const GraspObject& object, const ContactModel& model,
                              const SearchZones<T>& zones, int contact, int start, bool keep_start,
-                             GrowthStats* stats) {
+                             GrowthStats* stats, const RunControl& control) {
   CERTGRASP_ASSERT(contact >= 0 && contact < static_cast<int>(zones.contacts.size()), "contact index");
   const std::size_t n = object.num_points();
   if (start < 0 || static_cast<std::size_t>(start) >= n)
@@ -187,6 +188,7 @@ std::vector<int> grow_region(const GraspObject& object, const ContactModel& mode
     }
     return passes_rule(zones, contact, point_wrenches<T>(object, model, s), &st.zone_tests);
   };
+  internal::RunStage stage(control, "region " + std::to_string(contact + 1), 0);
   std::vector<int> region;
   if (!keep_start) {
     ++st.points_tested;
@@ -208,12 +210,14 @@ std::vector<int> grow_region(const GraspObject& object, const ContactModel& mode
         continue;
       }
       ++st.points_tested;
+      stage.step(st.points_tested);
       if (passes(s)) {
         region.push_back(s);
         open.push_back(s);
       }
     }
   }
+  stage.finish(st.points_tested);
   return region;
 }
 
@@ -222,8 +226,10 @@ template std::vector<Wrench<Float>> point_wrenches<Float>(const GraspObject&, co
 template bool point_in_zone<Exact>(const GraspObject&, const ContactModel&, const SearchZones<Exact>&, int, int);
 template bool point_in_zone<Float>(const GraspObject&, const ContactModel&, const SearchZones<Float>&, int, int);
 template std::vector<int> grow_region<Exact>(const GraspObject&, const ContactModel&,
-                                             const SearchZones<Exact>&, int, int, bool, GrowthStats*);
+                                             const SearchZones<Exact>&, int, int, bool, GrowthStats*,
+                                             const RunControl&);
 template std::vector<int> grow_region<Float>(const GraspObject&, const ContactModel&,
-                                             const SearchZones<Float>&, int, int, bool, GrowthStats*);
+                                             const SearchZones<Float>&, int, int, bool, GrowthStats*,
+                                             const RunControl&);
 
 }  // namespace certgrasp

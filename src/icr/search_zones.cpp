@@ -12,7 +12,7 @@ namespace certgrasp {
 
 template <class T>
 SearchZones<T> search_zones(const ConvexHull<T>& hull, const WrenchSet<T>& w, const Exact& qr_squared,
-                            InclusionRule rule, const Exact& dp_over_rho) {
+                            InclusionRule rule, const Exact& dp_over_rho, const RunControl& control) {
   CERTGRASP_ASSERT(hull.affine_rank == 6, "search zones need a full-dimensional hull");
   SearchZones<T> z;
   z.qr_squared = qr_squared;
@@ -24,6 +24,7 @@ SearchZones<T> search_zones(const ConvexHull<T>& hull, const WrenchSet<T>& w, co
     z.position_term = to_double(dp_over_rho);
   }
   for (const auto& f : hull.facets) {
+    control.check();
     ZoneFacet<T> zf;
     zf.normal = f.normal;
     zf.offset = f.offset;
@@ -181,9 +182,9 @@ bool passes_rule(const SearchZones<T>& z, int contact, const std::vector<Wrench<
 }
 
 template SearchZones<Exact> search_zones<Exact>(const ConvexHull<Exact>&, const WrenchSet<Exact>&,
-                                                const Exact&, InclusionRule, const Exact&);
+                                                const Exact&, InclusionRule, const Exact&, const RunControl&);
 template SearchZones<Float> search_zones<Float>(const ConvexHull<Float>&, const WrenchSet<Float>&,
-                                                const Exact&, InclusionRule, const Exact&);
+                                                const Exact&, InclusionRule, const Exact&, const RunControl&);
 template bool in_zone_halfspace<Exact>(const SearchZones<Exact>&, int, const Wrench<Exact>&, ZoneTestCounters*);
 template bool in_zone_halfspace<Float>(const SearchZones<Float>&, int, const Wrench<Float>&, ZoneTestCounters*);
 template bool passes_rule<Exact>(const SearchZones<Exact>&, int, const std::vector<Wrench<Exact>>&,

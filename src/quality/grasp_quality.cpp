@@ -28,15 +28,16 @@ double QualitySide::quality() const { return exact_wrenches.size() > 0 ? exact.q
 namespace {
 
 QualitySide evaluate_side(const GraspObject& object, const std::vector<int>& contacts, const ContactModel& model,
-                          Arithmetic mode, FilterStats& stats) {
+                          Arithmetic mode, FilterStats& stats, const RunControl& control) {
   QualitySide side{model, {}, {}, {}, {}, {}};
   if (is_certified(mode)) {
     side.exact_wrenches =
         primitive_wrenches(object.contacts<Exact>(contacts), model, object.torque_frame<Exact>(), &side.generator);
-    side.exact = evaluate_closure(certified_convex_hull(side.exact_wrenches.wrenches, mode, &stats), mode, &stats);
+    side.exact =
+        evaluate_closure(certified_convex_hull(side.exact_wrenches.wrenches, mode, &stats, control), mode, &stats);
   } else {
     side.float_wrenches = primitive_wrenches(object.contacts<Float>(contacts), model, object.torque_frame<Float>());
-    side.floating = evaluate_closure(convex_hull(side.float_wrenches.wrenches));
+    side.floating = evaluate_closure(convex_hull(side.float_wrenches.wrenches, control));
   }
   return side;
 }
@@ -44,7 +45,7 @@ QualitySide evaluate_side(const GraspObject& object, const std::vector<int>& con
 }  // namespace
 
 GraspQuality grasp_quality(const GraspObject& object, const std::vector<int>& contacts,
-                           const GraspQualitySettings& s) {
+                           const GraspQualitySettings& s, const RunControl& control) {
   s.uncertainty.validate();
   if (sgn(s.uncertainty.dp) != 0)
     throw InputError("position-uncertainty", to_string(s.uncertainty.dp),
@@ -62,11 +63,11 @@ GraspQuality grasp_quality(const GraspObject& object, const std::vector<int>& co
     if (!m)
       throw GeometryError("the normal uncertainty of " + to_string(s.uncertainty.theta_degrees) +
                           " degrees leaves no friction (theta >= atan(mu / kappa)): nothing is certified");
-    out.inner = evaluate_side(object, contacts, *m, s.arithmetic, out.filter);
+    out.inner = evaluate_side(object, contacts, *m, s.arithmetic, out.filter, control);
   }
   if (want_outer)
     out.outer = evaluate_side(object, contacts, s.model.with_linearisation(Linearisation::outer), s.arithmetic,
-                              out.filter);
+                              out.filter, control);
 
   // Whichever side decides (both cannot: that would contradict Q_inner <= Q_outer).
   const Certifies by_inner =
@@ -94,14 +95,14 @@ ClosureStatus WrenchSetQuality::status() const { return is_certified(arithmetic)
 
 double WrenchSetQuality::quality() const { return is_certified(arithmetic) ? exact.quality : floating.quality; }
 
-WrenchSetQuality wrench_set_quality(const WrenchSet<Exact>& w, Arithmetic mode) {
+WrenchSetQuality wrench_set_quality(const WrenchSet<Exact>& w, Arithmetic mode, const RunControl& control) {
   WrenchSetQuality out;
   out.arithmetic = mode;
   out.wrenches = w.size();
   if (is_certified(mode))
-    out.exact = evaluate_closure(certified_convex_hull(w.wrenches, mode, &out.filter), mode, &out.filter);
+    out.exact = evaluate_closure(certified_convex_hull(w.wrenches, mode, &out.filter, control), mode, &out.filter);
   else
-    out.floating = evaluate_closure(convex_hull(convert_wrenches<Float>(w).wrenches));
+    out.floating = evaluate_closure(convex_hull(convert_wrenches<Float>(w).wrenches, control));
   out.certifies = certifies_wrench_set(out.status(), mode);
   return out;
 }

@@ -14,6 +14,7 @@
 
 #include "certgrasp/errors.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
+#include "run_stage.hpp"
 
 namespace certgrasp {
 
@@ -57,17 +58,20 @@ struct Counters {
 /// Float and exact evaluation of grasps with per-point wrench caches and a float score memo.
 class Evaluator {
 public:
-  Evaluator(const GraspObject& object, const ContactModel& model, Counters& counters)
+  Evaluator(const GraspObject& object, const ContactModel& model, Counters& counters, const RunControl& control)
       : object_(object), model_(model), counters_(counters),
         float_frame_(object.torque_frame<Float>()), exact_frame_(object.torque_frame<Exact>()),
         float_w_(object.num_points()), exact_w_(object.num_points()),
-        mu_scale_(object.num_points()) {}
+        mu_scale_(object.num_points()) {
+    control_.token = control.token;  // the many small hulls poll the token but report nothing
+  }
 
   /// The float score (grasp-order independent; memoised by the sorted indices).
   double score(const std::vector<int>& grasp) {
     std::vector<int> key = sorted(grasp);
     auto it = memo_.find(key);
     if (it != memo_.end()) return it->second;
+    control_.check();
     std::vector<Wrench<Float>> w;
     for (int p : key) {
       const auto& pw = float_wrenches(p);
@@ -105,14 +109,16 @@ public:
     std::vector<int> key = sorted(grasp);
     auto it = exact_memo_.find(key);
     if (it != exact_memo_.end()) return it->second;
+    control_.check();
     std::vector<Wrench<Exact>> w;
     for (int p : key) {
       const auto& pw = exact_wrenches(p);
       w.insert(w.end(), pw.begin(), pw.end());
     }
     ++counters_.exact_evaluations;
-    ClosureResult<Exact> r = evaluate_closure(certified_convex_hull(w, counters_.certification, &counters_.filter),
-                                              counters_.certification, &counters_.filter);
+    ClosureResult<Exact> r =
+        evaluate_closure(certified_convex_hull(w, counters_.certification, &counters_.filter, control_),
+                         counters_.certification, &counters_.filter);
     exact_memo_.emplace(std::move(key), r);
     return r;
   }
@@ -158,6 +164,7 @@ private:
   const GraspObject& object_;
   const ContactModel& model_;
   Counters& counters_;
+  RunControl control_;
   TorqueFrame<Float> float_frame_;
   TorqueFrame<Exact> exact_frame_;
   std::vector<std::optional<std::vector<Wrench<Float>>>> float_w_;
@@ -172,8 +179,10 @@ struct OutOfTime {};
 
 class Search {
 public:
-  Search(const GraspObject& object, const SynthesisSettings& s, const SynthesisProgress& progress)
-      : object_(object), settings_(s), progress_(progress), eval_(object, s.model, counters_),
+  Search(const GraspObject& object, const SynthesisSettings& s, const SynthesisProgress& progress,
+         const RunControl& control)
+      : object_(object), settings_(s), progress_(progress), control_(control),
+        eval_(object, s.model, counters_, control),
         rng_(s.seed), start_time_(Clock::now()) {
     if (!is_certified(s.certification))
       throw InputError("certification", to_string(s.certification), "grasps are certified in 'filtered' or 'exact'");
@@ -232,6 +241,7 @@ private:
   const GraspObject& object_;
   const SynthesisSettings& settings_;
   const SynthesisProgress& progress_;
+  const RunControl& control_;
   Counters counters_;
   Evaluator eval_;
   std::mt19937_64 rng_;
@@ -331,7 +341,9 @@ SynthesisResult Search::run() {
   std::vector<ClimbEnd> ends;
 
   // ---- search (float)
+  internal::RunStage climbs(control_, "climbs", static_cast<std::size_t>(s.restarts));
   for (int r = 0; r < s.restarts && !result.budget_exhausted; ++r) {
+    climbs.step(static_cast<std::size_t>(r));
     std::vector<int> g = (r == 0 && !s.initial.empty()) ? s.initial : random_start();
     ++result.restarts_done;
     try {
@@ -343,6 +355,7 @@ SynthesisResult Search::run() {
       if (current_score_ > kNegInf && current_score_ > 0) ends.push_back({g, current_score_, r});
     }
   }
+  climbs.finish(static_cast<std::size_t>(result.restarts_done));
 
   // ---- rank the climb end points
   std::vector<ClimbEnd> candidates;
@@ -491,7 +504,7 @@ SynthesisResult Search::run() {
 }  // namespace
 
 SynthesisResult synthesize(const GraspObject& object, const SynthesisSettings& settings,
-                           const SynthesisProgress& progress) {
+                           const SynthesisProgress& progress, const RunControl& control) {
   const SynthesisSettings& s = settings;
   if (s.model.linearisation() != Linearisation::inner)
     throw InputError("linearisation", to_string(s.model.linearisation()),
@@ -507,7 +520,7 @@ SynthesisResult synthesize(const GraspObject& object, const SynthesisSettings& s
   if (s.best < 1) throw InputError("best", std::to_string(s.best), "must be >= 1");
   if (s.min_spacing < 0)
     throw InputError("min-spacing", std::to_string(s.min_spacing), "must be >= 0");
-  Search search(object, settings, progress);
+  Search search(object, settings, progress, control);
   const std::size_t usable = search.usable_list().size();
   if (static_cast<std::size_t>(s.fingers) > usable)
     throw InputError("fingers", std::to_string(s.fingers),

@@ -19,6 +19,7 @@
 
 #include "certgrasp/arithmetic.hpp"
 #include "certgrasp/filter_stats.hpp"
+#include "certgrasp/run_control.hpp"
 #include "certgrasp/wrench.hpp"
 
 namespace certgrasp {
@@ -51,17 +52,21 @@ template <class T>
 int affine_rank(const std::vector<Wrench<T>>& points);
 
 /// CH(points). Exact: decided without tolerance. Float: qhull; throws HullError on qhull failures
-/// other than a flat input (which is reported as affine_rank < 6).
+/// other than a flat input (which is reported as affine_rank < 6). `control` (run_control.hpp)
+/// can stop the run: throws Cancelled when its token asks.
 template <class T>
-ConvexHull<T> convex_hull(const std::vector<Wrench<T>>& points);
+ConvexHull<T> convex_hull(const std::vector<Wrench<T>>& points, const RunControl& control = {});
 
 /// CH(points) by the filtered engine: identical to convex_hull<Exact>(points). `stats` (optional)
 /// receives the filter's counts and, when the double hull could not be certified, the reason.
-ConvexHull<Exact> filtered_convex_hull(const std::vector<Wrench<Exact>>& points, FilterStats* stats = nullptr);
+/// Throws Cancelled when the token of `control` asks.
+ConvexHull<Exact> filtered_convex_hull(const std::vector<Wrench<Exact>>& points, FilterStats* stats = nullptr,
+                                       const RunControl& control = {});
 
 /// CH(points) by the engine of a certified mode: Arithmetic::exact or Arithmetic::filtered.
+/// Throws Cancelled when the token of `control` asks.
 ConvexHull<Exact> certified_convex_hull(const std::vector<Wrench<Exact>>& points, Arithmetic mode,
-                                        FilterStats* stats = nullptr);
+                                        FilterStats* stats = nullptr, const RunControl& control = {});
 
 /// Sorts exact facets by (normal, offset): the canonical order of both certified engines.
 void sort_facets(ConvexHull<Exact>& hull);
@@ -72,8 +77,8 @@ int affine_rank<Exact>(const std::vector<Wrench<Exact>>& points);
 template <>
 int affine_rank<Float>(const std::vector<Wrench<Float>>& points);
 template <>
-ConvexHull<Exact> convex_hull<Exact>(const std::vector<Wrench<Exact>>& points);
+ConvexHull<Exact> convex_hull<Exact>(const std::vector<Wrench<Exact>>& points, const RunControl& control);
 template <>
-ConvexHull<Float> convex_hull<Float>(const std::vector<Wrench<Float>>& points);
+ConvexHull<Float> convex_hull<Float>(const std::vector<Wrench<Float>>& points, const RunControl& control);
 
 }  // namespace certgrasp

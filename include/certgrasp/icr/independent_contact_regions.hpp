@@ -72,8 +72,11 @@ struct IcrResult {
 
 /// Runs Algorithm 1. Throws InputError for bad settings (alpha outside (0, 1], Q_r <= 0,
 /// Q_r > Q_s, kappa < 1, theta < 0, dp < 0) and GeometryError when the starting grasp is not
-/// force closure (the message gives its status and rank).
+/// force closure (the message gives its status and rank), and Cancelled when the token of `control`
+/// asks (run_control.hpp: the hulls, the zones and the growth of every region poll it; the regions
+/// report their progress as stages "nominal region 1", "minimal region 2", ...).
 template <class T>
-IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSettings& settings);
+IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSettings& settings,
+                                         const RunControl& control = {});
 
 }  // namespace certgrasp

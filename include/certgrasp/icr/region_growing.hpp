@@ -9,6 +9,7 @@
 #include "certgrasp/contact/contact_model.hpp"
 #include "certgrasp/grasp_object.hpp"
 #include "certgrasp/icr/search_zones.hpp"
+#include "certgrasp/run_control.hpp"
 
 namespace certgrasp {
 
@@ -32,9 +33,11 @@ bool point_in_zone(const GraspObject& object, const ContactModel& model, const S
 /// ICR_i grown from `start` (a point index). The start is kept without testing when
 /// `keep_start` (docs/design.md section 4: no position uncertainty), otherwise it must pass the rule
 /// and the region is empty when it does not. Returns point indices in BFS order, start first.
+/// `control` is polled per tested point (stage "region <contact + 1>", done = points tested);
+/// throws Cancelled when its token asks, InputError for a start out of range.
 template <class T>
 std::vector<int> grow_region(const GraspObject& object, const ContactModel& model,
                              const SearchZones<T>& zones, int contact, int start, bool keep_start,
-                             GrowthStats* stats = nullptr);
+                             GrowthStats* stats = nullptr, const RunControl& control = {});
 
 }  // namespace certgrasp

@@ -14,6 +14,7 @@
 
 #include "certgrasp/enum_names.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
+#include "certgrasp/run_control.hpp"
 #include "certgrasp/wrench.hpp"
 
 namespace certgrasp {
@@ -70,9 +71,10 @@ struct SearchZones {
 
 /// Builds the zones from the hull of the starting grasp's wrenches `w`.
 /// qr: Q_r^2 (exact) and Q_r as a double (float mode uses the double). dp_over_rho: dp / rho.
+/// `control` is polled per facet: throws Cancelled when its token asks.
 template <class T>
 SearchZones<T> search_zones(const ConvexHull<T>& hull, const WrenchSet<T>& w, const Exact& qr_squared,
-                            InclusionRule rule, const Exact& dp_over_rho = Exact(0));
+                            InclusionRule rule, const Exact& dp_over_rho = Exact(0), const RunControl& control = {});
 
 /// Counts of zone tests (exact mode: how many the double filter could not decide).
 struct ZoneTestCounters {

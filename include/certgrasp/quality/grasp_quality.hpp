@@ -96,10 +96,11 @@ struct GraspQuality {
 };
 
 /// The quality of the grasp `contacts` (point indices) on `object` (docs/design.md sections 3, 6, 7).
-/// Throws InputError for bad indices, outer or sandwich with uncertainty, or dp > 0, and
-/// GeometryError when no friction is left under the uncertainty.
+/// Throws InputError for bad indices, outer or sandwich with uncertainty, or dp > 0,
+/// GeometryError when no friction is left under the uncertainty, and Cancelled when the token of
+/// `control` asks (run_control.hpp; the hulls poll it, the stages report progress).
 GraspQuality grasp_quality(const GraspObject& object, const std::vector<int>& contacts,
-                           const GraspQualitySettings& settings);
+                           const GraspQualitySettings& settings, const RunControl& control = {});
 
 /// The quality of a given wrench set (a wrench file is its own contact model, docs/design.md
 /// section 3): the closure of CH(W) in the exact member (certified modes) or, in float mode, of
@@ -116,7 +117,7 @@ struct WrenchSetQuality {
 };
 
 /// Status and quality of CH(W) for the wrenches `w` decided in `mode`. Throws HullError when the
-/// float engine fails.
-WrenchSetQuality wrench_set_quality(const WrenchSet<Exact>& w, Arithmetic mode);
+/// float engine fails and Cancelled when the token of `control` asks.
+WrenchSetQuality wrench_set_quality(const WrenchSet<Exact>& w, Arithmetic mode, const RunControl& control = {});
 
 }  // namespace certgrasp

@@ -64,6 +64,7 @@
 #include "certgrasp/quality/closure.hpp"
 #include "certgrasp/contact/contact_model.hpp"
 #include "certgrasp/grasp_object.hpp"
+#include "certgrasp/run_control.hpp"
 
 namespace certgrasp {
 
@@ -121,8 +122,9 @@ using SynthesisProgress = std::function<void(int restart, int iteration, double 
 /// Throws InputError for invalid settings: fingers < 2 or more than the usable points,
 /// restarts < 1, max_iterations < 0, time budget negative or not finite, best < 1,
 /// min_spacing < 0, an `initial` of the wrong size or with an invalid, duplicate or degenerate
-/// point. Never prints.
+/// point. Throws Cancelled when the token of `control` asks (polled before every float and exact
+/// evaluation; run_control.hpp); its progress stage "climbs" counts the restarts. Never prints.
 SynthesisResult synthesize(const GraspObject& object, const SynthesisSettings& settings,
-                           const SynthesisProgress& progress = {});
+                           const SynthesisProgress& progress = {}, const RunControl& control = {});
 
 }  // namespace certgrasp
