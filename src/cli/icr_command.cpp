@@ -12,6 +12,7 @@
 #include "certgrasp/synthesis/grasp_search.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 
 namespace certgrasp::cli {
 
@@ -63,7 +64,7 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
     synthesis = report::starting_grasp_json(found, ss);
   }
   const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const IcrResult<T> r = independent_contact_regions<T>(object, s);
+  const IcrResult<T> r = independent_contact_regions<T>(object, s, terminal_progress("icr", o.quiet));
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   Json j;
@@ -129,7 +130,7 @@ void register_icr(CLI::App& app, int& result) {
   sub->add_option("--ply", opts->ply, "write the mesh with the regions coloured (PLY)");
   sub->add_option("--threads", opts->threads, "threads growing the regions side by side (0: all cores)")
       ->capture_default_str();
-  sub->add_flag("--quiet,-q", opts->quiet, "no summary on stderr");
+  sub->add_flag("--quiet,-q", opts->quiet, "no progress and no summary on stderr");
   sub->callback([opts, &result]() { result = run(*opts); });
 }
 

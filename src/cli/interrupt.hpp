@@ -5,6 +5,10 @@
 // Every output is written to a temporary file and renamed when complete, so after a signal an
 // output either exists whole (renamed before the signal) or not at all, and no temporary file
 // remains. Signal handling lives in the CLI only; the library never ends the process.
+// The CLI ends at once rather than requesting a stop on a cancellation token
+// (certgrasp/run_control.hpp): _exit needs no poll, so even a long qhull step cannot delay it, and
+// there is nothing to unwind. The token is for callers that must keep their process (the Python
+// module turns Ctrl-C into a stop request and KeyboardInterrupt).
 
 namespace certgrasp::cli {
 

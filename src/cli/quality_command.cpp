@@ -14,6 +14,7 @@
 #include "certgrasp/io/wrench_file.hpp"
 #include "certgrasp/quality/grasp_quality.hpp"
 #include "cli_common.hpp"
+#include "progress.hpp"
 #include "commands.hpp"
 
 namespace certgrasp::cli {
@@ -29,6 +30,7 @@ struct QualityOptions {
   std::string kappa = "1", theta = "0";
   bool json = false;
   bool cross = false;
+  bool quiet = false;
 };
 
 std::string status_sentence(ClosureStatus s, int rank) {
@@ -112,7 +114,7 @@ int run(const QualityOptions& o) {
     out[o.model.mesh.empty() ? "cloud" : "mesh"] = o.model.object_path();
     out["contacts"] = idx;
     out["settings"] = o.model.to_json();
-    g = grasp_quality(*object, idx, settings);
+    g = grasp_quality(*object, idx, settings, terminal_progress("quality", o.quiet));
     certified = g->certifies;
     out.update(report::grasp_quality_json(*object, *g, u));
     const QualitySide& main = g->inner ? *g->inner : *g->outer;
@@ -124,7 +126,7 @@ int run(const QualityOptions& o) {
     exact_w = read_wrench_file(o.wrenches);
     out["wrenches_file"] = o.wrenches;
     if (arith == Arithmetic::floating) float_w = convert_wrenches<Float>(exact_w);
-    const WrenchSetQuality q = wrench_set_quality(exact_w, arith);
+    const WrenchSetQuality q = wrench_set_quality(exact_w, arith, terminal_progress("quality", o.quiet));
     certified = q.certifies;
     out.update(report::wrench_set_quality_json(q));
   }
@@ -209,6 +211,7 @@ void register_quality(CLI::App& app, int& result) {
       ->capture_default_str();
   sub->add_flag("--json", opts->json, "print one JSON object");
   sub->add_flag("--cross-check", opts->cross, "also run exact and float side by side and report disagreements");
+  sub->add_flag("--quiet,-q", opts->quiet, "no progress on stderr (shown on a terminal for runs over a second)");
   sub->callback([opts, &result]() { result = run(*opts); });
 }
 
