@@ -14,11 +14,17 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <climits>
+#include <condition_variable>
 #include <cstdint>
+#include <exception>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
+#include <thread>
 #include <type_traits>
 #include <utility>
 #include <variant>
@@ -40,6 +46,7 @@
 #include "certgrasp/report/json.hpp"
 #include "certgrasp/report/region_ply.hpp"
 #include "certgrasp/report/result_file.hpp"
+#include "certgrasp/run_control.hpp"
 #include "certgrasp/quality/grasp_quality.hpp"
 #include "certgrasp/synthesis/grasp_search.hpp"
 #include "certgrasp/wrench.hpp"
@@ -98,6 +105,64 @@ template <class F>
 auto without_gil(F&& f) {
   py::gil_scoped_release release;
   return f();
+}
+
+/// A Python callable(stage, done, total) as the library's progress callback (None: none); the
+/// library calls it on its threads, one call at a time, and the call takes the GIL.
+cg::ProgressCallback progress_callback(const py::object& progress) {
+  if (progress.is_none()) return {};
+  return [&progress](std::string_view stage, std::size_t done, std::size_t total) {
+    py::gil_scoped_acquire gil;
+    progress(py::str(stage.data(), stage.size()), done, total);
+  };
+}
+
+/// Runs f(control) on a worker thread with the GIL released, `progress` as its progress callback,
+/// so that Ctrl-C stops it: the calling thread wakes every 50 ms, runs Python's signal handlers
+/// (PyErr_CheckSignals, with the GIL) and, when one raises (KeyboardInterrupt), requests the stop
+/// on control's token, waits for the worker to end (the library polls the token; Cancelled) and
+/// raises the handler's exception. Otherwise returns f's result or rethrows its exception.
+template <class F>
+auto interruptible(F&& f, const py::object& progress = py::none()) {
+  using Result = decltype(f(std::declval<const cg::RunControl&>()));
+  cg::RunControl control;
+  control.token = cg::CancellationToken();
+  control.progress = progress_callback(progress);
+  std::optional<Result> result;
+  std::exception_ptr error;
+  bool interrupted = false;
+  {
+    py::gil_scoped_release release;
+    std::mutex mutex;
+    std::condition_variable finished;
+    bool done = false;
+    std::thread worker([&] {
+      try {
+        result.emplace(f(static_cast<const cg::RunControl&>(control)));
+      } catch (...) {
+        error = std::current_exception();
+      }
+      const std::lock_guard lock(mutex);
+      done = true;
+      finished.notify_one();
+    });
+    std::unique_lock lock(mutex);
+    while (!finished.wait_for(lock, std::chrono::milliseconds(50), [&] { return done; })) {
+      if (interrupted) continue;
+      lock.unlock();
+      {
+        py::gil_scoped_acquire gil;
+        interrupted = PyErr_CheckSignals() != 0;  // the handler's exception stays set
+      }
+      if (interrupted) control.token->request_stop();
+      lock.lock();
+    }
+    lock.unlock();
+    worker.join();
+  }
+  if (interrupted) throw py::error_already_set();
+  if (error) std::rethrow_exception(error);
+  return std::move(*result);
 }
 
 py::object fraction(const Exact& q) { return py::cast(q); }
@@ -439,15 +504,19 @@ Quality make_quality(const cg::ClosureResult<T>& r, std::size_t wrenches,
   return Quality(Quality::Closure<T>{r, wrenches, std::move(mu_effective)});
 }
 
-Quality wrench_set_quality(const Wrenches& w) {
-  return Quality(without_gil([&] { return cg::wrench_set_quality(w.as_exact(), w.arith); }));
+Quality wrench_set_quality(const Wrenches& w, const py::object& progress = py::none()) {
+  return Quality(interruptible(
+      [&](const cg::RunControl& control) { return cg::wrench_set_quality(w.as_exact(), w.arith, control); },
+      progress));
 }
 
 /// The library's grasp_quality as a Quality.
 Quality grasp_quality_object(const cg::GraspObject& object, const std::vector<int>& contacts,
-                             const cg::GraspQualitySettings& settings) {
-  return Quality(Quality::Grasp{without_gil([&] { return cg::grasp_quality(object, contacts, settings); }),
-                                settings.uncertainty.friction_changes()});
+                             const cg::GraspQualitySettings& settings, const py::object& progress = py::none()) {
+  return Quality(Quality::Grasp{
+      interruptible([&](const cg::RunControl& control) { return cg::grasp_quality(object, contacts, settings, control); },
+                    progress),
+      settings.uncertainty.friction_changes()});
 }
 
 Wrenches grasp_wrench_set(const cg::GraspObject& object, const std::vector<int>& contacts,
@@ -1017,7 +1086,8 @@ PYBIND11_MODULE(_certgrasp, m) {
   m.def(
       "grasp_quality",
       [](const cg::GraspObject& object, const std::vector<int>& contacts, const cg::ContactModel& model,
-         const std::string& arith, const std::string& linearisation, py::object kappa, py::object normal_uncertainty) {
+         const std::string& arith, const std::string& linearisation, py::object kappa, py::object normal_uncertainty,
+         py::object progress) {
         cg::GraspQualitySettings settings{model,
                                           linearisation.empty()
                                               ? cg::parse_quality_linearisation(cg::to_string(model.linearisation()))
@@ -1026,13 +1096,15 @@ PYBIND11_MODULE(_certgrasp, m) {
                                           cg::parse_arithmetic(arith)};
         settings.uncertainty.kappa = to_exact(kappa, "kappa");
         settings.uncertainty.theta_degrees = to_exact(normal_uncertainty, "normal_uncertainty");
-        return grasp_quality_object(object, contacts, settings);
+        return grasp_quality_object(object, contacts, settings, progress);
       },
       py::arg("object"), py::arg("contacts"), py::arg("model"), py::arg("arith") = "filtered",
       py::arg("linearisation") = "", py::arg("kappa") = 1, py::arg("normal_uncertainty") = 0,
+      py::arg("progress") = py::none(),
       "Status and quality of the grasp with contacts at point indices `contacts` ('filtered', 'exact' or "
       "'float'). linearisation: '' (the model's), 'inner', 'outer' or 'sandwich'; kappa and normal_uncertainty "
-      "(degrees) use the certified minimal model. `certifies` says what is proven about the true grasp.");
+      "(degrees) use the certified minimal model. `certifies` says what is proven about the true grasp. "
+      "progress(stage, done, total) is called during long hulls; Ctrl-C interrupts the call.");
   m.def(
       "wrench_quality",
       [](py::object wrenches, const std::string& arith) {
@@ -1195,7 +1267,7 @@ PYBIND11_MODULE(_certgrasp, m) {
       "independent_contact_regions",
       [](const cg::GraspObject& object, const std::vector<int>& contacts, const cg::ContactModel& model,
          py::object alpha, py::object qr, const std::string& rule, py::object kappa, py::object theta, py::object dp,
-         const std::string& arith, int threads) {
+         const std::string& arith, int threads, py::object progress) {
         cg::IcrSettings s{model, contacts, optional_exact(alpha, "alpha"), optional_exact(qr, "qr"),
                           cg::parse_inclusion_rule(rule), {}};
         s.uncertainty.kappa = to_exact(kappa, "kappa");
@@ -1206,19 +1278,22 @@ PYBIND11_MODULE(_certgrasp, m) {
         const std::size_t start_wrenches =
             s.contacts.size() * static_cast<std::size_t>(s.model.primitives_per_contact());
         if (cg::is_certified(s.arithmetic)) {
-          return Icr{without_gil([&] { return cg::independent_contact_regions<Exact>(object, s); }), s.threads,
-                     s.contacts, start_wrenches};
+          return Icr{interruptible([&](const cg::RunControl& c) { return cg::independent_contact_regions<Exact>(object, s, c); },
+                                   progress),
+                     s.threads, s.contacts, start_wrenches};
         }
-        return Icr{without_gil([&] { return cg::independent_contact_regions<Float>(object, s); }), s.threads,
-                   s.contacts, start_wrenches};
+        return Icr{interruptible([&](const cg::RunControl& c) { return cg::independent_contact_regions<Float>(object, s, c); },
+                                 progress),
+                   s.threads, s.contacts, start_wrenches};
       },
       py::arg("object"), py::arg("contacts"), py::arg("model"), py::kw_only(), py::arg("alpha") = py::none(),
       py::arg("qr") = py::none(), py::arg("rule") = "primitive", py::arg("kappa") = 1, py::arg("theta") = 0,
-      py::arg("dp") = 0, py::arg("arith") = "filtered", py::arg("threads") = 0,
+      py::arg("dp") = 0, py::arg("arith") = "filtered", py::arg("threads") = 0, py::arg("progress") = py::none(),
       "ICRs around the starting grasp `contacts` (as `certgrasp icr`): exactly one of alpha (Q_r = alpha Q_s, "
       "0 < alpha <= 1) or qr (absolute Q_r); rule 'primitive' or 'paper'; friction uncertainty kappa >= 1; "
       "normal uncertainty theta (degrees); position uncertainty dp (mesh units); arith 'filtered' (default), 'exact' or 'float'; threads growing the "
-      "regions side by side (0: all cores, 1: serial; the same regions).");
+      "regions side by side (0: all cores, 1: serial; the same regions). progress(stage, done, total) is called "
+      "during the computation (stages 'nominal region 1', ...); Ctrl-C interrupts it.");
 
   // Grasp synthesis.
   py::class_<SynthGrasp>(m, "SynthesizedGrasp", "A locally optimal force-closure grasp found by synthesize().")
@@ -1275,14 +1350,16 @@ PYBIND11_MODULE(_certgrasp, m) {
                                       .certification = cg::parse_arithmetic(arith)};
         if (!cg::is_certified(s.certification))
           throw cg::InputError("arith", arith, "synthesis certifies its result: 'filtered' (default) or 'exact'");
-        // Called by the search with the GIL released: takes it, lets Ctrl-C interrupt, forwards.
-        const cg::SynthesisProgress callback = [&progress](int restart, int iteration, double best_q) {
-          py::gil_scoped_acquire gil;
-          if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-          if (!progress.is_none()) progress(restart, iteration, best_q);
-        };
-        return Synthesis{without_gil([&] { return cg::synthesize(object, s, callback); }), s.certification,
-                         model.primitives_per_contact()};
+        // Called by the search on its worker thread: takes the GIL and forwards.
+        cg::SynthesisProgress callback;
+        if (!progress.is_none())
+          callback = [&progress](int restart, int iteration, double best_q) {
+            py::gil_scoped_acquire gil;
+            progress(restart, iteration, best_q);
+          };
+        return Synthesis{
+            interruptible([&](const cg::RunControl& control) { return cg::synthesize(object, s, callback, control); }),
+            s.certification, model.primitives_per_contact()};
       },
       py::arg("object"), py::arg("model"), py::arg("fingers"), py::kw_only(), py::arg("seed") = 1,
       py::arg("restarts") = 8, py::arg("max_iterations") = 200, py::arg("time_budget") = 0.0, py::arg("best") = 1,

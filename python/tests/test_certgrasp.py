@@ -9,9 +9,12 @@ Environment (set by python/CMakeLists.txt; defaults for a run by hand from a che
 import json
 import os
 import re
+import signal
 import subprocess
 import sys
 import tempfile
+import threading
+import time
 import unittest
 from fractions import Fraction
 
@@ -403,6 +406,58 @@ class SynthesisTest(unittest.TestCase):
                          [list(g.contacts) for g in runs["exact"].grasps])
         with self.assertRaises(certgrasp.InputError):
             certgrasp.synthesize(Box.obj(), model, 4, restarts=1, arith="float")
+
+
+class InterruptTest(unittest.TestCase):
+    """Ctrl-C (SIGINT) during a long call raises KeyboardInterrupt within a few seconds; progress."""
+
+    def seconds_to_interrupt(self, call, delay=0.5):
+        """Sends SIGINT to this process `delay` seconds into call(); returns the seconds from the
+        signal to the KeyboardInterrupt."""
+        previous = signal.signal(signal.SIGINT, signal.default_int_handler)  # a runner may ignore it
+        sent = []
+        timer = threading.Timer(delay, lambda: (sent.append(time.monotonic()), os.kill(os.getpid(), signal.SIGINT)))
+        timer.start()
+        try:
+            with self.assertRaises(KeyboardInterrupt):
+                call()
+            return time.monotonic() - sent[0]
+        finally:
+            timer.cancel()
+            timer.join()
+            signal.signal(signal.SIGINT, previous)
+
+    def test_ctrl_c_stops_a_long_grasp_quality(self):
+        grasp = list(range(0, Box.obj().num_points, 2))  # thousands of wrenches: minutes of qhull
+        model = certgrasp.hard_finger(mu="1/2")
+        self.assertLess(self.seconds_to_interrupt(lambda: certgrasp.grasp_quality(Box.obj(), grasp, model)), 5)
+
+    def test_ctrl_c_stops_a_long_icr(self):
+        model = certgrasp.hard_finger(mu="1/2", edges=256)  # minutes long (as tests/robustness/interrupt_test.cpp)
+        self.assertLess(self.seconds_to_interrupt(
+            lambda: certgrasp.independent_contact_regions(Box.obj(), GRASP, model, alpha="1/2")), 5)
+
+    def test_ctrl_c_stops_a_long_synthesis(self):
+        model = certgrasp.hard_finger(mu="1/2")
+        self.assertLess(self.seconds_to_interrupt(
+            lambda: certgrasp.synthesize(Box.obj(), model, 4, restarts=100000)), 5)
+
+    def test_icr_progress_reports_every_region(self):
+        model = certgrasp.hard_finger(mu="1/2")
+        calls = []
+        r = certgrasp.independent_contact_regions(Box.obj(), GRASP, model, alpha="1/2",
+                                                  progress=lambda *a: calls.append(a))
+        finals = {stage: done for stage, done, total in calls if done == total}
+        for i, region in enumerate(r.nominal.regions):
+            self.assertIn(f"nominal region {i + 1}", finals)
+        plain = certgrasp.independent_contact_regions(Box.obj(), GRASP, model, alpha="1/2")
+        self.assertEqual(regions_as_lists(r.nominal.regions), regions_as_lists(plain.nominal.regions))
+
+    def test_progress_exception_propagates_from_quality(self):
+        def stop(*_):
+            raise KeyError("stop")
+        with self.assertRaises(KeyError):
+            certgrasp.grasp_quality(Box.obj(), GRASP, certgrasp.hard_finger(mu="1/2"), progress=stop)
 
 
 class ReportTest(unittest.TestCase):
