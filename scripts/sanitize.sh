@@ -1,15 +1,19 @@
 #!/usr/bin/env bash
 # Sanitizer builds of certgrasp. Usage:
 #
-#   scripts/sanitize.sh [asan|tsan|all] [extra ctest / gtest arguments]
+#   scripts/sanitize.sh [asan|tsan|tsan-threads|all] [extra ctest / gtest arguments]
 #
 #   asan (default)  g++, -fsanitize=address,undefined (-fno-sanitize-recover=all: any UBSan
 #                   report fails its test), Release + -g1, in build-asan/; fetches the real test
 #                   meshes into build-asan/test-data and runs the WHOLE suite with ctest.
-#   tsan            g++, -fsanitize=thread, in build-tsan/; runs the tests that start threads
-#                   (the concurrent qhull / exact hull / object tests and the timeout-guarded
-#                   degenerate-geometry tests, which run their work in std::async).
-#   all             both, asan first.
+#   tsan            g++, -fsanitize=thread, in build-tsan/; the WHOLE suite with ctest (the CLI
+#                   tests run the instrumented certgrasp executable, so its threads are checked
+#                   too).
+#   tsan-threads    the quick subset in build-tsan/: only the tests that start threads (the
+#                   concurrent qhull / exact hull / object tests, the timeout-guarded
+#                   degenerate-geometry tests, which run their work in std::async, and the ICR
+#                   regions grown on threads), by the test binary directly.
+#   all             asan, then tsan.
 #
 # Benchmarks and the Python module are not built. Each phase prints its wall time; the exit code is non-zero when the
 # build fails or any test fails (a sanitizer report makes its test fail). The dependencies are
@@ -48,11 +52,20 @@ run_asan() {
   phase "asan: ctest" ctest --test-dir build-asan --output-on-failure --parallel "$jobs" --timeout 1800 "$@"
 }
 
-run_tsan() {
+build_tsan() {
   phase "tsan: configure" configure build-tsan thread
   phase "tsan: build" cmake --build build-tsan --parallel "$jobs" --target certgrasp_tests
   phase "tsan: test data" scripts/fetch_test_data.sh build-tsan/test-data
   export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}
+}
+
+run_tsan() {
+  build_tsan
+  phase "tsan: ctest" ctest --test-dir build-tsan --output-on-failure --parallel "$jobs" --timeout 3600 "$@"
+}
+
+run_tsan_threads() {
+  build_tsan
   local filter='*Concurrent*:*Thread*:Degenerate*:IcrRegionGrowing.*'
   phase "tsan: threaded tests" build-tsan/tests/certgrasp_tests --gtest_filter="$filter" "$@"
 }
@@ -60,6 +73,7 @@ run_tsan() {
 case "$mode" in
   asan) run_asan "$@" ;;
   tsan) run_tsan "$@" ;;
+  tsan-threads) run_tsan_threads "$@" ;;
   all) run_asan "$@" && run_tsan "$@" ;;
-  *) echo "usage: $0 [asan|tsan|all] [extra test arguments]" >&2; exit 1 ;;
+  *) echo "usage: $0 [asan|tsan|tsan-threads|all] [extra test arguments]" >&2; exit 1 ;;
 esac
