@@ -36,6 +36,9 @@ comes on its way out, "at its end", or after it). VmRSS is sampled every --sampl
 the warm-up (the first fifth of the time) the last sample must not exceed the first by more than
 --rss-tolerance-mb.
 
+--wrap runs every CLI child under a command prefix, e.g. valgrind's memcheck (its error summary
+and --error-exitcode count as failures); --meshes keeps the slow wrapped runs to small meshes.
+
 Exit status 0 when every check held, 1 otherwise (2 for bad arguments). Outputs go to a temporary
 directory removed at the end.
 """
@@ -45,6 +48,7 @@ import json
 import os
 import random
 import re
+import shlex
 import shutil
 import signal
 import statistics
@@ -57,7 +61,7 @@ from fractions import Fraction
 
 SOURCE_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SANITIZER_REPORT = re.compile(r"(AddressSanitizer|LeakSanitizer|ThreadSanitizer|UndefinedBehaviorSanitizer|"
-                              r"runtime error:)")
+                              r"runtime error:|ERROR SUMMARY: [1-9])")  # the last one: valgrind (--wrap)
 MAX_FAILURES_SHOWN = 20
 MIN_RSS_SAMPLES = 20  # fewer good runs in a quarter of the soak: the RSS figures are shown, not judged
 
@@ -90,8 +94,9 @@ class Tally:
 # ---------------------------------------------------------------------------------------------
 # Meshes and whole-output checks
 
-def meshes(test_data):
-    """(name, path, object options of the CLI) of the real meshes; missing files are left out."""
+def meshes(test_data, only=None):
+    """(name, path, object options of the CLI) of the real meshes (those named in `only` when
+    given); missing files are left out."""
     td = test_data
     out = [
         ("box", os.path.join(SOURCE_DIR, "data", "box.off"), []),
@@ -104,6 +109,8 @@ def meshes(test_data):
     holes = os.path.join(td, "elephant-with-holes.off")
     if os.path.exists(holes):
         out.append(("elephant-with-holes", holes, ["--rho", "auto", "--center", vertex_mean(holes)]))
+    if only:
+        out = [m for m in out if m[0] in only]
     missing = [name for name, path, _ in out if not os.path.exists(path)]
     if missing:
         print(f"soak: meshes not found, left out: {', '.join(missing)} (run scripts/fetch_test_data.sh)",
@@ -188,7 +195,7 @@ def child_of(pid):
     return int(kids[0]) if kids else None
 
 
-def run_child(argv, workdir, timeout, signal_after=None):
+def run_child(argv, workdir, timeout, signal_after=None, wrap=()):
     """Runs argv under /usr/bin/time with stdout/stderr in files; optionally sends (delay, signal)
     to it (to argv's process, not to time's).
 
@@ -198,8 +205,8 @@ def run_child(argv, workdir, timeout, signal_after=None):
     time_path = os.path.join(workdir, "time")
     with open(out_path, "wb") as out, open(err_path, "wb") as err:
         start = time.monotonic()
-        p = subprocess.Popen(["/usr/bin/time", "-f", "maxrss %M", "-o", time_path, *argv], stdout=out, stderr=err,
-                             stdin=subprocess.DEVNULL, cwd=workdir)
+        p = subprocess.Popen(["/usr/bin/time", "-f", "maxrss %M", "-o", time_path, *wrap, *argv], stdout=out,
+                             stderr=err, stdin=subprocess.DEVNULL, cwd=workdir)
 
     def send(sig):
         while p.poll() is None:
@@ -244,7 +251,7 @@ class CliSoak:
     def __init__(self, args, work, rng, tally):
         self.cli = os.path.join(args.build, "certgrasp")
         self.args, self.work, self.rng, self.tally = args, work, rng, tally
-        self.meshes = meshes(args.test_data)
+        self.meshes = meshes(args.test_data, args.meshes)
         self.grasps = {}        # mesh name -> force-closure contacts (from the setup grasp runs)
         self.answers = {}       # command key -> the first answer (determinism)
         self.fuzzed = []        # paths of truncated / byte-flipped copies
@@ -309,7 +316,7 @@ class CliSoak:
         command for the answer check, `rss_key` (default: key) for the peak RSS table."""
         tally = self.tally
         tally.runs += 1
-        c = run_child(argv, self.rundir, self.args.timeout, signal_after)
+        c = run_child(argv, self.rundir, self.args.timeout, signal_after, self.args.wrap)
         what = f"{kind} {key} (run {tally.runs}: {' '.join(argv[1:])})"
         problems = []
         sig = signal_after[1] if signal_after else None
@@ -502,7 +509,7 @@ class CliSoak:
         delay = self.rng.uniform(0.0, self.args.cancel_max_delay)
         outputs = [o for o in [(out, "json", None), (ply, "ply", None), (w, "wrenches", None)] if o[0] in argv]
         c = self.run("cancel", f"{which} {name}", argv, {0}, outputs, signal_after=(delay, sig))
-        if c is not None and c.code == -sig and delay >= 1.0:
+        if c is not None and c.code == -sig and delay >= self.args.startup_grace:
             self.tally.fail(f"cancel {which} {name}", f"died of signal {sig} {delay:.2f} s after the start: "
                             "no handler installed?")
 
@@ -560,7 +567,7 @@ def python_soak(args, work, rng, tally, deadline, start):
 
     expected_errors = (cg.InputError, cg.FileError, cg.GeometryError)
     objs, grasps = {}, {}
-    for name, path, opts in meshes(args.test_data):
+    for name, path, opts in meshes(args.test_data, args.meshes):
         kw = {"rho": "auto"} if "auto" in opts else {}
         if "--center" in opts:
             kw["center"] = [float(x) for x in opts[opts.index("--center") + 1].split(",")]
@@ -763,6 +770,14 @@ def main():
     p.add_argument("--timeout", type=float, default=600, help="seconds before a child counts as hung")
     p.add_argument("--cancel-max-delay", type=float, default=2.0,
                    help="cancelled runs get their signal after a uniform delay in [0, this] s")
+    p.add_argument("--meshes", type=lambda v: v.split(","),
+                   help="only these meshes, e.g. cube,box (default: box, cylinder, ellipsoid, cube, elephant, "
+                        "fandisk, elephant-with-holes)")
+    p.add_argument("--startup-grace", type=float, default=1.0,
+                   help="cli: a cancelled child may die of the signal (no handler yet) only this soon after its start")
+    p.add_argument("--wrap", type=shlex.split, default=[],
+                   help="cli: command prefix of every child, e.g. 'valgrind --leak-check=full "
+                        "--errors-for-leak-kinds=definite' (its error summary is checked)")
     p.add_argument("--sample-every", type=int, default=25, help="python: VmRSS sample every N calls")
     p.add_argument("--rss-tolerance-mb", type=float, default=16, help="python: allowed VmRSS growth after warm-up")
     p.add_argument("--cli-rss-tolerance", type=float, default=0.10,

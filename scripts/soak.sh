@@ -16,6 +16,9 @@
 # scripts/sanitize.sh) gets the ASan options of scripts/sanitize.sh with LeakSanitizer on, so
 # every child that exits normally is checked for leaks, and any sanitizer report fails the run;
 # its Python module is not built, so only the cli mode runs there.
+# Memcheck instead of a sanitizer build (no rebuild; slow, so small meshes):
+#   scripts/soak.sh cli --meshes cube,box --startup-grace 60 --cancel-max-delay 30 \
+#     --wrap 'valgrind -q --leak-check=full --errors-for-leak-kinds=definite --error-exitcode=99'
 # Exit status: that of scripts/soak.py (0: every check held).
 set -euo pipefail
 cd "$(dirname "$0")/.."
