@@ -12,14 +12,6 @@
 
 namespace certgrasp {
 
-template <class T>
-std::vector<Wrench<T>> point_wrenches(const GraspObject& object, const ContactModel& model, int index) {
-  const Contact<T> c = object.contact<T>(index);
-  WrenchSet<T> w;
-  append_contact_wrenches(c, contact_primitives<T>(c.normal, model), object.torque_frame<T>(), 0, w);
-  return std::move(w.wrenches);
-}
-
 namespace {
 
 // ----------------------------------------------------------------------------------------------
@@ -217,8 +209,6 @@ std::vector<int> grow_region(const GraspObject& object, const ContactModel& mode
   return region;
 }
 
-template std::vector<Wrench<Exact>> point_wrenches<Exact>(const GraspObject&, const ContactModel&, int);
-template std::vector<Wrench<Float>> point_wrenches<Float>(const GraspObject&, const ContactModel&, int);
 template bool point_in_zone<Exact>(const GraspObject&, const ContactModel&, const SearchZones<Exact>&, int, int);
 template bool point_in_zone<Float>(const GraspObject&, const ContactModel&, const SearchZones<Float>&, int, int);
 template std::vector<int> grow_region<Exact>(const GraspObject&, const ContactModel&,

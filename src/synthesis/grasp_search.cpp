@@ -14,6 +14,7 @@
 
 #include "certgrasp/errors.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
+#include "contact/point_wrench_cache.hpp"
 
 namespace certgrasp {
 
@@ -58,10 +59,7 @@ struct Counters {
 class Evaluator {
 public:
   Evaluator(const GraspObject& object, const ContactModel& model, Counters& counters)
-      : object_(object), model_(model), counters_(counters),
-        float_frame_(object.torque_frame<Float>()), exact_frame_(object.torque_frame<Exact>()),
-        float_w_(object.num_points()), exact_w_(object.num_points()),
-        mu_scale_(object.num_points()) {}
+      : model_(model), counters_(counters), float_w_(object, model), exact_w_(object, model) {}
 
   /// The float score (grasp-order independent; memoised by the sorted indices).
   double score(const std::vector<int>& grasp) {
@@ -70,7 +68,7 @@ public:
     if (it != memo_.end()) return it->second;
     std::vector<Wrench<Float>> w;
     for (int p : key) {
-      const auto& pw = float_wrenches(p);
+      const auto& pw = float_w_.wrenches(p);
       w.insert(w.end(), pw.begin(), pw.end());
     }
     double s = kNegInf;
@@ -107,7 +105,7 @@ public:
     if (it != exact_memo_.end()) return it->second;
     std::vector<Wrench<Exact>> w;
     for (int p : key) {
-      const auto& pw = exact_wrenches(p);
+      const auto& pw = exact_w_.wrenches(p);
       w.insert(w.end(), pw.begin(), pw.end());
     }
     ++counters_.exact_evaluations;
@@ -123,8 +121,7 @@ public:
     Exact worst;
     bool first = true;
     for (int p : grasp) {
-      exact_wrenches(p);
-      const Exact& m = *mu_scale_[p];
+      const Exact& m = exact_w_.mu_scale(p);
       if (first || (inner ? m < worst : m > worst)) worst = m;
       first = false;
     }
@@ -132,37 +129,10 @@ public:
   }
 
 private:
-  const std::vector<Wrench<Float>>& float_wrenches(int p) {
-    auto& slot = float_w_[p];
-    if (!slot) {
-      const Contact<Float> c = object_.contact<Float>(p);
-      WrenchSet<Float> set;
-      append_contact_wrenches(c, contact_primitives<Float>(c.normal, model_), float_frame_, 0, set);
-      slot = std::move(set.wrenches);
-    }
-    return *slot;
-  }
-  const std::vector<Wrench<Exact>>& exact_wrenches(int p) {
-    auto& slot = exact_w_[p];
-    if (!slot) {
-      const Contact<Exact> c = object_.contact<Exact>(p);
-      const ContactPrimitives<Exact> prims = contact_primitives<Exact>(c.normal, model_);
-      WrenchSet<Exact> set;
-      append_contact_wrenches(c, prims, exact_frame_, 0, set);
-      slot = std::move(set.wrenches);
-      mu_scale_[p] = prims.mu_scale;
-    }
-    return *slot;
-  }
-
-  const GraspObject& object_;
   const ContactModel& model_;
   Counters& counters_;
-  TorqueFrame<Float> float_frame_;
-  TorqueFrame<Exact> exact_frame_;
-  std::vector<std::optional<std::vector<Wrench<Float>>>> float_w_;
-  std::vector<std::optional<std::vector<Wrench<Exact>>>> exact_w_;
-  std::vector<std::optional<Exact>> mu_scale_;
+  internal::PointWrenchCache<Float> float_w_;
+  internal::PointWrenchCache<Exact> exact_w_;
   std::map<std::vector<int>, double> memo_;
   std::map<std::vector<int>, ClosureResult<Exact>> exact_memo_;
 };

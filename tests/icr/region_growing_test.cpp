@@ -28,6 +28,7 @@
 #include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/errors.hpp"
 #include "certgrasp/icr/independent_contact_regions.hpp"
+#include "contact/point_wrench_cache.hpp"
 #include "icr/icr_test_support.hpp"
 
 namespace certgrasp {
@@ -263,6 +264,32 @@ TEST(IcrRegionGrowing, PointWrenchesAreTheGraspGenerator) {
       for (std::size_t p = 0; p < w.size(); ++p)
         if (w.contact_of[p] == i) mine.push_back(w.wrenches[p]);
       EXPECT_EQ(pw, mine);
+    }
+  }
+}
+
+TEST(IcrRegionGrowing, PointWrenchCacheKeepsTheGraspGenerator) {
+  // The synthesis cache must hand out exactly primitive_wrenches' wrenches and the generator
+  // report's mu scale for each point, in both arithmetics, and keep them (same storage).
+  for (const ContactModel& m : {hard4(), ContactModel::sfe(rat(1, 2), rat(1, 5), 4, 2)}) {
+    GeneratorReport report;
+    const WrenchSet<Exact> w =
+        primitive_wrenches(box().contacts<Exact>(kBoxStart), m, box().torque_frame<Exact>(), &report);
+    const WrenchSet<Float> wf = primitive_wrenches(box().contacts<Float>(kBoxStart), m, box().torque_frame<Float>());
+    internal::PointWrenchCache<Exact> exact(box(), m);
+    internal::PointWrenchCache<Float> fl(box(), m);
+    for (int i = 3; i >= 0; --i) {
+      std::vector<Wrench<Exact>> mine;
+      std::vector<Wrench<Float>> mine_f;
+      for (std::size_t p = 0; p < w.size(); ++p)
+        if (w.contact_of[p] == i) mine.push_back(w.wrenches[p]);
+      for (std::size_t p = 0; p < wf.size(); ++p)
+        if (wf.contact_of[p] == i) mine_f.push_back(wf.wrenches[p]);
+      const auto& first = exact.wrenches(kBoxStart[i]);
+      EXPECT_EQ(first, mine);
+      EXPECT_EQ(&exact.wrenches(kBoxStart[i]), &first);
+      EXPECT_EQ(exact.mu_scale(kBoxStart[i]), report.mu_scale[i]);
+      EXPECT_EQ(fl.wrenches(kBoxStart[i]), mine_f);
     }
   }
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "certgrasp/contact/contact_model.hpp"
+#include "certgrasp/contact/point_wrenches.hpp"
 #include "certgrasp/grasp_object.hpp"
 #include "certgrasp/icr/search_zones.hpp"
 
@@ -19,10 +20,6 @@ struct GrowthStats {
   ZoneTestCounters zone_tests;     ///< exact mode: zone tests and those the double filters left to rationals
   std::size_t points_exact = 0;    ///< exact mode: points the interval filter left to the exact path
 };
-
-/// The primitive wrenches of the object's point `index` under `model` (primitives x 6).
-template <class T>
-std::vector<Wrench<T>> point_wrenches(const GraspObject& object, const ContactModel& model, int index);
 
 /// Whether point `index` passes contact i's rule.
 template <class T>
