@@ -15,6 +15,7 @@
 #include "certgrasp/errors.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
 #include "run_stage.hpp"
+#include "contact/point_wrench_cache.hpp"
 
 namespace certgrasp {
 
@@ -59,10 +60,7 @@ struct Counters {
 class Evaluator {
 public:
   Evaluator(const GraspObject& object, const ContactModel& model, Counters& counters, const RunControl& control)
-      : object_(object), model_(model), counters_(counters),
-        float_frame_(object.torque_frame<Float>()), exact_frame_(object.torque_frame<Exact>()),
-        float_w_(object.num_points()), exact_w_(object.num_points()),
-        mu_scale_(object.num_points()) {
+      : model_(model), counters_(counters), float_w_(object, model), exact_w_(object, model) {
     control_.token = control.token;  // the many small hulls poll the token but report nothing
   }
 
@@ -74,7 +72,7 @@ public:
     control_.check();
     std::vector<Wrench<Float>> w;
     for (int p : key) {
-      const auto& pw = float_wrenches(p);
+      const auto& pw = float_w_.wrenches(p);
       w.insert(w.end(), pw.begin(), pw.end());
     }
     double s = kNegInf;
@@ -112,7 +110,7 @@ public:
     control_.check();
     std::vector<Wrench<Exact>> w;
     for (int p : key) {
-      const auto& pw = exact_wrenches(p);
+      const auto& pw = exact_w_.wrenches(p);
       w.insert(w.end(), pw.begin(), pw.end());
     }
     ++counters_.exact_evaluations;
@@ -129,8 +127,7 @@ public:
     Exact worst;
     bool first = true;
     for (int p : grasp) {
-      exact_wrenches(p);
-      const Exact& m = *mu_scale_[p];
+      const Exact& m = exact_w_.mu_scale(p);
       if (first || (inner ? m < worst : m > worst)) worst = m;
       first = false;
     }
@@ -138,38 +135,11 @@ public:
   }
 
 private:
-  const std::vector<Wrench<Float>>& float_wrenches(int p) {
-    auto& slot = float_w_[p];
-    if (!slot) {
-      const Contact<Float> c = object_.contact<Float>(p);
-      WrenchSet<Float> set;
-      append_contact_wrenches(c, contact_primitives<Float>(c.normal, model_), float_frame_, 0, set);
-      slot = std::move(set.wrenches);
-    }
-    return *slot;
-  }
-  const std::vector<Wrench<Exact>>& exact_wrenches(int p) {
-    auto& slot = exact_w_[p];
-    if (!slot) {
-      const Contact<Exact> c = object_.contact<Exact>(p);
-      const ContactPrimitives<Exact> prims = contact_primitives<Exact>(c.normal, model_);
-      WrenchSet<Exact> set;
-      append_contact_wrenches(c, prims, exact_frame_, 0, set);
-      slot = std::move(set.wrenches);
-      mu_scale_[p] = prims.mu_scale;
-    }
-    return *slot;
-  }
-
-  const GraspObject& object_;
   const ContactModel& model_;
   Counters& counters_;
   RunControl control_;
-  TorqueFrame<Float> float_frame_;
-  TorqueFrame<Exact> exact_frame_;
-  std::vector<std::optional<std::vector<Wrench<Float>>>> float_w_;
-  std::vector<std::optional<std::vector<Wrench<Exact>>>> exact_w_;
-  std::vector<std::optional<Exact>> mu_scale_;
+  internal::PointWrenchCache<Float> float_w_;
+  internal::PointWrenchCache<Exact> exact_w_;
   std::map<std::vector<int>, double> memo_;
   std::map<std::vector<int>, ClosureResult<Exact>> exact_memo_;
 };
