@@ -208,21 +208,33 @@ void check_ply_mesh_lists(const std::string& name, std::string_view text, const 
       if (!(tokens >> tok)) return false;
     return true;
   };
-  for (const auto& [count, props] : elements)
+  // Binary data that ends inside a record is refused here: CGAL 5.5's binary reader does not
+  // check its reads, so past the end it would take an uninitialised list length (up to 2^32
+  // items) before failing. ASCII data that ends early is left to CGAL, whose reads fail cleanly.
+  for (std::size_t e = 0; e < elements.size(); ++e) {
+    const auto& [count, props] = elements[e];
+    const auto ended = [&, count = count](unsigned long long r) {
+      if (ascii) return;
+      const PlyElement& element = header.elements[e];
+      throw FileError(name, element.line,
+                      "the binary PLY data ends inside record " + std::to_string(r) + " of element '" + element.name +
+                          "' (it declares " + std::to_string(count) + ")");
+    };
     for (unsigned long long r = 0; r < count; ++r)
       for (const Property& p : props) {
         if (p.count_type.empty()) {
-          if (!skip(1, p.size)) return;
+          if (!skip(1, p.size)) return ended(r);
           continue;
         }
         const std::optional<double> n = next(p.count_type);
-        if (!n) return;
+        if (!n) return ended(r);
         const double room = static_cast<double>(text.size() - std::min(pos, text.size()));
         if (!(*n >= 0) || *n > room)
           throw FileError(name, 0, "a '" + p.count_type + "' list length of " + format_double(*n) +
                                        " items: negative, not a number, or more than the file can hold");
-        if (!skip(*n, p.size)) return;
+        if (!skip(*n, p.size)) return ended(r);
       }
+  }
 }
 
 void check_ply_cloud_lists(const std::string& name, std::string_view text, const PlyHeader& header) {
@@ -243,13 +255,19 @@ void check_ply_cloud_lists(const std::string& name, std::string_view text, const
     for (unsigned long long r = 0; r < e.count; ++r)
       for (const PlyProperty& p : e.properties) {
         const auto item = static_cast<std::size_t>(ply_type_size(p.type));
+        // Data that ends inside a record is refused here (see check_ply_mesh_lists).
+        const auto ended = [&] {
+          return FileError(name, e.line, "the binary PLY data ends inside record " + std::to_string(r) +
+                                             " of element '" + e.name + "' (it declares " + std::to_string(e.count) +
+                                             ")");
+        };
         if (!p.list) {
           pos += item;
-          if (pos > text.size()) return;  // ends early: CGAL's read reports it
+          if (pos > text.size()) throw ended();
           continue;
         }
         const std::optional<double> length = binary_value(text, pos, p.count_type, big);
-        if (!length) return;
+        if (!length) throw ended();
         const double room = static_cast<double>(text.size() - pos);
         if (!(*length >= 0) || *length * static_cast<double>(item) > room)
           throw FileError(name, p.line, "'" + e.name + "' record " + std::to_string(r) + ": list '" + p.name +

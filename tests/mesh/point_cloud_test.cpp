@@ -345,7 +345,8 @@ TEST_F(CloudFiles, PlyErrors) {
   expect_error(write("bzero.ply", as_binary_ply(bad, true)), 0, "vertex 3: the normal is the zero vector");
   std::string truncated = as_binary_ply(reference_cloud(), false);
   truncated.resize(truncated.size() - 5);
-  expect_error(write("btrunc.ply", truncated), 0, "cannot parse the file as PLY (binary_little_endian)");
+  // Refused before CGAL reads (its binary reader does not check reads past the end).
+  expect_error(write("btrunc.ply", truncated), 4, "the binary PLY data ends inside record 3 of element 'vertex'");
 }
 
 // ---------------------------------------------------------------------------------------------

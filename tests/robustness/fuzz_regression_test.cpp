@@ -165,6 +165,40 @@ TEST_F(FuzzRegression, CoffColourValuesCgalCannotRead) {
   EXPECT_EQ(read_mesh(ok).faces.size(), 1u);
 }
 
+// Finding V1 of the valgrind soak (fixed in src/io/cgal_guards.cpp): CGAL 5.5's binary PLY reader
+// does not check its reads, so in a file whose data ends before the declared records it took an
+// uninitialised list length (memcheck: "conditional jump depends on uninitialised value" in
+// vector::resize, up to 2^32 items for a uint length) before reporting "cannot parse". Expected
+// and now: FileError naming the element and record, before CGAL reads; a whole file still reads.
+TEST_F(FuzzRegression, BinaryPlyEndingInsideARecordIsRefusedBeforeCgal) {
+  const std::string head = "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\n"
+                           "property float y\nproperty float z\nelement face 4\n"
+                           "property list uchar int vertex_indices\nend_header\n";
+  const std::vector<float> v = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  const std::vector<std::vector<std::int32_t>> faces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  std::string body = raw(v);
+  for (const auto& f : faces) body += std::string(1, '\3') + raw(f);
+  const std::string whole = write("whole.ply", head + body);
+  EXPECT_EQ(read_mesh(whole).faces.size(), 4u);
+  // Three of the four face records; then a record cut inside its list.
+  const std::size_t record = 1 + 3 * sizeof(std::int32_t);
+  expect_refused_fast(write("short.ply", head + body.substr(0, body.size() - record)),
+                      "ends inside record 3 of element 'face'");
+  expect_refused_fast(write("cut.ply", head + body.substr(0, body.size() - 5)), "ends inside record 3 of element 'face'");
+  // The point-cloud reader: a vertex record cut in its normal.
+  const std::vector<float> pts = {1, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1, 0};
+  const std::string cloud = write("cloud.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 2\n"
+                                               "property float x\nproperty float y\nproperty float z\n"
+                                               "property float nx\nproperty float ny\nproperty float nz\n"
+                                               "end_header\n" + raw(pts).substr(0, 40));
+  try {
+    read_point_cloud(cloud);
+    ADD_FAILURE() << "accepted";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("ends inside record 1 of element 'vertex'"), std::string::npos) << e.what();
+  }
+}
+
 // Finding 6 (fixed in src/io/cgal_guards.cpp, check_ply_mesh_lists): a PLY element with a count but
 // no property lines makes CGAL 5.5 loop over the count pushing default points, with or without
 // end_header. The mutated seed "element vertex -1" (-1 read as 2^64 - 1, no properties follow)
