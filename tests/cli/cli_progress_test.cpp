@@ -14,6 +14,7 @@
 
 #include <chrono>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "support/temp_dir.hpp"
@@ -27,9 +28,10 @@ struct TerminalRun {
   int status = -1;
 };
 
-/// Runs the CLI with `args` on a raw pseudo-terminal, sends SIGINT once the output holds `until`
-/// (or after `seconds`), and collects the output to the end.
-TerminalRun run_on_terminal(const std::vector<std::string>& args, const std::string& until, double seconds) {
+/// Runs the CLI with `args` (and the environment variables `env` added) on a raw pseudo-terminal,
+/// sends SIGINT once the output holds `until` (or after `seconds`), and collects the output to the end.
+TerminalRun run_on_terminal(const std::vector<std::string>& args, const std::string& until, double seconds,
+                            const std::vector<std::pair<std::string, std::string>>& env = {}) {
   termios raw{};
   cfmakeraw(&raw);
   int master = -1;
@@ -40,6 +42,7 @@ TerminalRun run_on_terminal(const std::vector<std::string>& args, const std::str
     sigset_t none;
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, nullptr);
+    for (const auto& [name, value] : env) setenv(name.c_str(), value.c_str(), 1);
     std::vector<char*> argv{const_cast<char*>(cli.c_str())};
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
@@ -103,12 +106,13 @@ TEST(CliProgress, QuietSilencesIt) {
 }
 
 TEST(CliProgress, QualityShowsTheCertificate) {
+  // 1408 contacts x 8 primitives: minutes of exact hull, beyond the default hull-size limit.
   std::string grasp;
   for (int p = 0; p < 2816; p += 2) grasp += (grasp.empty() ? "" : ",") + std::to_string(p);
   const std::string data = std::string(CERTGRASP_SOURCE_DIR) + "/data/box.off";
   const TerminalRun run =
       run_on_terminal({"quality", "--mesh", data, "--contacts", grasp, "--mu", "1/2", "--arith", "exact"},
-                      "certgrasp quality: ", 120);
+                      "certgrasp quality: ", 120, {{"CERTGRASP_MAX_GRASP_WRENCHES", "20000"}});
   ASSERT_TRUE(WIFEXITED(run.status));
   EXPECT_EQ(WEXITSTATUS(run.status), 130);
   EXPECT_EQ(run.output.rfind("certgrasp quality: exact hull: ", 0), 0u) << run.output;
