@@ -112,7 +112,7 @@ TEST(CliProgress, QualityShowsTheCertificate) {
   const std::string data = std::string(CERTGRASP_SOURCE_DIR) + "/data/box.off";
   const TerminalRun run =
       run_on_terminal({"quality", "--mesh", data, "--contacts", grasp, "--mu", "1/2", "--arith", "exact"},
-                      "certgrasp quality: ", 120, {{"CERTGRASP_MAX_GRASP_WRENCHES", "20000"}});
+                      "\n", 120, {{"CERTGRASP_MAX_GRASP_WRENCHES", "20000"}});
   ASSERT_TRUE(WIFEXITED(run.status));
   EXPECT_EQ(WEXITSTATUS(run.status), 130);
   EXPECT_EQ(run.output.rfind("certgrasp quality: exact hull: ", 0), 0u) << run.output;
