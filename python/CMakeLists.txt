@@ -32,8 +32,13 @@ target_compile_definitions(certgrasp_cli PRIVATE
   CERTGRASP_PYTHON_PACKAGE_INSTALLED="${CERTGRASP_PYTHON_PACKAGE_RELATIVE}"
   CERTGRASP_RENDER_PYTHON="${CERTGRASP_RENDER_PYTHON}")
 
+if(NOT CERTGRASP_BUILD_PYTHON)
+  return()
+endif()
+
 if(CERTGRASP_BUILD_TESTS)
   # The PNG of `certgrasp render` read back with matplotlib; skipped (77) without matplotlib.
+  # Only with the Python package, which render needs.
   add_test(NAME render_png
            COMMAND "${CERTGRASP_RENDER_PYTHON}" test_render.py
            WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/tests")
@@ -42,10 +47,6 @@ if(CERTGRASP_BUILD_TESTS)
     SKIP_RETURN_CODE 77
     LABELS python
     ENVIRONMENT "CERTGRASP_CLI=$<TARGET_FILE:certgrasp_cli>;CERTGRASP_PYTHON_DIR=${CMAKE_CURRENT_BINARY_DIR};CERTGRASP_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
-endif()
-
-if(NOT CERTGRASP_BUILD_PYTHON)
-  return()
 endif()
 
 find_package(pybind11 2.6 CONFIG REQUIRED)

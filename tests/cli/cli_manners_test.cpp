@@ -131,8 +131,8 @@ TEST_F(CliManners, QuietSilencesStderr) {
   EXPECT_EQ(quiet.out.front(), '{');  // stdout is the JSON either way
   EXPECT_EQ(loud.out.front(), '{');
 
-  if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") != 0)
-    GTEST_SKIP() << "matplotlib not importable by /usr/bin/python3: render not checked";
+  if (!certgrasp::test_support::render_can_draw())
+    GTEST_SKIP() << "no Python package in this build, or matplotlib not importable: render not checked";
   const std::string render = "render '" + result + "' --png '" + path("r.png") + "' --size 200x150";
   loud = cli(render);
   ASSERT_EQ(loud.code, 0) << loud.err;
@@ -148,15 +148,16 @@ TEST_F(CliManners, ErrorsAreOneLineWithTheDocumentedCode) {
     std::string args;
     int code;
   };
-  const std::vector<Case> cases = {
+  std::vector<Case> cases = {
       {"", 1},                                    // no subcommand
       {"frobnicate", 1},                          // unknown subcommand
       {"quality --no-such-option", 1},
       {"icr --mesh data/box.off --mu 1/2 --alpha 1/2 --out -", 1},  // --contacts missing
       {"grasp --mesh data/box.off --fingers 4 --mu banana", 2},
       {"quality --mesh data/no-such-mesh.off --contacts 1,2,3,4 --mu 1/2", 2},
-      {"render no-such-result.json --png x.png", 2},
   };
+  // Without the Python package in the build, render stops earlier: its helper is missing (exit 5).
+  cases.push_back({"render no-such-result.json --png x.png", certgrasp::test_support::python_package_built() ? 2 : 5});
   for (const auto& c : cases) {
     SCOPED_TRACE(c.args);
     const CliRun r = cli(c.args);

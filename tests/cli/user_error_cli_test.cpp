@@ -20,6 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 
 using certgrasp::test_support::CliRun;
+using certgrasp::test_support::python_package_built;
+using certgrasp::test_support::render_can_draw;
 
 const std::string kBoxGrasp = "--mesh data/box.off --contacts 2140,2212,2408,2646";
 const std::string kCloudGrasp = "--cloud data/sphere_cloud.xyz --contacts 448,1587,1604,431";
@@ -47,18 +49,6 @@ protected:
     return result;
   }
 };
-
-bool python_package_built() {
-  const fs::path dir = fs::path(CERTGRASP_CLI).parent_path() / "python" / "certgrasp";
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.path().filename().string().starts_with("_certgrasp")) return true;
-  return false;
-}
-
-bool matplotlib_importable() {
-  return python_package_built() && std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0;
-}
 
 TEST_F(UserErrorCli, ModelOptionsThatTheModelDoesNotUseAreRefused) {
   for (const std::string sub : {"quality", "icr", "grasp"}) {
@@ -147,7 +137,7 @@ TEST_F(UserErrorCli, RenderTitleIsLimitedTo500Characters) {
   for (int i = 0; i < 501; ++i) e_acute += "\xc3\xa9";
   expect_refused("render '" + result + "' --png '" + png + "' --title '" + e_acute + "'", 2, "got '501 characters'");
   EXPECT_FALSE(fs::exists(png));
-  if (!matplotlib_importable()) GTEST_SKIP() << "matplotlib not importable by /usr/bin/python3: drawing not checked";
+  if (!render_can_draw()) GTEST_SKIP() << "matplotlib not importable by /usr/bin/python3: drawing not checked";
   const CliRun r = cli("render '" + result + "' --png '" + png + "' --size 200x150 --views 1 -q --title '" +
                        e_acute.substr(2) + "'");
   EXPECT_EQ(r.code, 0) << r.err;
@@ -155,7 +145,7 @@ TEST_F(UserErrorCli, RenderTitleIsLimitedTo500Characters) {
 }
 
 TEST_F(UserErrorCli, RenderRegionsOfAGraspResultAreRefused) {
-  if (!matplotlib_importable()) GTEST_SKIP() << "matplotlib not importable by /usr/bin/python3";
+  if (!render_can_draw()) GTEST_SKIP() << "matplotlib not importable by /usr/bin/python3";
   CliRun r = cli("grasp --mesh data/box.off --fingers 4 --mu 1/2 --restarts 1 -q --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string grasp = write("grasp.json", r.out);

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -40,6 +41,18 @@ std::string slurp(const std::string& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+bool python_package_built() {
+  const std::filesystem::path dir = std::filesystem::path(CERTGRASP_CLI).parent_path() / "python" / "certgrasp";
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.path().filename().string().starts_with("_certgrasp")) return true;
+  return false;
+}
+
+bool render_can_draw() {
+  return python_package_built() && std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0;
 }
 
 }  // namespace certgrasp::test_support

@@ -19,6 +19,12 @@ CliRun run_cli(const std::string& args, const std::string& cwd = "");
 /// The same with each argument shell-quoted.
 CliRun run_cli(const std::vector<std::string>& args, const std::string& cwd = "");
 
+/// Whether the build holds the Python package next to the executable (python/certgrasp with its
+/// extension): `certgrasp render` needs it and exits 5 without it.
+bool python_package_built();
+/// python_package_built() and matplotlib importable by /usr/bin/python3: render can draw.
+bool render_can_draw();
+
 /// `s` in single quotes for sh.
 std::string shell_quote(const std::string& s);
 /// The whole content of a file ("" when it cannot be read).
