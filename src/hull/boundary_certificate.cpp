@@ -1,16 +1,19 @@
 // The completeness certificate of a 6D convex hull (proof in
 // src/hull/boundary_certificate.hpp and docs/design.md section 3).
 //
-// Every sign in step 1 is first evaluated in double with a proven error bound and only decided in
-// integers when the bound does not settle it (always the case for wrenches exactly on a facet);
-// the orientations are first evaluated in interval arithmetic. Without filters every sign is
-// decided in integers.
+// With filters, a simplex alone in its group whose vertex set is unique is first tried in the
+// interval form of step 1 (its cofactor hyperplane enclosed in intervals, every other wrench proved
+// strictly on one side); otherwise every sign in step 1 is first evaluated in double with a proven
+// error bound and only decided in integers when the bound does not settle it (always the case for
+// wrenches exactly on a facet); the orientations are first evaluated in interval arithmetic.
+// Without filters every sign is decided in integers.
 #include "hull/boundary_certificate.hpp"
 
 #include <CGAL/Interval_nt.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -53,11 +56,12 @@ struct DoublePoints {
   std::vector<std::array<double, 6>> lo, hi;
 };
 
-/// Sign of the determinant of an interval matrix by Gaussian elimination with the pivot of
-/// largest lower magnitude; 2 when some pivot interval contains zero (the sign is not proven).
-/// The caller holds CGAL::Protect_FPU_rounding.
-int interval_determinant_sign(std::array<std::array<Interval, 6>, 6>& m) {
-  int sign = 1;
+/// An enclosure of the determinant of an interval matrix: Gaussian elimination with the pivot of
+/// largest lower magnitude; when every candidate pivot interval contains zero, the remaining minor
+/// is enclosed by Hadamard's bound (|det| <= product of the row norms). The caller holds
+/// CGAL::Protect_FPU_rounding.
+Interval interval_determinant(std::array<std::array<Interval, 6>, 6>& m) {
+  Interval det(1);
   for (int k = 0; k < 6; ++k) {
     int best = -1;
     double best_mag = 0;
@@ -65,19 +69,30 @@ int interval_determinant_sign(std::array<std::array<Interval, 6>, 6>& m) {
       const double mag = m[r][k].inf() > 0 ? m[r][k].inf() : (m[r][k].sup() < 0 ? -m[r][k].sup() : 0.0);
       if (mag > best_mag) best = r, best_mag = mag;
     }
-    if (best < 0) return 2;
+    if (best < 0) {
+      Interval bound(1);
+      for (int r = k; r < 6; ++r) {
+        Interval norm2(0);
+        for (int j = k; j < 6; ++j) norm2 += CGAL::square(m[r][j]);
+        bound *= CGAL::sqrt(norm2);
+      }
+      return det * Interval(-bound.sup(), bound.sup());
+    }
     if (best != k) {
       std::swap(m[k], m[best]);
-      sign = -sign;
+      det = -det;
     }
-    if (m[k][k].sup() < 0) sign = -sign;
+    det *= m[k][k];
     for (int i = k + 1; i < 6; ++i) {
       const Interval f = m[i][k] / m[k][k];
       for (int j = k + 1; j < 6; ++j) m[i][j] -= f * m[k][j];
     }
   }
-  return sign;
+  return det;
 }
+
+/// +1 / -1 when the interval proves the sign, 0 otherwise.
+int proven_sign(const Interval& x) { return x.inf() > 0 ? 1 : (x.sup() < 0 ? -1 : 0); }
 
 /// An exact hyperplane a.x = b scaled by 2^-E (E = the bit length of the largest normal entry) and
 /// truncated to double (numeric/scaled_double.hpp): |a_i| < 1, each entry within 2u relatively
@@ -120,26 +135,14 @@ int filtered_side(const IntegerPoints& ipts, const DoublePoints& dpts, std::size
   return internal::side(ipts, p, h);
 }
 
-/// One proposed simplex: point indices ascending, its group, and the facet it is certified on.
-struct Simplex {
-  std::array<int, 6> v;
-  long group = 0;
-  int facet = -1;
-  int orientation = 0;  ///< +1 / -1 relative to the outward normal; 0 unknown (zero volume)
-  bool degenerate = false;
-};
+}  // namespace
 
-struct CertifiedFacet {
-  IntegerHyperplane plane;  ///< outward, lowest terms
-  int normal_index = 0;     ///< an index k with plane.normal[k] != 0
-  std::vector<char> on;     ///< on[p]: wrench p lies on the hyperplane
-};
-
+/// Checks a proposed boundary and fills a CertifiedBoundary (steps 1-3 of the header).
 class Certifier {
 public:
   Certifier(const std::vector<Wrench<Exact>>& points, const std::vector<ProposedSimplex>& proposed,
-            bool use_filters, FilterStats& stats, const RunControl& control)
-      : points_(points), ipts_(points), dpts_(points), use_filters_(use_filters), stats_(stats),
+            bool use_filters, CertifiedBoundary& out, FilterStats& stats, const RunControl& control)
+      : points_(points), out_(out), dpts_(points), use_filters_(use_filters), stats_(stats),
         stage_(control, "certificate", proposed.size()) {
     for (const ProposedSimplex& p : proposed) {
       Simplex s;
@@ -150,8 +153,8 @@ public:
     }
   }
 
-  /// True with the certified hull, or false with the reason the certificate failed.
-  bool run(ConvexHull<Exact>& hull, std::string& reason) {
+  /// True when the proposal is certified (out_ then holds the facets), or false with the reason.
+  bool run(std::string& reason) {
     if (simplices_.empty()) {
       reason = "no boundary simplices";
       return false;
@@ -162,35 +165,61 @@ public:
           reason = "a proposed simplex does not have six distinct input points";
           return false;
         }
+    mark_unique_vertex_sets();
     const bool planes = certify_planes(reason);
     stage_.finish(placed_);
     if (!planes) return false;
     if (!certify_cycle(reason)) return false;
-    hull.num_points = points_.size();
-    hull.affine_rank = 6;  // a simplex of non-zero volume exists (checked in certify_cycle)
-    for (const CertifiedFacet& f : facets_) {
-      HullFacet<Exact> out;
-      for (int i = 0; i < 6; ++i) out.normal[i] = Exact(f.plane.normal[i]);
-      out.offset = Exact(f.plane.offset);
-      for (std::size_t p = 0; p < points_.size(); ++p)
-        if (f.on[p]) out.on_facet.push_back(static_cast<int>(p));
-      hull.facets.push_back(std::move(out));
-    }
-    if (hull.facets.size() < 7) {
+    if (out_.facets_.size() < 7) {
       reason = "fewer than 7 certified facets";
       return false;
     }
-    sort_facets(hull);
     return true;
   }
 
 private:
-  /// Step 1: an exact supporting hyperplane for every simplex, shared by the simplices of one
-  /// qhull group when they lie on it; the orientation of every simplex with non-zero volume.
+  using Facet = CertifiedBoundary::Facet;
+
+  /// One proposed simplex: point indices ascending, its group, and the facet it is certified on.
+  struct Simplex {
+    std::array<int, 6> v;
+    long group = 0;
+    int facet = -1;
+    int orientation = 0;  ///< +1 / -1 relative to the outward normal; 0 unknown (zero volume)
+    bool degenerate = false;
+    bool unique = false;  ///< no other proposed simplex has this vertex set
+  };
+
+  enum class IntervalForm { certified, undecided, separates };
+
+  void mark_unique_vertex_sets() {
+    std::vector<int> order(simplices_.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return simplices_[a].v < simplices_[b].v; });
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      const bool same_before = i > 0 && simplices_[order[i - 1]].v == simplices_[order[i]].v;
+      const bool same_after = i + 1 < order.size() && simplices_[order[i + 1]].v == simplices_[order[i]].v;
+      simplices_[order[i]].unique = !same_before && !same_after;
+    }
+  }
+
+  /// Step 1: a supporting hyperplane for every simplex. A simplex alone in its group with a unique
+  /// vertex set is first tried in the interval form; otherwise an exact hyperplane, shared by the
+  /// simplices of one qhull group when they lie on it. Fixes the orientation of every simplex
+  /// with non-zero volume.
   bool certify_planes(std::string& reason) {
     std::map<long, std::vector<int>> groups;
     for (int s = 0; s < static_cast<int>(simplices_.size()); ++s) groups[simplices_[s].group].push_back(s);
     for (auto& [key, members] : groups) {
+      if (use_filters_ && members.size() == 1 && simplices_[members[0]].unique) {
+        stage_.step(placed_);
+        const IntervalForm form = certify_by_intervals(members[0]);
+        if (form == IntervalForm::separates) {
+          reason = "a hyperplane of the proposed boundary separates the wrenches";
+          return false;
+        }
+        if (form == IntervalForm::certified) continue;
+      }
       std::vector<int> pending = members;
       while (!pending.empty()) {
         int facet = -1;
@@ -199,10 +228,11 @@ private:
           stage_.step(placed_);
           if (facet < 0) {
             IntegerHyperplane h;
-            if (!internal::hyperplane_if_independent(ipts_, simplices_[s].v, h)) {
+            if (!internal::hyperplane_if_independent(out_.ipts_, simplices_[s].v, h)) {
               rest.push_back(s);
               continue;
             }
+            ++stats_.exact_planes;
             facet = add_facet(h, reason);
             if (facet < 0) return false;
           }
@@ -225,6 +255,63 @@ private:
     return true;
   }
 
+  /// The interval form of step 1 (docs/design.md P5.9) for simplex s: g_k = (-1)^k times the
+  /// determinant of the rows (w_v, 1) without column k, enclosed from the certified enclosures of
+  /// the wrenches, so that g.(x, 1) = det[(w_v0, 1); ...; (w_v5, 1); (x, 1)]. When every other
+  /// wrench has a proven sign of g.(x, 1), all the same, the six vertices are exactly the wrenches
+  /// on the hyperplane and it supports them all: a facet, with outward normal -sign g.
+  IntervalForm certify_by_intervals(int s) {
+    Simplex& simplex = simplices_[s];
+    const auto& v = simplex.v;
+    for (int p : v)
+      if (!dpts_.usable[p]) return IntervalForm::undecided;
+    CGAL::Protect_FPU_rounding<true> upward;
+    Facet f;
+    for (int k = 0; k < 7; ++k) {
+      std::array<std::array<Interval, 6>, 6> m;
+      for (int r = 0; r < 6; ++r) {
+        int c = 0;
+        for (int col = 0; col < 7; ++col) {
+          if (col == k) continue;
+          m[r][c++] = col < 6 ? Interval(dpts_.lo[v[r]][col], dpts_.hi[v[r]][col]) : Interval(1);
+        }
+      }
+      const Interval d = interval_determinant(m);
+      f.g[k] = k % 2 ? -d : d;
+    }
+    int outward = 0;
+    bool above = false, below = false;
+    std::size_t next_vertex = 0;
+    for (std::size_t p = 0; p < points_.size(); ++p) {
+      if (next_vertex < 6 && static_cast<std::size_t>(v[next_vertex]) == p) {
+        ++next_vertex;
+        continue;
+      }
+      if (!dpts_.usable[p]) return IntervalForm::undecided;
+      Interval side = f.g[6];
+      for (int i = 0; i < 6; ++i) side += f.g[i] * Interval(dpts_.lo[p][i], dpts_.hi[p][i]);
+      const int sign = proven_sign(side);
+      if (sign == 0) return IntervalForm::undecided;
+      ++stats_.filtered;
+      above |= sign > 0;
+      below |= sign < 0;
+      outward = sign;
+    }
+    if (above && below) return IntervalForm::separates;
+    if (outward == 0) return IntervalForm::undecided;
+    f.simplex = v;
+    f.outward = outward;
+    out_.facets_.push_back(f);
+    ++stats_.interval_facets;
+    // The cofactor normal of the ordered vertices is a positive multiple of -g (integer form,
+    // hyperplane_if_independent); the outward normal is -outward g: they agree iff outward = +1.
+    simplex.facet = static_cast<int>(out_.facets_.size()) - 1;
+    simplex.orientation = outward;
+    simplex.degenerate = false;
+    ++placed_;
+    return IntervalForm::certified;
+  }
+
   /// Orients h outwards, checks it supports the wrenches, and returns its facet index (an
   /// existing one when the hyperplane is already known); -1 with `reason` when it separates.
   int add_facet(IntegerHyperplane h, std::string& reason) {
@@ -232,7 +319,7 @@ private:
     std::vector<int> signs(points_.size());
     bool above = false, below = false;
     for (std::size_t p = 0; p < points_.size(); ++p) {
-      signs[p] = filtered_side(ipts_, dpts_, p, h, scaled, use_filters_, stats_);
+      signs[p] = filtered_side(out_.ipts_, dpts_, p, h, scaled, use_filters_, stats_);
       above |= signs[p] > 0;
       below |= signs[p] < 0;
     }
@@ -248,13 +335,13 @@ private:
     auto key = plane_key(h);
     auto it = index_.find(key);
     if (it != index_.end()) return it->second;
-    CertifiedFacet f;
+    Facet f;
     f.plane = std::move(h);
-    while (f.plane.normal[f.normal_index] == 0) ++f.normal_index;
+    while (f.plane->normal[f.normal_index] == 0) ++f.normal_index;
     f.on.resize(points_.size());
     for (std::size_t p = 0; p < points_.size(); ++p) f.on[p] = signs[p] == 0;
-    facets_.push_back(std::move(f));
-    const int index = static_cast<int>(facets_.size()) - 1;
+    out_.facets_.push_back(std::move(f));
+    const int index = static_cast<int>(out_.facets_.size()) - 1;
     index_.emplace(std::move(key), index);
     return index;
   }
@@ -266,11 +353,14 @@ private:
     return k;
   }
 
-  /// Puts simplex s on facet f if its six vertices lie on it, and fixes its orientation: the
-  /// cofactor normal of s is c_s times the facet normal; one cofactor gives the sign of c_s.
+  /// Puts simplex s on facet f (of the exact form) if its six vertices lie on it, and fixes its
+  /// orientation: the cofactor normal of s is c_s times the facet normal; one cofactor gives the
+  /// sign of c_s. A facet of the interval form holds only its own simplex, whose vertex set no
+  /// other simplex has.
   bool place(int s, int f) {
     Simplex& simplex = simplices_[s];
-    const CertifiedFacet& facet = facets_[f];
+    const Facet& facet = out_.facets_[f];
+    if (facet.outward != 0) return false;
     for (int p : simplex.v)
       if (!facet.on[p]) return false;
     simplex.facet = f;
@@ -278,12 +368,12 @@ private:
     const int k = facet.normal_index;
     const int c = cofactor_sign(simplex.v, k);
     simplex.degenerate = c == 0;
-    simplex.orientation = c * sgn(facet.plane.normal[k]);
+    simplex.orientation = c * sgn(facet.plane->normal[k]);
     return true;
   }
 
   bool place_on_any(int s) {
-    for (int f = 0; f < static_cast<int>(facets_.size()); ++f)
+    for (int f = 0; f < static_cast<int>(out_.facets_.size()); ++f)
       if (place(s, f)) return true;
     return false;
   }
@@ -293,29 +383,31 @@ private:
   /// that of the rows (w_i, -1) (d_i > 0): first in intervals, then, if unproven, in integers.
   int cofactor_sign(const std::array<int, 6>& v, int k) {
     if (use_filters_) {
-      CGAL::Protect_FPU_rounding<true> upward;
-      std::array<std::array<Interval, 6>, 6> box;
       bool ok = true;
-      for (int r = 0; r < 6 && ok; ++r) {
-        ok = dpts_.usable[v[r]] != 0;
-        int c = 0;
-        for (int col = 0; col < 6; ++col)
-          if (col != k) box[r][c++] = Interval(dpts_.lo[v[r]][col], dpts_.hi[v[r]][col]);
-        box[r][5] = Interval(-1);
+      for (int p : v) ok = ok && dpts_.usable[p] != 0;
+      if (ok) {
+        CGAL::Protect_FPU_rounding<true> upward;
+        std::array<std::array<Interval, 6>, 6> box;
+        for (int r = 0; r < 6; ++r) {
+          int c = 0;
+          for (int col = 0; col < 6; ++col)
+            if (col != k) box[r][c++] = Interval(dpts_.lo[v[r]][col], dpts_.hi[v[r]][col]);
+          box[r][5] = Interval(-1);
+        }
+        const int s = proven_sign(interval_determinant(box));
+        if (s != 0) {
+          ++stats_.filtered;
+          return k % 2 ? -s : s;
+        }
       }
-      const int s = ok ? interval_determinant_sign(box) : 2;
-      if (s != 2) {
-        ++stats_.filtered;
-        return k % 2 ? -s : s;
-      }
+      ++stats_.exact_fallbacks;
     }
-    if (use_filters_) ++stats_.exact_fallbacks;
     std::array<std::array<mpz_class, 6>, 6> m;
     for (int r = 0; r < 6; ++r) {
       int c = 0;
       for (int col = 0; col < 7; ++col) {
         if (col == k) continue;
-        m[r][c++] = col < 6 ? ipts_.coords[v[r]][col] : mpz_class(-ipts_.denominators[v[r]]);
+        m[r][c++] = col < 6 ? out_.ipts_.coords[v[r]][col] : mpz_class(-out_.ipts_.denominators[v[r]]);
       }
     }
     const int s = internal::determinant_sign(m);
@@ -412,27 +504,109 @@ private:
   }
 
   const std::vector<Wrench<Exact>>& points_;
-  IntegerPoints ipts_;
+  CertifiedBoundary& out_;
   DoublePoints dpts_;
   bool use_filters_;
   FilterStats& stats_;
   RunStage stage_;
   std::size_t placed_ = 0;  ///< simplices placed on a certified facet
   std::vector<Simplex> simplices_;
-  std::vector<CertifiedFacet> facets_;
   std::map<std::array<mpz_class, 7>, int> index_;
 };
 
-}  // namespace
+const IntegerHyperplane& CertifiedBoundary::plane(std::size_t k, FilterStats& stats) {
+  Facet& f = facets_[k];
+  if (f.plane) return *f.plane;
+  IntegerHyperplane h;
+  CERTGRASP_ASSERT(hyperplane_if_independent(ipts_, f.simplex, h),
+                   "the simplex of an interval-certified facet is affinely dependent");
+  ++stats.exact_planes;
+  if (f.outward < 0) h.negate();
+  // Re-check the orientation argument: the outward hyperplane is a positive multiple of
+  // (-outward g_0..5, outward g_6), so every sign the enclosure proves must agree.
+  for (int i = 0; i < 7; ++i) {
+    const int proven = proven_sign(f.g[i]);
+    if (proven == 0) continue;
+    const int expected = i < 6 ? -f.outward * proven : f.outward * proven;
+    CERTGRASP_ASSERT(sgn(i < 6 ? h.normal[i] : h.offset) == expected,
+                     "an interval-certified facet's integer hyperplane contradicts its enclosure");
+  }
+  while (h.normal[f.normal_index] == 0) ++f.normal_index;
+  f.plane = std::move(h);
+  return *f.plane;
+}
+
+int CertifiedBoundary::offset_sign(std::size_t k, FilterStats& stats) {
+  const Facet& f = facets_[k];
+  if (f.plane) return sgn(f.plane->offset);
+  const int proven = proven_sign(f.g[6]);
+  if (proven != 0) {
+    ++stats.filtered;
+    return f.outward * proven;
+  }
+  ++stats.exact_fallbacks;
+  return sgn(plane(k, stats).offset);
+}
+
+std::pair<double, double> CertifiedBoundary::quality_squared_enclosure(std::size_t k) const {
+  const Facet& f = facets_[k];
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (f.plane) {
+    const double approx = approximate_quality_squared(f.plane->normal, f.plane->offset);
+    if (!std::isnormal(approx)) return {0.0, kInf};
+    return {approx / kQualitySquaredSlack, approx * kQualitySquaredSlack};
+  }
+  CGAL::Protect_FPU_rounding<true> upward;
+  Interval norm2(0);
+  for (int i = 0; i < 6; ++i) norm2 += CGAL::square(f.g[i]);
+  if (!(norm2.inf() > 0)) return {0.0, kInf};
+  const Interval q = CGAL::square(f.g[6]) / norm2;
+  return {std::max(0.0, q.inf()), q.sup()};
+}
+
+std::vector<int> CertifiedBoundary::on_facet(std::size_t k) const {
+  const Facet& f = facets_[k];
+  if (f.outward != 0) return {f.simplex.begin(), f.simplex.end()};
+  std::vector<int> out;
+  for (std::size_t p = 0; p < f.on.size(); ++p)
+    if (f.on[p]) out.push_back(static_cast<int>(p));
+  return out;
+}
+
+ConvexHull<Exact> CertifiedBoundary::hull(FilterStats& stats) {
+  ConvexHull<Exact> hull;
+  hull.num_points = ipts_.size();
+  hull.affine_rank = 6;  // a simplex of non-zero volume exists (checked in certify_cycle)
+  for (std::size_t k = 0; k < facets_.size(); ++k) {
+    const IntegerHyperplane& h = plane(k, stats);
+    HullFacet<Exact> out;
+    for (int i = 0; i < 6; ++i) out.normal[i] = Exact(h.normal[i]);
+    out.offset = Exact(h.offset);
+    out.on_facet = on_facet(k);
+    hull.facets.push_back(std::move(out));
+  }
+  sort_facets(hull);
+  return hull;
+}
+
+bool certify_boundary(const std::vector<Wrench<Exact>>& points, const std::vector<ProposedSimplex>& simplices,
+                      bool use_filters, CertifiedBoundary& boundary, std::string& reason, FilterStats& stats,
+                      const RunControl& control) {
+  boundary = CertifiedBoundary(points);
+  Certifier certifier(points, simplices, use_filters, boundary, stats, control);
+  if (certifier.run(reason)) return true;
+  boundary = CertifiedBoundary{};
+  return false;
+}
 
 bool certify_boundary(const std::vector<Wrench<Exact>>& points, const std::vector<ProposedSimplex>& simplices,
                       bool use_filters, ConvexHull<Exact>& hull, std::string& reason, FilterStats& stats,
                       const RunControl& control) {
   hull = ConvexHull<Exact>{};
-  Certifier certifier(points, simplices, use_filters, stats, control);
-  if (certifier.run(hull, reason)) return true;
-  hull = ConvexHull<Exact>{};
-  return false;
+  CertifiedBoundary boundary;
+  if (!certify_boundary(points, simplices, use_filters, boundary, reason, stats, control)) return false;
+  hull = boundary.hull(stats);
+  return true;
 }
 
 }  // namespace certgrasp::internal

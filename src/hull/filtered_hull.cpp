@@ -68,21 +68,29 @@ bool qhull_simplices(const std::vector<Wrench<Exact>>& points, std::vector<inter
 
 }  // namespace
 
+namespace internal {
+
+bool filtered_boundary(const std::vector<Wrench<Exact>>& points, CertifiedBoundary& boundary, std::string& reason,
+                       FilterStats& stats, const RunControl& control) {
+  ++stats.hulls;
+  if (points.size() < 7) {
+    reason = "fewer than 7 wrenches";
+    return false;
+  }
+  std::vector<ProposedSimplex> simplices;
+  return qhull_simplices(points, simplices, reason, control) &&
+         certify_boundary(points, simplices, true, boundary, reason, stats, control);
+}
+
+}  // namespace internal
+
 ConvexHull<Exact> filtered_convex_hull(const std::vector<Wrench<Exact>>& points, FilterStats* stats,
                                        const RunControl& control) {
   FilterStats local;
   FilterStats& s = stats ? *stats : local;
-  ++s.hulls;
   std::string reason;
-  if (points.size() < 7) {
-    reason = "fewer than 7 wrenches";
-  } else {
-    std::vector<internal::ProposedSimplex> simplices;
-    ConvexHull<Exact> hull;
-    if (qhull_simplices(points, simplices, reason, control) &&
-        internal::certify_boundary(points, simplices, true, hull, reason, s, control))
-      return hull;
-  }
+  internal::CertifiedBoundary boundary;
+  if (internal::filtered_boundary(points, boundary, reason, s, control)) return boundary.hull(s);
   ++s.hull_fallbacks;
   s.hull_fallback_reason = reason;
   return convex_hull<Exact>(points, control);

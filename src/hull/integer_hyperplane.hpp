@@ -11,6 +11,7 @@
 namespace certgrasp::internal {
 
 struct IntegerPoints {
+  IntegerPoints() = default;
   explicit IntegerPoints(const std::vector<Wrench<Exact>>& points);
   std::vector<std::array<mpz_class, 6>> coords;  ///< W (integer numerators)
   std::vector<mpz_class> denominators;          ///< d > 0

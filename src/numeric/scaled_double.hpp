@@ -83,4 +83,22 @@ struct ScaledVector {
   }
 };
 
+/// Relative slack that covers the error of approximate_quality_squared in both directions: far
+/// above (1 + 32 u)^2.
+inline constexpr double kQualitySquaredSlack = 1 + 0x1p-40;
+
+/// b^2 / |a|^2 for an integer hyperplane a.x = b, in double, within 32 u relatively (a and b
+/// scaled by the bit length of a: truncations, squares, a 6-term sum and one division; normal
+/// entries flushed below 2^-400 change |a|^2 >= 1/4 by less than 2^-796 relatively), or NaN when b
+/// is outside the scaled range (then it is decided exactly).
+template <class Int>
+double approximate_quality_squared(const std::array<Int, 6>& normal, const Int& offset) {
+  const ScaledVector<6> a(normal);
+  const std::optional<double> b = scaled_double(integer_of(offset), a.bits);
+  if (!b) return std::nan("");
+  double n2 = 0;
+  for (double x : a.value) n2 += x * x;
+  return *b * *b / n2;
+}
+
 }  // namespace certgrasp::internal

@@ -4,9 +4,12 @@
 #include <algorithm>
 #include <limits>
 #include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "certgrasp/errors.hpp"
+#include "hull/boundary_certificate.hpp"
 #include "numeric/scaled_double.hpp"
 
 namespace certgrasp {
@@ -104,25 +107,10 @@ ClosureResult<T> evaluate_closure(const ConvexHull<T>& hull) {
   } else {
     r.quality = std::sqrt(r.quality_squared);
   }
+  r.closest_plane = hull.facets[r.closest_facet];
   return r;
 }
 
-namespace {
-
-/// b^2 / |a|^2 for integer a, b, in double, within 32 u relatively (a and b scaled by the bit
-/// length of a, numeric/scaled_double.hpp: truncations, squares, a 6-term sum and one division;
-/// normal entries flushed below 2^-400 change |a|^2 >= 1/4 by less than 2^-796 relatively), or
-/// NaN when b is outside the scaled range (then it is decided exactly).
-double approximate_quality_squared(const HullFacet<Exact>& f) {
-  const internal::ScaledVector<6> a(f.normal);
-  const std::optional<double> b = internal::scaled_double(internal::integer_of(f.offset), a.bits);
-  if (!b) return std::nan("");
-  double n2 = 0;
-  for (double x : a.value) n2 += x * x;
-  return *b * *b / n2;
-}
-
-}  // namespace
 
 ClosureResult<Exact> evaluate_closure(const ConvexHull<Exact>& hull, Arithmetic mode, FilterStats* stats) {
   if (mode != Arithmetic::filtered) return evaluate_closure(hull);
@@ -133,11 +121,11 @@ ClosureResult<Exact> evaluate_closure(const ConvexHull<Exact>& hull, Arithmetic 
   // A facet whose double value exceeds the smallest reliable one by more than both error
   // bounds cannot be the minimum; every other facet (ties included) is compared exactly, in
   // index order, so the first facet reaching the minimum is the one the exact path reports.
-  constexpr double kSlack = 1 + 0x1p-40;  // far above (1 + 32 u)^2
+  constexpr double kSlack = internal::kQualitySquaredSlack;
   std::vector<double> approx(hull.facets.size());
   double threshold = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < hull.facets.size(); ++k) {
-    approx[k] = approximate_quality_squared(hull.facets[k]);
+    approx[k] = internal::approximate_quality_squared(hull.facets[k].normal, hull.facets[k].offset);
     if (std::isnormal(approx[k])) threshold = std::min(threshold, approx[k] * kSlack);
   }
   for (std::size_t k = 0; k < hull.facets.size(); ++k) {
@@ -154,6 +142,92 @@ ClosureResult<Exact> evaluate_closure(const ConvexHull<Exact>& hull, Arithmetic 
     }
   }
   r.quality = sqrt_nearest(r.quality_squared);
+  r.closest_plane = hull.facets[r.closest_facet];
+  return r;
+}
+
+namespace {
+
+/// a before b in the canonical facet order (sort_facets: by normal, then offset).
+bool canonically_before(const internal::IntegerHyperplane& a, const internal::IntegerHyperplane& b) {
+  for (int i = 0; i < 6; ++i)
+    if (a.normal[i] != b.normal[i]) return a.normal[i] < b.normal[i];
+  return a.offset < b.offset;
+}
+
+/// Status and quality from a certified boundary. Offsets' signs and the enclosures of b^2/|a|^2
+/// come from the enclosures where they are proven; integer hyperplanes are made only for a sign
+/// the enclosure leaves open and for the facets whose enclosure reaches the smallest upper bound
+/// (the only ones that can attain the minimum). Ties are broken by the canonical order.
+ClosureResult<Exact> boundary_closure(internal::CertifiedBoundary& b, FilterStats& st) {
+  ClosureResult<Exact> r;
+  r.rank = 6;
+  r.num_facets = b.size();
+  bool on_boundary = false;
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    const int s = b.offset_sign(k, st);
+    if (s < 0) {
+      r.status = ClosureStatus::outside;
+      return r;
+    }
+    on_boundary |= s == 0;
+  }
+  if (on_boundary) {
+    r.status = ClosureStatus::boundary;
+    return r;
+  }
+  r.status = ClosureStatus::interior;
+  std::vector<std::pair<double, double>> enclosure(b.size());
+  double threshold = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    enclosure[k] = b.quality_squared_enclosure(k);
+    threshold = std::min(threshold, enclosure[k].second);
+  }
+  std::size_t best = b.size();
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    if (enclosure[k].first > threshold) {
+      ++st.filtered;
+      continue;
+    }
+    ++st.exact_fallbacks;
+    const internal::IntegerHyperplane& h = b.plane(k, st);
+    mpz_class n2 = 0;
+    for (const auto& a : h.normal) n2 += a * a;
+    Exact q2(mpz_class(h.offset * h.offset), n2);
+    q2.canonicalize();
+    const int c = best == b.size() ? -1 : cmp(q2, r.quality_squared);
+    if (c < 0 || (c == 0 && canonically_before(h, b.plane(best, st)))) {
+      r.quality_squared = q2;
+      best = k;
+    }
+  }
+  CERTGRASP_ASSERT(best < b.size(), "an interior hull has a closest facet");
+  r.quality = sqrt_nearest(r.quality_squared);
+  const internal::IntegerHyperplane& h = b.plane(best, st);
+  for (int i = 0; i < 6; ++i) r.closest_plane.normal[i] = Exact(h.normal[i]);
+  r.closest_plane.offset = Exact(h.offset);
+  r.closest_plane.on_facet = b.on_facet(best);
+  return r;
+}
+
+}  // namespace
+
+ClosureResult<Exact> certified_closure(const std::vector<Wrench<Exact>>& points, Arithmetic mode, FilterStats* stats,
+                                       const RunControl& control) {
+  FilterStats local;
+  FilterStats& st = stats ? *stats : local;
+  ClosureResult<Exact> r;
+  if (mode == Arithmetic::filtered) {
+    std::string reason;
+    internal::CertifiedBoundary boundary;
+    if (internal::filtered_boundary(points, boundary, reason, st, control)) return boundary_closure(boundary, st);
+    ++st.hull_fallbacks;
+    st.hull_fallback_reason = reason;
+    r = evaluate_closure(convex_hull<Exact>(points, control));
+  } else {
+    r = evaluate_closure(certified_convex_hull(points, mode, &st, control));
+  }
+  r.closest_facet = -1;
   return r;
 }
 

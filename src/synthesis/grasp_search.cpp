@@ -114,9 +114,7 @@ public:
       w.insert(w.end(), pw.begin(), pw.end());
     }
     ++counters_.exact_evaluations;
-    ClosureResult<Exact> r =
-        evaluate_closure(certified_convex_hull(w, counters_.certification, &counters_.filter, control_),
-                         counters_.certification, &counters_.filter);
+    ClosureResult<Exact> r = certified_closure(w, counters_.certification, &counters_.filter, control_);
     exact_memo_.emplace(std::move(key), r);
     return r;
   }

@@ -4,6 +4,9 @@
 // proof it violates: a missing simplex (no cycle), a duplicated or tripled simplex (a cycle whose
 // non-degenerate members do not all face outwards), a simplex off the boundary (no supporting
 // hyperplane), and one simplex per facet of a few facets only (incomplete, and not a cycle).
+// Step 1 in both forms (docs/design.md P5.9): the interval form proves simplicial facets with no
+// integer hyperplane until one is asked for; the integer form, forced by grouping, leaves the
+// vertices' rounding residues to integers; a boundary proposed twice keeps its 64 distinct facets.
 
 #include "hull/boundary_certificate.hpp"
 
@@ -22,6 +25,8 @@ namespace {
 
 using internal::ProposedSimplex;
 using test_support::cross_polytope;
+using test_support::pick;
+using test_support::random_odd_denominators;
 
 /// Its boundary, written from the definition: for every sign pattern, the points s_i e_i.
 std::vector<ProposedSimplex> cross_polytope_boundary() {
@@ -177,6 +182,103 @@ TEST(BoundaryCertificate, RandomSimplicialPolytopes) {
     EXPECT_FALSE(certify(pts, few, true));
   }
   EXPECT_GE(polytopes, 8);
+}
+
+/// The boundary of a simplicial exact hull, one simplex per facet, all in group `group` or (group
+/// < 0) each in its own group; false when some facet holds more than six points.
+bool simplicial_boundary(const ConvexHull<Exact>& ref, long group, std::vector<ProposedSimplex>& out) {
+  out.clear();
+  for (const auto& f : ref.facets) {
+    if (f.on_facet.size() != 6) return false;
+    ProposedSimplex p;
+    std::copy_n(f.on_facet.begin(), 6, p.vertices.begin());
+    p.group = group < 0 ? static_cast<long>(out.size()) : group;
+    out.push_back(p);
+  }
+  return true;
+}
+
+void expect_same_facets(const ConvexHull<Exact>& got, const ConvexHull<Exact>& ref) {
+  ASSERT_EQ(got.facets.size(), ref.facets.size());
+  for (std::size_t k = 0; k < ref.facets.size(); ++k) {
+    EXPECT_EQ(got.facets[k].normal, ref.facets[k].normal);
+    EXPECT_EQ(got.facets[k].offset, ref.facets[k].offset);
+    EXPECT_EQ(got.facets[k].on_facet, ref.facets[k].on_facet);
+  }
+}
+
+// Coordinates k/q with odd q are not doubles, so every double side value of a vertex is a rounding
+// residue. In interval form no vertex is tested and no integer hyperplane is made until the hull
+// is asked for; then exactly one per facet, and the facets equal the exact engine's.
+TEST(BoundaryCertificate, IntervalFormMakesIntegerPlanesOnlyWhenAsked) {
+  int polytopes = 0;
+  for (std::uint32_t seed = 1; seed <= 12; ++seed) {
+    std::mt19937 g(seed);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const auto pts = random_odd_denominators(g, pick(g, 8, 14));
+    const ConvexHull<Exact> ref = convex_hull<Exact>(pts);
+    std::vector<ProposedSimplex> s;
+    if (!simplicial_boundary(ref, -1, s)) continue;
+    ++polytopes;
+    internal::CertifiedBoundary boundary;
+    std::string reason;
+    FilterStats stats;
+    ASSERT_TRUE(internal::certify_boundary(pts, s, true, boundary, reason, stats)) << reason;
+    EXPECT_EQ(stats.interval_facets, ref.facets.size());
+    EXPECT_EQ(stats.exact_planes, 0u);
+    EXPECT_EQ(stats.exact_fallbacks, 0u);
+    for (std::size_t k = 0; k < boundary.size(); ++k) EXPECT_FALSE(boundary.has_plane(k));
+    expect_same_facets(boundary.hull(stats), ref);
+    EXPECT_EQ(stats.exact_planes, ref.facets.size());
+  }
+  EXPECT_GE(polytopes, 8);
+}
+
+// All simplices in one group force the integer form: the first hyperplane is made, the other
+// simplices are not on it and get their own. The vertices' residues (about 1e-17) are within
+// the side filter's bound, so they are decided in integers (exactly 0); a filter that took a
+// residue for a side would see both sides of every facet and reject the hull.
+TEST(BoundaryCertificate, IntegerFormLeavesVertexResiduesToIntegers) {
+  int polytopes = 0;
+  for (std::uint32_t seed = 1; seed <= 12; ++seed) {
+    std::mt19937 g(seed);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const auto pts = random_odd_denominators(g, pick(g, 8, 14));
+    const ConvexHull<Exact> ref = convex_hull<Exact>(pts);
+    std::vector<ProposedSimplex> s;
+    if (!simplicial_boundary(ref, 0, s)) continue;
+    ++polytopes;
+    ConvexHull<Exact> got;
+    std::string reason;
+    FilterStats stats;
+    ASSERT_TRUE(internal::certify_boundary(pts, s, true, got, reason, stats)) << reason;
+    EXPECT_EQ(stats.interval_facets, 0u);
+    EXPECT_GE(stats.exact_fallbacks, 6 * ref.facets.size());
+    expect_same_facets(got, ref);
+  }
+  EXPECT_GE(polytopes, 8);
+}
+
+// The whole boundary proposed twice, each copy in its own group: every ridge lies in four
+// simplices whose orientations cancel (a cycle of degree 2), so the certificate may accept it,
+// but only with the 64 distinct facets: a simplex whose vertex set is proposed twice never takes
+// the interval form, whose facets are distinct only because their vertex sets are unique.
+TEST(BoundaryCertificate, ABoundaryProposedTwiceKeepsItsDistinctFacets) {
+  const auto pts = cross_polytope();
+  auto twice = cross_polytope_boundary();
+  for (ProposedSimplex s : cross_polytope_boundary()) {
+    s.group += 64;
+    twice.push_back(s);
+  }
+  ConvexHull<Exact> hull;
+  ASSERT_TRUE(certify(pts, twice, true, &hull));
+  EXPECT_EQ(hull.facets.size(), 64u);
+  // One copy of the boundary alone: all 64 facets in interval form.
+  internal::CertifiedBoundary boundary;
+  std::string reason;
+  FilterStats stats;
+  ASSERT_TRUE(internal::certify_boundary(pts, cross_polytope_boundary(), true, boundary, reason, stats));
+  EXPECT_EQ(stats.interval_facets, 64u);
 }
 
 }  // namespace

@@ -55,23 +55,6 @@ Points random_dyadic(std::mt19937& g, int n) {
   return pts;
 }
 
-/// n points with coordinates k/q for random odd q up to 15: general position, and (unlike dyadic
-/// points) not representable in double, so the double side value of a point on a plane is a
-/// rounding residue, not 0.
-Points random_odd_denominators(std::mt19937& g, int n) {
-  Points pts;
-  for (int k = 0; k < n; ++k) {
-    Wrench<Exact> w;
-    for (auto& x : w) {
-      const int q = 2 * pick(g, 1, 7) + 1;
-      x = rat(pick(g, -q, q), q);
-      x.canonicalize();
-    }
-    pts.push_back(w);
-  }
-  return pts;
-}
-
 /// Small integer points plus, exactly, duplicates, points inside facets (convex combinations of
 /// a facet's points found by the oracle), midpoints and rational p/q perturbations.
 Points random_degenerate(std::mt19937& g) {
@@ -719,17 +702,15 @@ TEST(FilteredHull, RandomGeneralPositionSets) {
 }
 
 TEST(FilteredHull, GeneralRationalSetsAreCertifiedFromDouble) {
-  // qhull's hull of a general-position set is right, so the certificate must accept it. The
-  // vertices of each proposed facet lie exactly on its plane, but their rounded doubles give a
-  // side value of about 1e-17: within the filter's error bound, so left to the integer test
-  // (exactly 0). A filter that decided such a residue as a side would see points on both sides of
-  // every facet and reject every hull.
+  // qhull's hull of a general-position set is right, so the certificate must accept it, and its
+  // facets are simplicial: each is proved in interval form (P5.9), with no side decided in
+  // integers. (The integer form's side filter on these sets: BoundaryCertificate tests.)
   std::size_t fallbacks = 0;
   for (std::uint32_t seed = 1; seed <= 20; ++seed) {
     std::mt19937 g(seed);
     SCOPED_TRACE("seed " + std::to_string(seed));
     const FilterStats s = expect_filtered_equals_exact(random_odd_denominators(g, pick(g, 7, 16)));
-    EXPECT_GT(s.exact_fallbacks, 0u);
+    EXPECT_GT(s.interval_facets, 0u);
     fallbacks += s.hull_fallbacks;
   }
   EXPECT_EQ(fallbacks, 0u);

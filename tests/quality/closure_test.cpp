@@ -312,6 +312,26 @@ void expect_filtered_equals_exact(const Points& pts, FilterStats& stats) {
   EXPECT_EQ(filtered.quality, exact.quality);
   EXPECT_EQ(filtered.closest_facet, exact.closest_facet);
   EXPECT_EQ(filtered.num_facets, exact.num_facets);
+  // Without the hull (P5.9): the same answers and the same closest hyperplane, from both modes.
+  for (Arithmetic mode : {Arithmetic::filtered, Arithmetic::exact}) {
+    SCOPED_TRACE(to_string(mode));
+    const auto c = certified_closure(pts, mode, &stats);
+    EXPECT_EQ(c.status, exact.status);
+    EXPECT_EQ(c.rank, exact.rank);
+    EXPECT_EQ(c.quality_squared, exact.quality_squared);
+    EXPECT_EQ(c.quality, exact.quality);
+    EXPECT_EQ(c.num_facets, exact.num_facets);
+    EXPECT_EQ(c.closest_facet, -1);
+    EXPECT_EQ(c.closest_plane.normal, exact.closest_plane.normal);
+    EXPECT_EQ(c.closest_plane.offset, exact.closest_plane.offset);
+    EXPECT_EQ(c.closest_plane.on_facet, exact.closest_plane.on_facet);
+    if (exact.force_closure()) {
+      const ConvexHull<Exact> hull = convex_hull<Exact>(pts);
+      const auto& want = hull.facets[exact.closest_facet];
+      EXPECT_EQ(c.closest_plane.normal, want.normal);
+      EXPECT_EQ(c.closest_plane.offset, want.offset);
+    }
+  }
 }
 
 TEST(Closure, FilteredEqualsExactOnRandomSets) {
@@ -321,7 +341,8 @@ TEST(Closure, FilteredEqualsExactOnRandomSets) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     expect_filtered_equals_exact(random_grasp(g, pick(g, 7, 16), static_cast<int>(seed % 3)), stats);
   }
-  EXPECT_EQ(stats.hulls, 150u);
+  EXPECT_EQ(stats.hulls, 300u);  // the hull, then certified_closure in filtered mode
+  EXPECT_GT(stats.interval_facets, 0u);
   ::testing::Test::RecordProperty("hull_fallbacks", static_cast<int>(stats.hull_fallbacks));
 }
 
@@ -350,8 +371,9 @@ TEST(Closure, FilteredEqualsExactOnMeshGrasps) {
       }
     }
   }
-  EXPECT_EQ(stats.hulls, grasps);
+  EXPECT_EQ(stats.hulls, 2 * grasps);
   EXPECT_LT(stats.hull_fallbacks, grasps);  // most hulls are certified from double
+  EXPECT_GT(stats.interval_facets, 0u);
   ::testing::Test::RecordProperty("hull_fallbacks", static_cast<int>(stats.hull_fallbacks));
 }
 

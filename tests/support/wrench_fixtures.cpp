@@ -58,4 +58,17 @@ Points rounded(const Points& pts) {
   return out;
 }
 
+Points random_odd_denominators(std::mt19937& g, int n) {
+  Points pts;
+  for (int k = 0; k < n; ++k) {
+    Wrench<Exact> w;
+    for (auto& x : w) {
+      const int q = 2 * pick(g, 1, 7) + 1;
+      x = rat(pick(g, -q, q), q);
+    }
+    pts.push_back(w);
+  }
+  return pts;
+}
+
 }  // namespace certgrasp::test_support

@@ -33,6 +33,11 @@ inline int pick(std::mt19937& g, int lo, int hi) {
   return lo + static_cast<int>(g() % static_cast<std::uint32_t>(hi - lo + 1));
 }
 
+/// n points with coordinates k/q for random odd q up to 15: general position, and (unlike dyadic
+/// points) not representable in double, so the double side value of a point on a plane is a
+/// rounding residue, not 0.
+Points random_odd_denominators(std::mt19937& g, int n);
+
 /// The points in scalar type T.
 template <class T>
 std::vector<Wrench<T>> as(const Points& pts) {
