@@ -6,4 +6,5 @@ foreach(src ${CERTGRASP_BENCH_SOURCES})
   target_link_libraries(${name} PRIVATE certgrasp benchmark::benchmark)
   # quality_benchmark times the qhull run itself (src/hull/qhull_run.hpp, an internal header).
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(${name} PRIVATE CERTGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

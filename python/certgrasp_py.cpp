@@ -458,6 +458,14 @@ class Quality {
   double quality() const { return with_closure([](const auto& r) { return r.quality; }); }
   py::object quality_squared() const { return with_closure([](const auto& r) { return number(r.quality_squared); }); }
   int closest_facet() const { return with_closure([](const auto& r) { return r.closest_facet; }); }
+  py::object closest_plane() const {
+    return with_closure([](const auto& r) -> py::object {
+      if (!r.force_closure()) return py::none();
+      py::tuple normal(6);
+      for (int i = 0; i < 6; ++i) normal[i] = number(r.closest_plane.normal[i]);
+      return py::make_tuple(normal, number(r.closest_plane.offset));
+    });
+  }
   std::size_t facets() const { return with_closure([](const auto& r) { return r.num_facets; }); }
   std::size_t wrenches() const {
     if (const auto* g = std::get_if<Grasp>(&source_)) {
@@ -1118,7 +1126,13 @@ PYBIND11_MODULE(_certgrasp, m) {
       .def_property_readonly("rank", &Quality::rank, "affine rank of the wrenches (0..6, -1 for none)")
       .def_property_readonly("quality", &Quality::quality, "Q as the nearest double")
       .def_property_readonly("quality_squared", &Quality::quality_squared, "Q^2: Fraction (exact) or float")
-      .def_property_readonly("closest_facet", &Quality::closest_facet)
+      .def_property_readonly("closest_facet", &Quality::closest_facet,
+                             "index of the closest facet in the hull; -1 when the quality was computed without "
+                             "returning the hull (the certified modes) or when not interior")
+      .def_property_readonly("closest_plane", &Quality::closest_plane,
+                             "(normal, offset) of a facet at distance Q (exact: coprime integers as Fractions, "
+                             "the first such facet in canonical order; float: qhull's unit normal), None unless "
+                             "interior")
       .def_property_readonly("facets", &Quality::facets, "number of hull facets")
       .def_property_readonly("wrenches", &Quality::wrenches, "number of wrenches")
       .def_property_readonly("mu_effective", &Quality::mu_effective,

@@ -175,6 +175,20 @@ class GraspTest(unittest.TestCase):
         self.assertEqual(q.mu_effective, Fraction(cli["mu_effective"]))
         self.assertEqual(Box.obj().center, tuple(Fraction(c) for c in cli["center"]))
 
+    def test_closest_plane_is_at_distance_q_and_the_same_in_both_certified_modes(self):
+        model = certgrasp.hard_finger(mu="1/2", edges=8)
+        planes = []
+        for arith in ("filtered", "exact"):
+            q = certgrasp.grasp_quality(Box.obj(), GRASP, model, arith=arith)
+            normal, offset = q.closest_plane
+            self.assertTrue(all(isinstance(x, Fraction) and x.denominator == 1 for x in normal))
+            self.assertEqual(offset * offset / sum(a * a for a in normal), q.quality_squared)
+            self.assertEqual(q.closest_facet, -1)  # no hull is returned
+            planes.append(q.closest_plane)
+        self.assertEqual(planes[0], planes[1])
+        outside = certgrasp.grasp_quality(Box.obj(), GRASP[:2], model)
+        self.assertIsNone(outside.closest_plane)
+
     def test_box_grasp_float_matches_cli(self):
         model = certgrasp.hard_finger(mu="1/2")
         q = certgrasp.grasp_quality(Box.obj(), GRASP, model, arith="float")
