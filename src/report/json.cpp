@@ -31,6 +31,8 @@ Json filter_json(const FilterStats& s) {
   j["exact_fallbacks"] = s.exact_fallbacks;
   j["hulls"] = s.hulls;
   j["hull_fallbacks"] = s.hull_fallbacks;
+  j["exact_planes"] = s.exact_planes;
+  j["interval_facets"] = s.interval_facets;
   if (!s.hull_fallback_reason.empty()) j["hull_fallback_reason"] = s.hull_fallback_reason;
   return j;
 }

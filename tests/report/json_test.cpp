@@ -68,6 +68,8 @@ TEST(ReportJson, WrenchSetQualityOfTheCrossPolytope) {
     EXPECT_EQ(j["facets"], 64);
     EXPECT_NEAR(j["quality"].get<double>(), 1 / std::sqrt(6.0), 1e-12);
     EXPECT_EQ(j.contains("filter"), a == Arithmetic::filtered);
+    // The 64 simplicial facets are proved in interval form; all 64 tie at Q, so all get planes.
+    if (a == Arithmetic::filtered) EXPECT_EQ(j["filter"]["interval_facets"], 64);
     if (is_certified(a)) {
       EXPECT_EQ(j["quality_squared"], "1/6");
       EXPECT_EQ(j["certifies"], "force_closure");
