@@ -107,7 +107,7 @@ void BM_QualityFiltered(benchmark::State& state, int m) {
   FilterStats last;
   for (auto _ : state) {
     FilterStats stats;
-    auto r = certified_closure(w.wrenches, Arithmetic::filtered, &stats);
+    auto r = certified_closure(w, Arithmetic::filtered, &stats);
     facets = r.num_facets;
     last = stats;
     benchmark::DoNotOptimize(r.quality);

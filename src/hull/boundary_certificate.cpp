@@ -1,9 +1,9 @@
 // The completeness certificate of a 6D convex hull (proof in
 // src/hull/boundary_certificate.hpp and docs/design.md section 3).
 //
-// With filters, a simplex alone in its group whose vertex set is unique is first tried in the
-// interval form of step 1 (its cofactor hyperplane enclosed in intervals, every other wrench proved
-// strictly on one side); otherwise every sign in step 1 is first evaluated in double with a proven
+// With filters, each hyperplane is first tried in the interval form of step 1 (its cofactor
+// hyperplane enclosed in intervals, the wrenches on it known from the vertices and the caller's
+// affine groups, every other wrench proved strictly on one side); otherwise every sign in step 1 is first evaluated in double with a proven
 // error bound and only decided in integers when the bound does not settle it (always the case for
 // wrenches exactly on a facet); the orientations are first evaluated in interval arithmetic.
 // Without filters every sign is decided in integers.
@@ -141,7 +141,8 @@ int filtered_side(const IntegerPoints& ipts, const DoublePoints& dpts, std::size
 class Certifier {
 public:
   Certifier(const std::vector<Wrench<Exact>>& points, const std::vector<ProposedSimplex>& proposed,
-            bool use_filters, CertifiedBoundary& out, FilterStats& stats, const RunControl& control)
+            const std::vector<int>& affine_group, bool use_filters, CertifiedBoundary& out, FilterStats& stats,
+            const RunControl& control)
       : points_(points), out_(out), dpts_(points), use_filters_(use_filters), stats_(stats),
         stage_(control, "certificate", proposed.size()) {
     for (const ProposedSimplex& p : proposed) {
@@ -151,6 +152,7 @@ public:
       std::sort(s.v.begin(), s.v.end());
       simplices_.push_back(s);
     }
+    if (use_filters_) affine_groups(affine_group, control);
   }
 
   /// True when the proposal is certified (out_ then holds the facets), or false with the reason.
@@ -165,7 +167,6 @@ public:
           reason = "a proposed simplex does not have six distinct input points";
           return false;
         }
-    mark_unique_vertex_sets();
     const bool planes = certify_planes(reason);
     stage_.finish(placed_);
     if (!planes) return false;
@@ -187,39 +188,40 @@ private:
     int facet = -1;
     int orientation = 0;  ///< +1 / -1 relative to the outward normal; 0 unknown (zero volume)
     bool degenerate = false;
-    bool unique = false;  ///< no other proposed simplex has this vertex set
   };
 
   enum class IntervalForm { certified, undecided, separates };
 
-  void mark_unique_vertex_sets() {
-    std::vector<int> order(simplices_.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-    std::sort(order.begin(), order.end(), [&](int a, int b) { return simplices_[a].v < simplices_[b].v; });
-    for (std::size_t i = 0; i < order.size(); ++i) {
-      const bool same_before = i > 0 && simplices_[order[i - 1]].v == simplices_[order[i]].v;
-      const bool same_after = i + 1 < order.size() && simplices_[order[i + 1]].v == simplices_[order[i]].v;
-      simplices_[order[i]].unique = !same_before && !same_after;
+  /// The affine groups of the caller (a label per point, -1 for none) with the exact dimension
+  /// of each group's affine hull; only groups of dimension at most 4 can help (P5.9).
+  void affine_groups(const std::vector<int>& label, const RunControl& control) {
+    if (label.size() != points_.size()) return;
+    std::map<int, std::vector<int>> members;
+    for (std::size_t p = 0; p < label.size(); ++p)
+      if (label[p] >= 0) members[label[p]].push_back(static_cast<int>(p));
+    group_of_.assign(points_.size(), -1);
+    for (auto& [key, m] : members) {
+      if (m.size() < 3) continue;
+      // A subset's dimension bounds the group's from below: a few points usually rule it out.
+      std::vector<Wrench<Exact>> w;
+      for (std::size_t i = 0; i < std::min<std::size_t>(m.size(), 12); ++i) w.push_back(points_[m[i]]);
+      if (internal::exact_affine_rank(w, control) > 4) continue;
+      for (std::size_t i = w.size(); i < m.size(); ++i) w.push_back(points_[m[i]]);
+      const int dim = internal::exact_affine_rank(w, control);
+      if (dim > 4 || static_cast<int>(m.size()) < dim + 2) continue;  // adds no point beyond the vertices
+      for (int p : m) group_of_[p] = static_cast<int>(group_members_.size());
+      group_members_.push_back(std::move(m));
+      group_dim_.push_back(dim);
     }
   }
 
-  /// Step 1: a supporting hyperplane for every simplex. A simplex alone in its group with a unique
-  /// vertex set is first tried in the interval form; otherwise an exact hyperplane, shared by the
-  /// simplices of one qhull group when they lie on it. Fixes the orientation of every simplex
-  /// with non-zero volume.
+  /// Step 1: a supporting hyperplane for every simplex, shared by the simplices of one qhull group
+  /// when they lie on it. With filters each hyperplane is first tried in interval form, else made
+  /// in integers. Facets are identified by their exact sets of wrenches on them.
   bool certify_planes(std::string& reason) {
     std::map<long, std::vector<int>> groups;
     for (int s = 0; s < static_cast<int>(simplices_.size()); ++s) groups[simplices_[s].group].push_back(s);
     for (auto& [key, members] : groups) {
-      if (use_filters_ && members.size() == 1 && simplices_[members[0]].unique) {
-        stage_.step(placed_);
-        const IntervalForm form = certify_by_intervals(members[0]);
-        if (form == IntervalForm::separates) {
-          reason = "a hyperplane of the proposed boundary separates the wrenches";
-          return false;
-        }
-        if (form == IntervalForm::certified) continue;
-      }
       std::vector<int> pending = members;
       while (!pending.empty()) {
         int facet = -1;
@@ -227,14 +229,23 @@ private:
         for (int s : pending) {
           stage_.step(placed_);
           if (facet < 0) {
-            IntegerHyperplane h;
-            if (!internal::hyperplane_if_independent(out_.ipts_, simplices_[s].v, h)) {
-              rest.push_back(s);
-              continue;
+            if (use_filters_) {
+              const IntervalForm form = certify_by_intervals(s, facet);
+              if (form == IntervalForm::separates) {
+                reason = "a hyperplane of the proposed boundary separates the wrenches";
+                return false;
+              }
             }
-            ++stats_.exact_planes;
-            facet = add_facet(h, reason);
-            if (facet < 0) return false;
+            if (facet < 0) {
+              IntegerHyperplane h;
+              if (!internal::hyperplane_if_independent(out_.ipts_, simplices_[s].v, h)) {
+                rest.push_back(s);
+                continue;
+              }
+              ++stats_.exact_planes;
+              facet = add_facet(h, reason);
+              if (facet < 0) return false;
+            }
           }
           if (!place(s, facet)) rest.push_back(s);
         }
@@ -257,16 +268,28 @@ private:
 
   /// The interval form of step 1 (docs/design.md P5.9) for simplex s: g_k = (-1)^k times the
   /// determinant of the rows (w_v, 1) without column k, enclosed from the certified enclosures of
-  /// the wrenches, so that g.(x, 1) = det[(w_v0, 1); ...; (w_v5, 1); (x, 1)]. When every other
-  /// wrench has a proven sign of g.(x, 1), all the same, the six vertices are exactly the wrenches
-  /// on the hyperplane and it supports them all: a facet, with outward normal -sign g.
-  IntervalForm certify_by_intervals(int s) {
-    Simplex& simplex = simplices_[s];
-    const auto& v = simplex.v;
+  /// the wrenches, so that g.(x, 1) = det[(w_v0, 1); ...; (w_v5, 1); (x, 1)]. The wrenches on the
+  /// hyperplane are the six vertices and every affine group of dimension d holding d + 1 of them.
+  /// When every other wrench has a proven sign of g.(x, 1), all the same, the hyperplane supports
+  /// them all: a facet with outward normal -sign g, whose index goes to `facet`.
+  IntervalForm certify_by_intervals(int s, int& facet) {
+    const auto& v = simplices_[s].v;
     for (int p : v)
       if (!dpts_.usable[p]) return IntervalForm::undecided;
-    CGAL::Protect_FPU_rounding<true> upward;
     Facet f;
+    f.on.assign(points_.size(), 0);
+    for (int p : v) f.on[p] = 1;
+    if (!group_of_.empty()) {
+      std::array<int, 6> g{};
+      for (int i = 0; i < 6; ++i) g[i] = group_of_[v[i]];
+      for (int i = 0; i < 6; ++i) {
+        if (g[i] < 0) continue;
+        const int count = static_cast<int>(std::count(g.begin(), g.end(), g[i]));
+        if (count >= group_dim_[g[i]] + 1)
+          for (int p : group_members_[g[i]]) f.on[p] = 1;
+      }
+    }
+    CGAL::Protect_FPU_rounding<true> upward;
     for (int k = 0; k < 7; ++k) {
       std::array<std::array<Interval, 6>, 6> m;
       for (int r = 0; r < 6; ++r) {
@@ -281,12 +304,8 @@ private:
     }
     int outward = 0;
     bool above = false, below = false;
-    std::size_t next_vertex = 0;
     for (std::size_t p = 0; p < points_.size(); ++p) {
-      if (next_vertex < 6 && static_cast<std::size_t>(v[next_vertex]) == p) {
-        ++next_vertex;
-        continue;
-      }
+      if (f.on[p]) continue;
       if (!dpts_.usable[p]) return IntervalForm::undecided;
       Interval side = f.g[6];
       for (int i = 0; i < 6; ++i) side += f.g[i] * Interval(dpts_.lo[p][i], dpts_.hi[p][i]);
@@ -299,21 +318,31 @@ private:
     }
     if (above && below) return IntervalForm::separates;
     if (outward == 0) return IntervalForm::undecided;
+    std::vector<int> key = on_set(f.on);
+    auto it = index_.find(key);
+    if (it != index_.end()) {
+      facet = it->second;
+      return IntervalForm::certified;
+    }
     f.simplex = v;
     f.outward = outward;
-    out_.facets_.push_back(f);
+    out_.facets_.push_back(std::move(f));
     ++stats_.interval_facets;
-    // The cofactor normal of the ordered vertices is a positive multiple of -g (integer form,
-    // hyperplane_if_independent); the outward normal is -outward g: they agree iff outward = +1.
-    simplex.facet = static_cast<int>(out_.facets_.size()) - 1;
-    simplex.orientation = outward;
-    simplex.degenerate = false;
-    ++placed_;
+    facet = static_cast<int>(out_.facets_.size()) - 1;
+    index_.emplace(std::move(key), facet);
     return IntervalForm::certified;
   }
 
+  static std::vector<int> on_set(const std::vector<char>& on) {
+    std::vector<int> key;
+    for (std::size_t p = 0; p < on.size(); ++p)
+      if (on[p]) key.push_back(static_cast<int>(p));
+    return key;
+  }
+
   /// Orients h outwards, checks it supports the wrenches, and returns its facet index (an
-  /// existing one when the hyperplane is already known); -1 with `reason` when it separates.
+  /// existing one when the same wrenches lie on a known facet: then it is the same hyperplane);
+  /// -1 with `reason` when it separates.
   int add_facet(IntegerHyperplane h, std::string& reason) {
     const ScaledPlane scaled(h);
     std::vector<int> signs(points_.size());
@@ -332,43 +361,47 @@ private:
       return -1;
     }
     if (above) h.negate();
-    auto key = plane_key(h);
-    auto it = index_.find(key);
-    if (it != index_.end()) return it->second;
     Facet f;
-    f.plane = std::move(h);
-    while (f.plane->normal[f.normal_index] == 0) ++f.normal_index;
     f.on.resize(points_.size());
     for (std::size_t p = 0; p < points_.size(); ++p) f.on[p] = signs[p] == 0;
+    std::vector<int> key = on_set(f.on);
+    auto it = index_.find(key);
+    if (it != index_.end()) return it->second;
+    f.plane = std::move(h);
+    while (f.plane->normal[f.normal_index] == 0) ++f.normal_index;
     out_.facets_.push_back(std::move(f));
     const int index = static_cast<int>(out_.facets_.size()) - 1;
     index_.emplace(std::move(key), index);
     return index;
   }
 
-  static std::array<mpz_class, 7> plane_key(const IntegerHyperplane& h) {
-    std::array<mpz_class, 7> k;
-    for (int i = 0; i < 6; ++i) k[i] = h.normal[i];
-    k[6] = h.offset;
-    return k;
-  }
-
-  /// Puts simplex s on facet f (of the exact form) if its six vertices lie on it, and fixes its
-  /// orientation: the cofactor normal of s is c_s times the facet normal; one cofactor gives the
-  /// sign of c_s. A facet of the interval form holds only its own simplex, whose vertex set no
-  /// other simplex has.
+  /// Puts simplex s on facet f if its six vertices lie on it, and fixes its orientation: the
+  /// cofactor normal of s is c_s times the facet normal; one cofactor entry k with a known
+  /// nonzero facet normal entry gives the sign of c_s (for a facet in interval form, an entry
+  /// whose enclosure proves its sign, or else the integer hyperplane is made).
   bool place(int s, int f) {
     Simplex& simplex = simplices_[s];
+    {
+      const Facet& facet = out_.facets_[f];
+      for (int p : simplex.v)
+        if (!facet.on[p]) return false;
+    }
+    int k = -1, normal_sign = 0;
     const Facet& facet = out_.facets_[f];
-    if (facet.outward != 0) return false;
-    for (int p : simplex.v)
-      if (!facet.on[p]) return false;
+    if (!facet.plane) {
+      for (int i = 0; i < 6 && k < 0; ++i)
+        if (proven_sign(facet.g[i]) != 0) k = i, normal_sign = -facet.outward * proven_sign(facet.g[i]);
+    }
+    if (k < 0) {
+      const IntegerHyperplane& h = out_.plane(static_cast<std::size_t>(f), stats_);
+      k = out_.facets_[f].normal_index;
+      normal_sign = sgn(h.normal[k]);
+    }
     simplex.facet = f;
     ++placed_;
-    const int k = facet.normal_index;
     const int c = cofactor_sign(simplex.v, k);
     simplex.degenerate = c == 0;
-    simplex.orientation = c * sgn(facet.plane->normal[k]);
+    simplex.orientation = c * normal_sign;
     return true;
   }
 
@@ -511,7 +544,10 @@ private:
   RunStage stage_;
   std::size_t placed_ = 0;  ///< simplices placed on a certified facet
   std::vector<Simplex> simplices_;
-  std::map<std::array<mpz_class, 7>, int> index_;
+  std::map<std::vector<int>, int> index_;  ///< facet by the wrenches on it
+  std::vector<int> group_of_;               ///< affine group of each point, -1 for none
+  std::vector<std::vector<int>> group_members_;
+  std::vector<int> group_dim_;
 };
 
 const IntegerHyperplane& CertifiedBoundary::plane(std::size_t k, FilterStats& stats) {
@@ -566,7 +602,6 @@ std::pair<double, double> CertifiedBoundary::quality_squared_enclosure(std::size
 
 std::vector<int> CertifiedBoundary::on_facet(std::size_t k) const {
   const Facet& f = facets_[k];
-  if (f.outward != 0) return {f.simplex.begin(), f.simplex.end()};
   std::vector<int> out;
   for (std::size_t p = 0; p < f.on.size(); ++p)
     if (f.on[p]) out.push_back(static_cast<int>(p));
@@ -591,9 +626,9 @@ ConvexHull<Exact> CertifiedBoundary::hull(FilterStats& stats) {
 
 bool certify_boundary(const std::vector<Wrench<Exact>>& points, const std::vector<ProposedSimplex>& simplices,
                       bool use_filters, CertifiedBoundary& boundary, std::string& reason, FilterStats& stats,
-                      const RunControl& control) {
+                      const RunControl& control, const std::vector<int>& affine_group) {
   boundary = CertifiedBoundary(points);
-  Certifier certifier(points, simplices, use_filters, boundary, stats, control);
+  Certifier certifier(points, simplices, affine_group, use_filters, boundary, stats, control);
   if (certifier.run(reason)) return true;
   boundary = CertifiedBoundary{};
   return false;

@@ -15,10 +15,11 @@
 //
 // Step 1 comes in two forms (docs/design.md section 5, P5.9). The exact form builds the hyperplane
 // in fraction-free integers and decides each wrench's side in integers behind a double filter.
-// The interval form, tried with filters for a simplex that is alone in its group and whose vertex
-// set no other proposed simplex has, encloses the hyperplane's cofactors in intervals and proves
-// every other wrench strictly on one side: then exactly the six vertices lie on the hyperplane,
-// no other facet can share it, and its integer form is needed only when a caller asks for it.
+// The interval form, tried first with filters, encloses the hyperplane's cofactors in intervals;
+// the wrenches on it are known without a sign test (the six vertices, and every affine group of
+// the caller, such as one contact's wrenches, of dimension d holding d + 1 vertices), and every
+// other wrench is proved strictly on one side. Facets are identified by the exact set of wrenches
+// on them, and a facet's integer hyperplane is made only when a caller asks for it.
 
 #include <array>
 #include <optional>
@@ -72,10 +73,10 @@ private:
   struct Facet {
     std::optional<IntegerHyperplane> plane;  ///< outward, lowest terms, once made
     int normal_index = 0;                    ///< with a plane: an index k with plane->normal[k] != 0
-    std::vector<char> on;                    ///< exact form: on[p] for wrench p on the hyperplane
-    // Interval form: the simplex (ascending) is exactly the set of points on the hyperplane
-    // g.(x, 1) = 0, with g_k = (-1)^k det(rows (w_v, 1) without column k) enclosed in `g`, and
-    // every other point has sign(g.(x, 1)) = outward.
+    std::vector<char> on;                    ///< on[p]: wrench p lies on the hyperplane (exact)
+    // Interval form: the hyperplane g.(x, 1) = 0 of `simplex` (ascending), with g_k = (-1)^k
+    // det(rows (w_v, 1) without column k) enclosed in `g`; every point off it has
+    // sign(g.(x, 1)) = outward.
     std::array<int, 6> simplex{};
     std::array<Interval, 7> g{};
     int outward = 0;  ///< 0 for the exact form
@@ -88,11 +89,12 @@ private:
 /// `boundary` (rank 6, at least 7 distinct facets) and returns true; otherwise returns false with
 /// `reason`. `use_filters`: signs are first evaluated in double or intervals with proven error
 /// bounds, and the interval form of step 1 is tried (counted in `stats`); false decides every
-/// sign in integers and makes every hyperplane. `control` is polled per proposed simplex (stage
-/// "certificate"; throws Cancelled).
+/// sign in integers and makes every hyperplane. `affine_group` (optional, one label per point, -1
+/// for none) names sets whose affine dimension is computed exactly and used by the interval form.
+/// `control` is polled per proposed simplex (stage "certificate"; throws Cancelled).
 bool certify_boundary(const std::vector<Wrench<Exact>>& points, const std::vector<ProposedSimplex>& simplices,
                       bool use_filters, CertifiedBoundary& boundary, std::string& reason, FilterStats& stats,
-                      const RunControl& control = {});
+                      const RunControl& control = {}, const std::vector<int>& affine_group = {});
 
 /// As above, returning the certified hull (every hyperplane made, canonical order).
 bool certify_boundary(const std::vector<Wrench<Exact>>& points, const std::vector<ProposedSimplex>& simplices,
@@ -100,9 +102,11 @@ bool certify_boundary(const std::vector<Wrench<Exact>>& points, const std::vecto
                       const RunControl& control = {});
 
 /// The filtered engine's boundary (src/hull/filtered_hull.cpp): qhull 'Qt' on the wrenches rounded
-/// to double, certified with filters. False with `reason` when qhull fails or the certificate
-/// does (the caller then uses the exact engine). Counts the hull in `stats.hulls`.
+/// to double, certified with filters (and the affine groups, as above). False with `reason` when
+/// qhull fails or the certificate does (the caller then uses the exact engine). Counts the hull in
+/// `stats.hulls`.
 bool filtered_boundary(const std::vector<Wrench<Exact>>& points, CertifiedBoundary& boundary, std::string& reason,
-                       FilterStats& stats, const RunControl& control = {});
+                       FilterStats& stats, const RunControl& control = {},
+                       const std::vector<int>& affine_group = {});
 
 }  // namespace certgrasp::internal

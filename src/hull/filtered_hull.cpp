@@ -71,7 +71,7 @@ bool qhull_simplices(const std::vector<Wrench<Exact>>& points, std::vector<inter
 namespace internal {
 
 bool filtered_boundary(const std::vector<Wrench<Exact>>& points, CertifiedBoundary& boundary, std::string& reason,
-                       FilterStats& stats, const RunControl& control) {
+                       FilterStats& stats, const RunControl& control, const std::vector<int>& affine_group) {
   ++stats.hulls;
   if (points.size() < 7) {
     reason = "fewer than 7 wrenches";
@@ -79,7 +79,7 @@ bool filtered_boundary(const std::vector<Wrench<Exact>>& points, CertifiedBounda
   }
   std::vector<ProposedSimplex> simplices;
   return qhull_simplices(points, simplices, reason, control) &&
-         certify_boundary(points, simplices, true, boundary, reason, stats, control);
+         certify_boundary(points, simplices, true, boundary, reason, stats, control, affine_group);
 }
 
 }  // namespace internal

@@ -212,15 +212,18 @@ ClosureResult<Exact> boundary_closure(internal::CertifiedBoundary& b, FilterStat
 
 }  // namespace
 
-ClosureResult<Exact> certified_closure(const std::vector<Wrench<Exact>>& points, Arithmetic mode, FilterStats* stats,
-                                       const RunControl& control) {
+namespace {
+
+ClosureResult<Exact> closure_with_groups(const std::vector<Wrench<Exact>>& points, const std::vector<int>& groups,
+                                         Arithmetic mode, FilterStats* stats, const RunControl& control) {
   FilterStats local;
   FilterStats& st = stats ? *stats : local;
   ClosureResult<Exact> r;
   if (mode == Arithmetic::filtered) {
     std::string reason;
     internal::CertifiedBoundary boundary;
-    if (internal::filtered_boundary(points, boundary, reason, st, control)) return boundary_closure(boundary, st);
+    if (internal::filtered_boundary(points, boundary, reason, st, control, groups))
+      return boundary_closure(boundary, st);
     ++st.hull_fallbacks;
     st.hull_fallback_reason = reason;
     r = evaluate_closure(convex_hull<Exact>(points, control));
@@ -229,6 +232,18 @@ ClosureResult<Exact> certified_closure(const std::vector<Wrench<Exact>>& points,
   }
   r.closest_facet = -1;
   return r;
+}
+
+}  // namespace
+
+ClosureResult<Exact> certified_closure(const std::vector<Wrench<Exact>>& points, Arithmetic mode, FilterStats* stats,
+                                       const RunControl& control) {
+  return closure_with_groups(points, {}, mode, stats, control);
+}
+
+ClosureResult<Exact> certified_closure(const WrenchSet<Exact>& wrenches, Arithmetic mode, FilterStats* stats,
+                                       const RunControl& control) {
+  return closure_with_groups(wrenches.wrenches, wrenches.contact_of, mode, stats, control);
 }
 
 template ClosureResult<Exact> evaluate_closure<Exact>(const ConvexHull<Exact>&);

@@ -33,7 +33,7 @@ QualitySide evaluate_side(const GraspObject& object, const std::vector<int>& con
   if (is_certified(mode)) {
     side.exact_wrenches =
         primitive_wrenches(object.contacts<Exact>(contacts), model, object.torque_frame<Exact>(), &side.generator);
-    side.exact = certified_closure(side.exact_wrenches.wrenches, mode, &stats, control);
+    side.exact = certified_closure(side.exact_wrenches, mode, &stats, control);
   } else {
     side.float_wrenches = primitive_wrenches(object.contacts<Float>(contacts), model, object.torque_frame<Float>());
     side.floating = evaluate_closure(convex_hull(side.float_wrenches.wrenches, control));
@@ -99,7 +99,7 @@ WrenchSetQuality wrench_set_quality(const WrenchSet<Exact>& w, Arithmetic mode, 
   out.arithmetic = mode;
   out.wrenches = w.size();
   if (is_certified(mode))
-    out.exact = certified_closure(w.wrenches, mode, &out.filter, control);
+    out.exact = certified_closure(w, mode, &out.filter, control);
   else
     out.floating = evaluate_closure(convex_hull(convert_wrenches<Float>(w).wrenches, control));
   out.certifies = certifies_wrench_set(out.status(), mode);

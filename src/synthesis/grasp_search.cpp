@@ -108,11 +108,9 @@ public:
     auto it = exact_memo_.find(key);
     if (it != exact_memo_.end()) return it->second;
     control_.check();
-    std::vector<Wrench<Exact>> w;
-    for (int p : key) {
-      const auto& pw = exact_w_.wrenches(p);
-      w.insert(w.end(), pw.begin(), pw.end());
-    }
+    WrenchSet<Exact> w;
+    for (std::size_t c = 0; c < key.size(); ++c)
+      for (const auto& x : exact_w_.wrenches(key[c])) w.add(x, static_cast<int>(c));
     ++counters_.exact_evaluations;
     ClosureResult<Exact> r = certified_closure(w, counters_.certification, &counters_.filter, control_);
     exact_memo_.emplace(std::move(key), r);

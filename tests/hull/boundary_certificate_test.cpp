@@ -5,8 +5,9 @@
 // non-degenerate members do not all face outwards), a simplex off the boundary (no supporting
 // hyperplane), and one simplex per facet of a few facets only (incomplete, and not a cycle).
 // Step 1 in both forms (docs/design.md P5.9): the interval form proves simplicial facets with no
-// integer hyperplane until one is asked for; the integer form, forced by grouping, leaves the
-// vertices' rounding residues to integers; a boundary proposed twice keeps its 64 distinct facets.
+// integer hyperplane until one is asked for, and with affine groups knows which wrenches lie on a
+// facet; the integer form leaves the rounding residues of wrenches on a facet to integers; a
+// boundary proposed twice keeps its 64 distinct facets.
 
 #include "hull/boundary_certificate.hpp"
 
@@ -234,35 +235,39 @@ TEST(BoundaryCertificate, IntervalFormMakesIntegerPlanesOnlyWhenAsked) {
   EXPECT_GE(polytopes, 8);
 }
 
-// All simplices in one group force the integer form: the first hyperplane is made, the other
-// simplices are not on it and get their own. The vertices' residues (about 1e-17) are within
-// the side filter's bound, so they are decided in integers (exactly 0); a filter that took a
-// residue for a side would see both sides of every facet and reject the hull.
-TEST(BoundaryCertificate, IntegerFormLeavesVertexResiduesToIntegers) {
+// The centroid of each facet's vertices added as a point: every facet then holds a seventh point
+// exactly, which no enclosure can place, so every hyperplane is made in integer form. The double
+// side values of the vertices and centroids are rounding residues (about 1e-17, the coordinates
+// k/q are not doubles) within the side filter's bound, so they are decided in integers (exactly
+// 0); a filter that took a residue for a side would see both sides of every facet and reject
+// the hull (a hull fallback).
+TEST(BoundaryCertificate, IntegerFormLeavesResiduesOfPointsOnAFacetToIntegers) {
   int polytopes = 0;
   for (std::uint32_t seed = 1; seed <= 12; ++seed) {
     std::mt19937 g(seed);
     SCOPED_TRACE("seed " + std::to_string(seed));
-    const auto pts = random_odd_denominators(g, pick(g, 8, 14));
-    const ConvexHull<Exact> ref = convex_hull<Exact>(pts);
+    auto pts = random_odd_denominators(g, pick(g, 8, 12));
+    const ConvexHull<Exact> base = convex_hull<Exact>(pts);
     std::vector<ProposedSimplex> s;
-    if (!simplicial_boundary(ref, 0, s)) continue;
+    if (!simplicial_boundary(base, -1, s)) continue;
     ++polytopes;
-    ConvexHull<Exact> got;
-    std::string reason;
+    for (const auto& f : base.facets) {
+      Wrench<Exact> c{};
+      for (int p : f.on_facet)
+        for (int i = 0; i < 6; ++i) c[i] += pts[p][i] / 6;
+      pts.push_back(c);
+    }
     FilterStats stats;
-    ASSERT_TRUE(internal::certify_boundary(pts, s, true, got, reason, stats)) << reason;
-    EXPECT_EQ(stats.interval_facets, 0u);
-    EXPECT_GE(stats.exact_fallbacks, 6 * ref.facets.size());
-    expect_same_facets(got, ref);
+    expect_same_facets(filtered_convex_hull(pts, &stats), convex_hull<Exact>(pts));
+    EXPECT_EQ(stats.hull_fallbacks, 0u) << stats.hull_fallback_reason;
+    EXPECT_GE(stats.exact_fallbacks, 7 * base.facets.size());
   }
   EXPECT_GE(polytopes, 8);
 }
 
 // The whole boundary proposed twice, each copy in its own group: every ridge lies in four
 // simplices whose orientations cancel (a cycle of degree 2), so the certificate may accept it,
-// but only with the 64 distinct facets: a simplex whose vertex set is proposed twice never takes
-// the interval form, whose facets are distinct only because their vertex sets are unique.
+// but only with the 64 distinct facets: a facet is known by the exact set of wrenches on it.
 TEST(BoundaryCertificate, ABoundaryProposedTwiceKeepsItsDistinctFacets) {
   const auto pts = cross_polytope();
   auto twice = cross_polytope_boundary();

@@ -18,6 +18,7 @@
 #include "certgrasp/errors.hpp"
 #include "certgrasp/grasp_object.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
+#include "hull/boundary_certificate.hpp"
 #include "oracle/brute_force_hull.hpp"
 #include "support/wrench_fixtures.hpp"
 
@@ -334,6 +335,34 @@ void expect_filtered_equals_exact(const Points& pts, FilterStats& stats) {
   }
 }
 
+/// With the contacts as affine groups (P5.9): certified_closure gives the exact answer, and the
+/// certified boundary, made into a hull, has the exact facets with their exact incidences. So do
+/// groups that are not contacts (labels by index parity): dimensions are computed, not assumed.
+void expect_grouped_equals_exact(const WrenchSet<Exact>& w, FilterStats& stats) {
+  const ConvexHull<Exact> hull = convex_hull<Exact>(w.wrenches);
+  const auto exact = evaluate_closure(hull);
+  const auto c = certified_closure(w, Arithmetic::filtered, &stats);
+  EXPECT_EQ(c.status, exact.status);
+  EXPECT_EQ(c.quality_squared, exact.quality_squared);
+  EXPECT_EQ(c.num_facets, exact.num_facets);
+  EXPECT_EQ(c.closest_plane.on_facet, exact.closest_plane.on_facet);
+  std::vector<int> parity(w.size());
+  for (std::size_t p = 0; p < w.size(); ++p) parity[p] = static_cast<int>(p % 2);
+  const std::vector<int>* const labels[] = {&w.contact_of, &parity};
+  for (const std::vector<int>* groups : labels) {
+    internal::CertifiedBoundary boundary;
+    std::string reason;
+    if (!internal::filtered_boundary(w.wrenches, boundary, reason, stats, {}, *groups)) continue;
+    const ConvexHull<Exact> got = boundary.hull(stats);
+    ASSERT_EQ(got.facets.size(), hull.facets.size());
+    for (std::size_t k = 0; k < hull.facets.size(); ++k) {
+      EXPECT_EQ(got.facets[k].normal, hull.facets[k].normal);
+      EXPECT_EQ(got.facets[k].offset, hull.facets[k].offset);
+      EXPECT_EQ(got.facets[k].on_facet, hull.facets[k].on_facet);
+    }
+  }
+}
+
 TEST(Closure, FilteredEqualsExactOnRandomSets) {
   FilterStats stats;
   for (std::uint32_t seed = 1; seed <= 150; ++seed) {
@@ -355,7 +384,7 @@ TEST(Closure, FilteredEqualsExactOnMeshGrasps) {
       ContactModel::sfl(rat(1, 2), rat(1, 5), 4), ContactModel::sfe(rat(1, 2), rat(1, 5), 3, 1),
       ContactModel::sfe(rat(2, 5), rat(1, 4), 3, 2, Linearisation::outer)};
   FilterStats stats;
-  std::size_t grasps = 0;
+  std::size_t grasps = 0, planes_plain = 0, planes_grouped = 0;
   for (const char* mesh : {"box.off", "cylinder.off", "ellipsoid.off"}) {
     const GraspObject object = GraspObject::from_mesh(read_mesh(dir + mesh));
     std::mt19937 g(7);
@@ -367,11 +396,19 @@ TEST(Closure, FilteredEqualsExactOnMeshGrasps) {
         SCOPED_TRACE(std::string(mesh) + " grasp " + std::to_string(k));
         const auto w = primitive_wrenches(object.contacts<Exact>(idx), model, object.torque_frame<Exact>());
         expect_filtered_equals_exact(w.wrenches, stats);
+        expect_grouped_equals_exact(w, stats);
+        FilterStats plain, grouped;
+        certified_closure(w.wrenches, Arithmetic::filtered, &plain);
+        certified_closure(w, Arithmetic::filtered, &grouped);
+        EXPECT_LE(grouped.exact_planes, plain.exact_planes);
+        planes_plain += plain.exact_planes;
+        planes_grouped += grouped.exact_planes;
         ++grasps;
       }
     }
   }
-  EXPECT_EQ(stats.hulls, 2 * grasps);
+  EXPECT_EQ(stats.hulls, 5 * grasps);
+  EXPECT_LT(planes_grouped, planes_plain);  // the contacts' groups place wrenches on facets
   EXPECT_LT(stats.hull_fallbacks, grasps);  // most hulls are certified from double
   EXPECT_GT(stats.interval_facets, 0u);
   ::testing::Test::RecordProperty("hull_fallbacks", static_cast<int>(stats.hull_fallbacks));

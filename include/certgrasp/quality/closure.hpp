@@ -64,6 +64,12 @@ ClosureResult<Exact> evaluate_closure(const ConvexHull<Exact>& hull, Arithmetic 
 ClosureResult<Exact> certified_closure(const std::vector<Wrench<Exact>>& points, Arithmetic mode,
                                        FilterStats* stats = nullptr, const RunControl& control = {});
 
+/// The same for a wrench set whose wrenches are tagged by contact: in filtered mode the wrenches
+/// of one contact form an affine group whose dimension (computed exactly) tells which of them lie
+/// on a facet without a sign test (P5.9). The answer is the same; only the work differs.
+ClosureResult<Exact> certified_closure(const WrenchSet<Exact>& wrenches, Arithmetic mode,
+                                       FilterStats* stats = nullptr, const RunControl& control = {});
+
 /// The nearest double to sqrt(q), q >= 0, correctly rounded.
 double sqrt_nearest(const Exact& q);
 
