@@ -215,6 +215,20 @@ private:
     }
   }
 
+  /// True when some affine group of dimension d holds d + 2 of the vertices: they are affinely
+  /// dependent, so the simplex has zero volume (P5.9) and no sign needs to show it.
+  bool known_degenerate(const std::array<int, 6>& v) const {
+    if (group_of_.empty()) return false;
+    for (int i = 0; i < 6; ++i) {
+      const int g = group_of_[v[i]];
+      if (g < 0) continue;
+      int count = 0;
+      for (int j = 0; j < 6; ++j) count += group_of_[v[j]] == g;
+      if (count >= group_dim_[g] + 2) return true;
+    }
+    return false;
+  }
+
   /// Step 1: a supporting hyperplane for every simplex, shared by the simplices of one qhull group
   /// when they lie on it. With filters each hyperplane is first tried in interval form, else made
   /// in integers. Facets are identified by their exact sets of wrenches on them.
@@ -229,6 +243,10 @@ private:
         for (int s : pending) {
           stage_.step(placed_);
           if (facet < 0) {
+            if (known_degenerate(simplices_[s].v)) {
+              rest.push_back(s);
+              continue;
+            }
             if (use_filters_) {
               const IntervalForm form = certify_by_intervals(s, facet);
               if (form == IntervalForm::separates) {
@@ -399,7 +417,7 @@ private:
     }
     simplex.facet = f;
     ++placed_;
-    const int c = cofactor_sign(simplex.v, k);
+    const int c = known_degenerate(simplex.v) ? 0 : cofactor_sign(simplex.v, k);
     simplex.degenerate = c == 0;
     simplex.orientation = c * normal_sign;
     return true;
