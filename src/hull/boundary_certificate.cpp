@@ -16,6 +16,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -141,8 +142,8 @@ int filtered_side(const IntegerPoints& ipts, const DoublePoints& dpts, std::size
 class Certifier {
 public:
   Certifier(const std::vector<Wrench<Exact>>& points, const std::vector<ProposedSimplex>& proposed,
-            const std::vector<int>& affine_group, bool use_filters, CertifiedBoundary& out, FilterStats& stats,
-            const RunControl& control)
+            const std::vector<std::vector<int>>& affine_groups, bool use_filters, CertifiedBoundary& out,
+            FilterStats& stats, const RunControl& control)
       : points_(points), out_(out), dpts_(points), use_filters_(use_filters), stats_(stats),
         stage_(control, "certificate", proposed.size()) {
     for (const ProposedSimplex& p : proposed) {
@@ -152,7 +153,7 @@ public:
       std::sort(s.v.begin(), s.v.end());
       simplices_.push_back(s);
     }
-    if (use_filters_) affine_groups(affine_group, control);
+    if (use_filters_) measure_groups(affine_groups, control);
   }
 
   /// True when the proposal is certified (out_ then holds the facets), or false with the reason.
@@ -192,40 +193,124 @@ private:
 
   enum class IntervalForm { certified, undecided, separates };
 
-  /// The affine groups of the caller (a label per point, -1 for none) with the exact dimension
-  /// of each group's affine hull; only groups of dimension at most 4 can help (P5.9).
-  void affine_groups(const std::vector<int>& label, const RunControl& control) {
-    if (label.size() != points_.size()) return;
-    std::map<int, std::vector<int>> members;
-    for (std::size_t p = 0; p < label.size(); ++p)
-      if (label[p] >= 0) members[label[p]].push_back(static_cast<int>(p));
-    group_of_.assign(points_.size(), -1);
-    for (auto& [key, m] : members) {
-      if (m.size() < 3) continue;
+  /// The affine groups of the caller (sets of point indices) with the exact dimension of each
+  /// group's affine hull; only groups of dimension at most 4 with a point beyond d + 1 can help
+  /// (P5.9). A group of dimension 3 (a soft contact) also proposes its 2D faces with more than
+  /// three points, found in double (double_faces); they are groups like any other, their
+  /// dimension computed exactly. Indices out of range are ignored.
+  void measure_groups(const std::vector<std::vector<int>>& sets, const RunControl& control) {
+    groups_of_.assign(points_.size(), {});
+    std::vector<std::vector<int>> work = sets;
+    std::set<std::vector<int>> seen;
+    for (std::size_t next = 0; next < work.size(); ++next) {
+      std::vector<int> m;
+      for (int p : work[next])
+        if (p >= 0 && static_cast<std::size_t>(p) < points_.size()) m.push_back(p);
+      std::sort(m.begin(), m.end());
+      m.erase(std::unique(m.begin(), m.end()), m.end());
+      if (m.size() < 4 || !seen.insert(m).second) continue;
       // A subset's dimension bounds the group's from below: a few points usually rule it out.
       std::vector<Wrench<Exact>> w;
       for (std::size_t i = 0; i < std::min<std::size_t>(m.size(), 12); ++i) w.push_back(points_[m[i]]);
       if (internal::exact_affine_rank(w, control) > 4) continue;
       for (std::size_t i = w.size(); i < m.size(); ++i) w.push_back(points_[m[i]]);
       const int dim = internal::exact_affine_rank(w, control);
+      if (dim == 3)
+        for (auto& face : double_faces(m)) work.push_back(std::move(face));
       if (dim > 4 || static_cast<int>(m.size()) < dim + 2) continue;  // adds no point beyond the vertices
-      for (int p : m) group_of_[p] = static_cast<int>(group_members_.size());
+      for (int p : m) groups_of_[p].push_back(static_cast<int>(group_members_.size()));
       group_members_.push_back(std::move(m));
       group_dim_.push_back(dim);
     }
   }
 
+  /// Candidate 2D faces of a group of at most 64 points spanning a 3D affine space, in double:
+  /// the group in coordinates of a Gram-Schmidt basis of its span, and for every triple the points
+  /// within a relative 1e-9 of its plane when no point of the group is clearly on each side, if
+  /// there are at least four. Only a hint: nothing here is trusted.
+  std::vector<std::vector<int>> double_faces(const std::vector<int>& m) const {
+    std::vector<std::vector<int>> faces;
+    if (m.size() < 5 || m.size() > 64) return faces;
+    using V6 = std::array<double, 6>;
+    auto diff = [&](int p) {
+      V6 d;
+      for (int i = 0; i < 6; ++i) d[i] = dpts_.coords[p][i] - dpts_.coords[m[0]][i];
+      return d;
+    };
+    auto dot = [](const V6& a, const V6& b) {
+      double s = 0;
+      for (int i = 0; i < 6; ++i) s += a[i] * b[i];
+      return s;
+    };
+    std::vector<V6> basis;
+    for (int axis = 0; axis < 3; ++axis) {
+      V6 best{};
+      double best_norm = 0;
+      for (int p : m) {
+        V6 r = diff(p);
+        for (const V6& e : basis) {
+          const double c = dot(r, e);
+          for (int i = 0; i < 6; ++i) r[i] -= c * e[i];
+        }
+        const double n = std::sqrt(dot(r, r));
+        if (n > best_norm) best = r, best_norm = n;
+      }
+      if (!(best_norm > 0)) return faces;
+      for (double& x : best) x /= best_norm;
+      basis.push_back(best);
+    }
+    std::vector<std::array<double, 3>> y(m.size());
+    double diameter = 0;
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      const V6 d = diff(m[i]);
+      for (int k = 0; k < 3; ++k) y[i][k] = dot(d, basis[k]);
+      diameter = std::max(diameter, std::sqrt(dot(d, d)));
+    }
+    const double tol = 1e-9 * diameter;
+    std::set<std::vector<int>> found;
+    const std::size_t n = m.size();
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t b = a + 1; b < n; ++b)
+        for (std::size_t c = b + 1; c < n; ++c) {
+          std::array<double, 3> u, v, nrm;
+          for (int k = 0; k < 3; ++k) u[k] = y[b][k] - y[a][k], v[k] = y[c][k] - y[a][k];
+          nrm = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+          const double len = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+          if (!(len > tol * diameter)) continue;
+          std::vector<int> on;
+          bool above = false, below = false;
+          for (std::size_t p = 0; p < n && !(above && below); ++p) {
+            double d = 0;
+            for (int k = 0; k < 3; ++k) d += nrm[k] * (y[p][k] - y[a][k]);
+            d /= len;
+            if (d > tol) above = true;
+            else if (d < -tol) below = true;
+            else on.push_back(m[p]);
+          }
+          if (!(above && below) && on.size() >= 4) found.insert(on);
+        }
+    faces.assign(found.begin(), found.end());
+    return faces;
+  }
+
+  /// The groups holding vertices of v, each with the number of its vertices in v.
+  std::vector<std::pair<int, int>> vertex_counts(const std::array<int, 6>& v) const {
+    std::vector<std::pair<int, int>> counts;
+    if (groups_of_.empty()) return counts;
+    for (int p : v)
+      for (int g : groups_of_[p]) {
+        auto it = std::find_if(counts.begin(), counts.end(), [g](const auto& c) { return c.first == g; });
+        if (it == counts.end()) counts.push_back({g, 1});
+        else ++it->second;
+      }
+    return counts;
+  }
+
   /// True when some affine group of dimension d holds d + 2 of the vertices: they are affinely
   /// dependent, so the simplex has zero volume (P5.9) and no sign needs to show it.
   bool known_degenerate(const std::array<int, 6>& v) const {
-    if (group_of_.empty()) return false;
-    for (int i = 0; i < 6; ++i) {
-      const int g = group_of_[v[i]];
-      if (g < 0) continue;
-      int count = 0;
-      for (int j = 0; j < 6; ++j) count += group_of_[v[j]] == g;
+    for (const auto& [g, count] : vertex_counts(v))
       if (count >= group_dim_[g] + 2) return true;
-    }
     return false;
   }
 
@@ -239,6 +324,15 @@ private:
       std::vector<int> pending = members;
       while (!pending.empty()) {
         int facet = -1;
+        // The interval form from the first simplex that settles it (another one may hold enough
+        // vertices of each group on the facet).
+        for (std::size_t i = 0; use_filters_ && facet < 0 && i < pending.size(); ++i) {
+          if (known_degenerate(simplices_[pending[i]].v)) continue;
+          if (certify_by_intervals(pending[i], facet) == IntervalForm::separates) {
+            reason = "a hyperplane of the proposed boundary separates the wrenches";
+            return false;
+          }
+        }
         std::vector<int> rest;
         for (int s : pending) {
           stage_.step(placed_);
@@ -247,23 +341,14 @@ private:
               rest.push_back(s);
               continue;
             }
-            if (use_filters_) {
-              const IntervalForm form = certify_by_intervals(s, facet);
-              if (form == IntervalForm::separates) {
-                reason = "a hyperplane of the proposed boundary separates the wrenches";
-                return false;
-              }
+            IntegerHyperplane h;
+            if (!internal::hyperplane_if_independent(out_.ipts_, simplices_[s].v, h)) {
+              rest.push_back(s);
+              continue;
             }
-            if (facet < 0) {
-              IntegerHyperplane h;
-              if (!internal::hyperplane_if_independent(out_.ipts_, simplices_[s].v, h)) {
-                rest.push_back(s);
-                continue;
-              }
-              ++stats_.exact_planes;
-              facet = add_facet(h, reason);
-              if (facet < 0) return false;
-            }
+            ++stats_.exact_planes;
+            facet = add_facet(h, reason);
+            if (facet < 0) return false;
           }
           if (!place(s, facet)) rest.push_back(s);
         }
@@ -297,16 +382,9 @@ private:
     Facet f;
     f.on.assign(points_.size(), 0);
     for (int p : v) f.on[p] = 1;
-    if (!group_of_.empty()) {
-      std::array<int, 6> g{};
-      for (int i = 0; i < 6; ++i) g[i] = group_of_[v[i]];
-      for (int i = 0; i < 6; ++i) {
-        if (g[i] < 0) continue;
-        const int count = static_cast<int>(std::count(g.begin(), g.end(), g[i]));
-        if (count >= group_dim_[g[i]] + 1)
-          for (int p : group_members_[g[i]]) f.on[p] = 1;
-      }
-    }
+    for (const auto& [g, count] : vertex_counts(v))
+      if (count >= group_dim_[g] + 1)
+        for (int p : group_members_[g]) f.on[p] = 1;
     CGAL::Protect_FPU_rounding<true> upward;
     for (int k = 0; k < 7; ++k) {
       std::array<std::array<Interval, 6>, 6> m;
@@ -563,7 +641,7 @@ private:
   std::size_t placed_ = 0;  ///< simplices placed on a certified facet
   std::vector<Simplex> simplices_;
   std::map<std::vector<int>, int> index_;  ///< facet by the wrenches on it
-  std::vector<int> group_of_;               ///< affine group of each point, -1 for none
+  std::vector<std::vector<int>> groups_of_;  ///< the affine groups of each point
   std::vector<std::vector<int>> group_members_;
   std::vector<int> group_dim_;
 };
@@ -644,9 +722,9 @@ ConvexHull<Exact> CertifiedBoundary::hull(FilterStats& stats) {
 
 bool certify_boundary(const std::vector<Wrench<Exact>>& points, const std::vector<ProposedSimplex>& simplices,
                       bool use_filters, CertifiedBoundary& boundary, std::string& reason, FilterStats& stats,
-                      const RunControl& control, const std::vector<int>& affine_group) {
+                      const RunControl& control, const std::vector<std::vector<int>>& affine_groups) {
   boundary = CertifiedBoundary(points);
-  Certifier certifier(points, simplices, affine_group, use_filters, boundary, stats, control);
+  Certifier certifier(points, simplices, affine_groups, use_filters, boundary, stats, control);
   if (certifier.run(reason)) return true;
   boundary = CertifiedBoundary{};
   return false;

@@ -89,12 +89,13 @@ private:
 /// `boundary` (rank 6, at least 7 distinct facets) and returns true; otherwise returns false with
 /// `reason`. `use_filters`: signs are first evaluated in double or intervals with proven error
 /// bounds, and the interval form of step 1 is tried (counted in `stats`); false decides every
-/// sign in integers and makes every hyperplane. `affine_group` (optional, one label per point, -1
-/// for none) names sets whose affine dimension is computed exactly and used by the interval form.
+/// sign in integers and makes every hyperplane. `affine_groups` (optional sets of point indices,
+/// which may overlap) are hints whose affine dimension is computed exactly and used by the
+/// interval form.
 /// `control` is polled per proposed simplex (stage "certificate"; throws Cancelled).
 bool certify_boundary(const std::vector<Wrench<Exact>>& points, const std::vector<ProposedSimplex>& simplices,
                       bool use_filters, CertifiedBoundary& boundary, std::string& reason, FilterStats& stats,
-                      const RunControl& control = {}, const std::vector<int>& affine_group = {});
+                      const RunControl& control = {}, const std::vector<std::vector<int>>& affine_groups = {});
 
 /// As above, returning the certified hull (every hyperplane made, canonical order).
 bool certify_boundary(const std::vector<Wrench<Exact>>& points, const std::vector<ProposedSimplex>& simplices,
@@ -107,6 +108,6 @@ bool certify_boundary(const std::vector<Wrench<Exact>>& points, const std::vecto
 /// `stats.hulls`.
 bool filtered_boundary(const std::vector<Wrench<Exact>>& points, CertifiedBoundary& boundary, std::string& reason,
                        FilterStats& stats, const RunControl& control = {},
-                       const std::vector<int>& affine_group = {});
+                       const std::vector<std::vector<int>>& affine_groups = {});
 
 }  // namespace certgrasp::internal

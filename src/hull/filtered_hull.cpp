@@ -71,7 +71,8 @@ bool qhull_simplices(const std::vector<Wrench<Exact>>& points, std::vector<inter
 namespace internal {
 
 bool filtered_boundary(const std::vector<Wrench<Exact>>& points, CertifiedBoundary& boundary, std::string& reason,
-                       FilterStats& stats, const RunControl& control, const std::vector<int>& affine_group) {
+                       FilterStats& stats, const RunControl& control,
+                       const std::vector<std::vector<int>>& affine_groups) {
   ++stats.hulls;
   if (points.size() < 7) {
     reason = "fewer than 7 wrenches";
@@ -79,7 +80,7 @@ bool filtered_boundary(const std::vector<Wrench<Exact>>& points, CertifiedBounda
   }
   std::vector<ProposedSimplex> simplices;
   return qhull_simplices(points, simplices, reason, control) &&
-         certify_boundary(points, simplices, true, boundary, reason, stats, control, affine_group);
+         certify_boundary(points, simplices, true, boundary, reason, stats, control, affine_groups);
 }
 
 }  // namespace internal

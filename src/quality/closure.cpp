@@ -3,6 +3,7 @@
 #include <cmath>
 #include <algorithm>
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -214,8 +215,9 @@ ClosureResult<Exact> boundary_closure(internal::CertifiedBoundary& b, FilterStat
 
 namespace {
 
-ClosureResult<Exact> closure_with_groups(const std::vector<Wrench<Exact>>& points, const std::vector<int>& groups,
-                                         Arithmetic mode, FilterStats* stats, const RunControl& control) {
+ClosureResult<Exact> closure_with_groups(const std::vector<Wrench<Exact>>& points,
+                                         const std::vector<std::vector<int>>& groups, Arithmetic mode,
+                                         FilterStats* stats, const RunControl& control) {
   FilterStats local;
   FilterStats& st = stats ? *stats : local;
   ClosureResult<Exact> r;
@@ -242,8 +244,13 @@ ClosureResult<Exact> certified_closure(const std::vector<Wrench<Exact>>& points,
 }
 
 ClosureResult<Exact> certified_closure(const WrenchSet<Exact>& wrenches, Arithmetic mode, FilterStats* stats,
-                                       const RunControl& control) {
-  return closure_with_groups(wrenches.wrenches, wrenches.contact_of, mode, stats, control);
+                                       const RunControl& control, const std::vector<std::vector<int>>& extra) {
+  std::vector<std::vector<int>> groups = extra;
+  std::map<int, std::vector<int>> contacts;
+  for (std::size_t p = 0; p < wrenches.contact_of.size(); ++p)
+    contacts[wrenches.contact_of[p]].push_back(static_cast<int>(p));
+  for (auto& [c, members] : contacts) groups.push_back(std::move(members));
+  return closure_with_groups(wrenches.wrenches, groups, mode, stats, control);
 }
 
 template ClosureResult<Exact> evaluate_closure<Exact>(const ConvexHull<Exact>&);

@@ -1,6 +1,6 @@
-#include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/quality/grasp_quality.hpp"
 
+#include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/errors.hpp"
 
 namespace certgrasp {

@@ -346,10 +346,12 @@ void expect_grouped_equals_exact(const WrenchSet<Exact>& w, FilterStats& stats) 
   EXPECT_EQ(c.quality_squared, exact.quality_squared);
   EXPECT_EQ(c.num_facets, exact.num_facets);
   EXPECT_EQ(c.closest_plane.on_facet, exact.closest_plane.on_facet);
-  std::vector<int> parity(w.size());
-  for (std::size_t p = 0; p < w.size(); ++p) parity[p] = static_cast<int>(p % 2);
-  const std::vector<int>* const labels[] = {&w.contact_of, &parity};
-  for (const std::vector<int>* groups : labels) {
+  std::vector<std::vector<int>> contacts(static_cast<std::size_t>(w.num_contacts)), parity(2);
+  for (std::size_t p = 0; p < w.size(); ++p) {
+    contacts[static_cast<std::size_t>(w.contact_of[p])].push_back(static_cast<int>(p));
+    parity[p % 2].push_back(static_cast<int>(p));
+  }
+  for (const auto* groups : {&contacts, &parity}) {
     internal::CertifiedBoundary boundary;
     std::string reason;
     if (!internal::filtered_boundary(w.wrenches, boundary, reason, stats, {}, *groups)) continue;
@@ -423,6 +425,14 @@ TEST(Closure, FilteredCertifiesSoftFingerHullsFromDouble) {
   FilterStats stats;
   expect_filtered_equals_exact(w.wrenches, stats);
   EXPECT_EQ(stats.hull_fallbacks, 0u) << stats.hull_fallback_reason;
+  // With the contacts as groups, the certificate finds the quadrilateral faces of each contact's
+  // primitive polytope (the extra wrenches of a merged facet) and proves every facet in interval
+  // form; without groups the merged facets need integer hyperplanes.
+  FilterStats grouped, plain;
+  const auto c = certified_closure(w, Arithmetic::filtered, &grouped);
+  certified_closure(w.wrenches, Arithmetic::filtered, &plain);
+  EXPECT_EQ(grouped.interval_facets, c.num_facets);
+  EXPECT_LT(grouped.exact_planes, plain.exact_planes);
 }
 
 TEST(Closure, FloatAgreesWithExactOnClearCutSets) {

@@ -65,10 +65,13 @@ ClosureResult<Exact> certified_closure(const std::vector<Wrench<Exact>>& points,
                                        FilterStats* stats = nullptr, const RunControl& control = {});
 
 /// The same for a wrench set whose wrenches are tagged by contact: in filtered mode the wrenches
-/// of one contact form an affine group whose dimension (computed exactly) tells which of them lie
-/// on a facet without a sign test (P5.9). The answer is the same; only the work differs.
+/// of one contact form an affine group, and so does each set of wrench indices in `groups`; the
+/// certificate computes each group's dimension exactly (the sets are hints, never trusted), looks
+/// for the 2D faces of 3D groups (soft contacts) itself, and then knows which wrenches lie on a
+/// facet without a sign test (P5.9). The answer is the same; only the work differs.
 ClosureResult<Exact> certified_closure(const WrenchSet<Exact>& wrenches, Arithmetic mode,
-                                       FilterStats* stats = nullptr, const RunControl& control = {});
+                                       FilterStats* stats = nullptr, const RunControl& control = {},
+                                       const std::vector<std::vector<int>>& groups = {});
 
 /// The nearest double to sqrt(q), q >= 0, correctly rounded.
 double sqrt_nearest(const Exact& q);
