@@ -325,8 +325,10 @@ private:
       while (!pending.empty()) {
         int facet = -1;
         // The interval form from the first simplex that settles it (another one may hold enough
-        // vertices of each group on the facet).
-        for (std::size_t i = 0; use_filters_ && facet < 0 && i < pending.size(); ++i) {
+        // vertices of each group on the facet). Without groups only a lone simplex can: the
+        // wrenches of a merged facet beyond six are never known without a sign test.
+        const bool try_intervals = use_filters_ && (pending.size() == 1 || !group_members_.empty());
+        for (std::size_t i = 0; try_intervals && facet < 0 && i < pending.size(); ++i) {
           if (known_degenerate(simplices_[pending[i]].v)) continue;
           if (certify_by_intervals(pending[i], facet) == IntervalForm::separates) {
             reason = "a hyperplane of the proposed boundary separates the wrenches";
