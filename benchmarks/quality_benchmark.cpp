@@ -100,14 +100,15 @@ void filter_counters(benchmark::State& state, const FilterStats& last) {
   state.counters["interval_facets"] = static_cast<double>(last.interval_facets);
 }
 
-/// The certified quality as grasp_quality computes it: no hull is returned (P5.9).
-void BM_QualityFiltered(benchmark::State& state, int m) {
+/// A certified quality per iteration by `run(wrenches, stats)`, with the filter's counters.
+template <class Run>
+void certified_quality(benchmark::State& state, int m, Run run) {
   const auto w = scene(m);
   std::size_t facets = 0;
   FilterStats last;
   for (auto _ : state) {
     FilterStats stats;
-    auto r = certified_closure(w, Arithmetic::filtered, &stats);
+    auto r = run(w, stats);
     facets = r.num_facets;
     last = stats;
     benchmark::DoNotOptimize(r.quality);
@@ -116,20 +117,18 @@ void BM_QualityFiltered(benchmark::State& state, int m) {
   filter_counters(state, last);
 }
 
+/// The certified quality as grasp_quality computes it: no hull is returned (P5.9).
+void BM_QualityFiltered(benchmark::State& state, int m) {
+  certified_quality(state, m, [](const WrenchSet<Exact>& w, FilterStats& stats) {
+    return certified_closure(w, Arithmetic::filtered, &stats);
+  });
+}
+
 /// The whole certified hull (every facet's integer hyperplane), then the quality.
 void BM_HullFiltered(benchmark::State& state, int m) {
-  const auto w = scene(m);
-  std::size_t facets = 0;
-  FilterStats last;
-  for (auto _ : state) {
-    FilterStats stats;
-    auto r = evaluate_closure(filtered_convex_hull(w.wrenches, &stats), Arithmetic::filtered, &stats);
-    facets = r.num_facets;
-    last = stats;
-    benchmark::DoNotOptimize(r.quality);
-  }
-  counters(state, facets, w.size());
-  filter_counters(state, last);
+  certified_quality(state, m, [](const WrenchSet<Exact>& w, FilterStats& stats) {
+    return evaluate_closure(filtered_convex_hull(w.wrenches, &stats), Arithmetic::filtered, &stats);
+  });
 }
 
 void BM_QualityFloat(benchmark::State& state, int m) {

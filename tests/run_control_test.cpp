@@ -19,6 +19,7 @@
 #include "certgrasp/quality/grasp_quality.hpp"
 #include "certgrasp/synthesis/grasp_search.hpp"
 #include "icr/icr_test_support.hpp"
+#include "support/hull_checks.hpp"
 
 namespace certgrasp {
 namespace {
@@ -168,13 +169,7 @@ TEST(RunControl, UncancelledFloatHullIsUnchanged) {
       primitive_wrenches(box().contacts<Float>(kBoxGrasp), ContactModel::hard(rat(1, 2), 8), box().torque_frame<Float>());
   const ConvexHull<Float> plain = convex_hull<Float>(w.wrenches);
   Recorder rec;
-  const ConvexHull<Float> watched = convex_hull<Float>(w.wrenches, rec.control);
-  ASSERT_EQ(watched.facets.size(), plain.facets.size());
-  for (std::size_t k = 0; k < plain.facets.size(); ++k) {
-    EXPECT_EQ(watched.facets[k].normal, plain.facets[k].normal);
-    EXPECT_EQ(watched.facets[k].offset, plain.facets[k].offset);
-    EXPECT_EQ(watched.facets[k].on_facet, plain.facets[k].on_facet);
-  }
+  test_support::expect_same_facets(convex_hull<Float>(w.wrenches, rec.control), plain);
 }
 
 TEST(RunControl, UncancelledIcrIsUnchangedAndReportsEveryRegion) {

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "support/hull_checks.hpp"
 #include "support/wrench_fixtures.hpp"
 
 namespace certgrasp {
@@ -26,6 +27,7 @@ namespace {
 
 using internal::ProposedSimplex;
 using test_support::cross_polytope;
+using test_support::expect_same_facets;
 using test_support::pick;
 using test_support::random_odd_denominators;
 
@@ -197,15 +199,6 @@ bool simplicial_boundary(const ConvexHull<Exact>& ref, long group, std::vector<P
     out.push_back(p);
   }
   return true;
-}
-
-void expect_same_facets(const ConvexHull<Exact>& got, const ConvexHull<Exact>& ref) {
-  ASSERT_EQ(got.facets.size(), ref.facets.size());
-  for (std::size_t k = 0; k < ref.facets.size(); ++k) {
-    EXPECT_EQ(got.facets[k].normal, ref.facets[k].normal);
-    EXPECT_EQ(got.facets[k].offset, ref.facets[k].offset);
-    EXPECT_EQ(got.facets[k].on_facet, ref.facets[k].on_facet);
-  }
 }
 
 // Coordinates k/q with odd q are not doubles, so every double side value of a vertex is a rounding

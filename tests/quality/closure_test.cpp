@@ -20,6 +20,7 @@
 #include "certgrasp/mesh/mesh_io.hpp"
 #include "hull/boundary_certificate.hpp"
 #include "oracle/brute_force_hull.hpp"
+#include "support/hull_checks.hpp"
 #include "support/wrench_fixtures.hpp"
 
 namespace certgrasp {
@@ -355,13 +356,7 @@ void expect_grouped_equals_exact(const WrenchSet<Exact>& w, FilterStats& stats) 
     internal::CertifiedBoundary boundary;
     std::string reason;
     if (!internal::filtered_boundary(w.wrenches, boundary, reason, stats, {}, *groups)) continue;
-    const ConvexHull<Exact> got = boundary.hull(stats);
-    ASSERT_EQ(got.facets.size(), hull.facets.size());
-    for (std::size_t k = 0; k < hull.facets.size(); ++k) {
-      EXPECT_EQ(got.facets[k].normal, hull.facets[k].normal);
-      EXPECT_EQ(got.facets[k].offset, hull.facets[k].offset);
-      EXPECT_EQ(got.facets[k].on_facet, hull.facets[k].on_facet);
-    }
+    test_support::expect_same_facets(boundary.hull(stats), hull);
   }
 }
 
