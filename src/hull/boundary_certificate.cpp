@@ -3,10 +3,10 @@
 //
 // With filters, each hyperplane is first tried in the interval form of step 1 (its cofactor
 // hyperplane enclosed in intervals, the wrenches on it known from the vertices and the caller's
-// affine groups, every other wrench proved strictly on one side); otherwise every sign in step 1 is first evaluated in double with a proven
-// error bound and only decided in integers when the bound does not settle it (always the case for
-// wrenches exactly on a facet); the orientations are first evaluated in interval arithmetic.
-// Without filters every sign is decided in integers.
+// affine groups, every other wrench proved strictly on one side); otherwise every sign in step 1
+// is first evaluated in double with a proven error bound and only decided in integers when the
+// bound does not settle it (always the case for wrenches exactly on a facet); the orientations
+// are first evaluated in interval arithmetic. Without filters every sign is decided in integers.
 #include "hull/boundary_certificate.hpp"
 
 #include <CGAL/Interval_nt.h>

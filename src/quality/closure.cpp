@@ -112,7 +112,6 @@ ClosureResult<T> evaluate_closure(const ConvexHull<T>& hull) {
   return r;
 }
 
-
 ClosureResult<Exact> evaluate_closure(const ConvexHull<Exact>& hull, Arithmetic mode, FilterStats* stats) {
   if (mode != Arithmetic::filtered) return evaluate_closure(hull);
   FilterStats local;
@@ -210,10 +209,6 @@ ClosureResult<Exact> boundary_closure(internal::CertifiedBoundary& b, FilterStat
   r.closest_plane.on_facet = b.on_facet(best);
   return r;
 }
-
-}  // namespace
-
-namespace {
 
 ClosureResult<Exact> closure_with_groups(const std::vector<Wrench<Exact>>& points,
                                          const std::vector<std::vector<int>>& groups, Arithmetic mode,
