@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "certgrasp/errors.hpp"
+#include "certgrasp/io/input_limits.hpp"
 #include "certgrasp/synthesis/grasp_search.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
@@ -59,6 +60,7 @@ int run(const GraspOptions& o) {
   const ContactModel model = o.model.contact_model();
   const GraspObject object = o.model.object();
   SynthesisSettings s{.model = model, .fingers = parse_int(o.fingers, "fingers", 2, 1000000)};
+  check_grasp_size(static_cast<std::size_t>(s.fingers), static_cast<std::size_t>(model.primitives_per_contact()));
   s.seed = parse_seed(o.seed);
   s.restarts = parse_int(o.restarts, "restarts", 1, 100000000);
   s.max_iterations = parse_int(o.iterations, "iterations", 0, 100000000);

@@ -392,6 +392,11 @@ TEST_F(InputLimits, GraspHullSizeIsRefusedAtOnce) {
   for (int i = 0; i < 400; ++i) many += (i ? "," : "") + std::to_string(i * 7);
   EXPECT_EQ(cli("quality --mesh " + shell_quote(mesh) + " --contacts " + many + " --mu 1/2", err), 2) << err;
   EXPECT_NE(err.find("grasp_wrenches"), std::string::npos) << err;
+  // grasp: 200 fingers x 8 edges, before the search starts.
+  const auto t1 = std::chrono::steady_clock::now();
+  EXPECT_EQ(cli("grasp --mesh " + shell_quote(mesh) + " --fingers 200 --mu 1/2 -q", err), 2) << err;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), 20.0);
+  EXPECT_NE(err.find("200 contacts x 8 primitives"), std::string::npos) << err;
   // The library check itself: at the limit accepted, one primitive beyond refused.
   EXPECT_NO_THROW(check_grasp_size(4, d.grasp_wrenches / 4, d));
   EXPECT_THROW(check_grasp_size(4, d.grasp_wrenches / 4 + 1, d), InputError);
