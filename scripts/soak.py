@@ -496,15 +496,17 @@ class CliSoak:
         w = os.path.join(self.rundir, "w.txt")
         which = self.rng.choice(["icr", "icr", "quality", "grasp"])
         if which == "icr":
-            argv = [self.cli, "icr", "--mesh", path, *opts, "--contacts", contacts, "--mu", "1/2", "--edges", "8",
+            argv = [self.cli, "icr", "--mesh", path, *opts, "--contacts", contacts, "--mu", "1/2", "--edges", "16",
                     "--alpha", "1/2", "--quiet", "--threads", self.rng.choice(["1", "2"]), "--out", out,
                     "--ply", ply]
         elif which == "quality":
+            # The all-rational engine: seconds, so that the signal usually comes during the run.
             argv = [self.cli, "quality", "--mesh", path, *opts, "--contacts", contacts, "--mu", "1/2",
-                    "--model", "sfe", "--mu-torsion", "1/10", "--J", "6", "--K", "2", "--json", "--dump-wrenches", w]
+                    "--model", "sfe", "--mu-torsion", "1/10", "--J", "6", "--K", "2", "--arith", "exact", "--json",
+                    "--dump-wrenches", w]
         else:
-            argv = [self.cli, "grasp", "--mesh", path, *opts, "--fingers", "4", "--mu", "1/2", "--edges", "4",
-                    "--restarts", "3", "--iterations", "30", "--json", "--quiet"]
+            argv = [self.cli, "grasp", "--mesh", path, *opts, "--fingers", "4", "--mu", "1/2", "--edges", "8",
+                    "--restarts", "20", "--iterations", "200", "--json", "--quiet"]
         sig = self.rng.choice([signal.SIGINT, signal.SIGTERM])
         delay = self.rng.uniform(0.0, self.args.cancel_max_delay)
         outputs = [o for o in [(out, "json", None), (ply, "ply", None), (w, "wrenches", None)] if o[0] in argv]
