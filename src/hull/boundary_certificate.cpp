@@ -212,9 +212,12 @@ private:
       // A subset's dimension bounds the group's from below: a few points usually rule it out.
       std::vector<Wrench<Exact>> w;
       for (std::size_t i = 0; i < std::min<std::size_t>(m.size(), 12); ++i) w.push_back(points_[m[i]]);
-      if (internal::exact_affine_rank(w, control) > 4) continue;
-      for (std::size_t i = w.size(); i < m.size(); ++i) w.push_back(points_[m[i]]);
-      const int dim = internal::exact_affine_rank(w, control);
+      int dim = internal::exact_affine_rank(w, control);
+      if (dim > 4) continue;
+      if (w.size() < m.size()) {
+        for (std::size_t i = w.size(); i < m.size(); ++i) w.push_back(points_[m[i]]);
+        dim = internal::exact_affine_rank(w, control);
+      }
       if (dim == 3)
         for (auto& face : double_faces(m)) work.push_back(std::move(face));
       if (dim > 4 || static_cast<int>(m.size()) < dim + 2) continue;  // adds no point beyond the vertices
@@ -479,13 +482,10 @@ private:
   /// whose enclosure proves its sign, or else the integer hyperplane is made).
   bool place(int s, int f) {
     Simplex& simplex = simplices_[s];
-    {
-      const Facet& facet = out_.facets_[f];
-      for (int p : simplex.v)
-        if (!facet.on[p]) return false;
-    }
-    int k = -1, normal_sign = 0;
     const Facet& facet = out_.facets_[f];
+    for (int p : simplex.v)
+      if (!facet.on[p]) return false;
+    int k = -1, normal_sign = 0;
     if (!facet.plane) {
       for (int i = 0; i < 6 && k < 0; ++i)
         if (proven_sign(facet.g[i]) != 0) k = i, normal_sign = -facet.outward * proven_sign(facet.g[i]);
