@@ -226,15 +226,15 @@ inline void mesh_target(const std::uint8_t* data, std::size_t size, MeshFormat f
     const SolidProperties sp = solid_properties(g.mesh());
     expect(sgn(sp.volume) > 0, "from_mesh left a mesh with non-positive volume");
     expect(sp.centroid == g.center(), "the object's centre is not the solid centroid");
-    const ContactPointSet<Exact>& pts = g.exact_points();
     for (std::size_t f = 0; f < m.faces.size(); ++f) {
+      const Vec3<Exact> normal = g.contact<Exact>(static_cast<int>(f)).normal;
       const auto& a = g.mesh().vertices[static_cast<std::size_t>(g.mesh().faces[f][0])];
       const Vec3<Exact> ea{Exact(a[0]), Exact(a[1]), Exact(a[2])};
       // The normal is perpendicular to the face: n . (b - a) = 0 and n . (c - a) = 0.
       for (int k = 1; k < 3; ++k) {
         const auto& b = g.mesh().vertices[static_cast<std::size_t>(g.mesh().faces[f][k])];
         const Vec3<Exact> eb{Exact(b[0]), Exact(b[1]), Exact(b[2])};
-        expect(sgn(dot(pts.normals[f], eb - ea)) == 0, "a face normal is not perpendicular to its face");
+        expect(sgn(dot(normal, eb - ea)) == 0, "a face normal is not perpendicular to its face");
       }
     }
   } catch (const GeometryError&) {

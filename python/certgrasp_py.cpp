@@ -915,20 +915,20 @@ PYBIND11_MODULE(_certgrasp, m) {
                              "contact points, n x 3 float64 (nearest doubles of the exact points)")
       .def_property_readonly("normals", [](const cg::GraspObject& o) { return vec3_array(o.float_points().normals); },
                              "inward normals (not unit), n x 3 float64")
-      .def_property_readonly("exact_normals", [](const cg::GraspObject& o) { return o.exact_points().exact_normals; },
+      .def_property_readonly("exact_normals", [](const cg::GraspObject& o) { return o.exact_normals(); },
                              "True when the normals are the surface normals (faces), False for estimates")
       .def("exact_point",
            [](const cg::GraspObject& o, int i) {
              if (i < 0 || static_cast<std::size_t>(i) >= o.num_points()) throw py::index_error("point index out of range");
-             return py::make_tuple(fraction_vec3(o.exact_points().points[i]), fraction_vec3(o.exact_points().normals[i]));
+             const cg::Contact<Exact> c = o.contact<Exact>(i);
+             return py::make_tuple(fraction_vec3(c.point), fraction_vec3(c.normal));
            },
            py::arg("index"), "(point, inward normal) of point `index` as tuples of Fraction")
       .def("neighbours",
            [](const cg::GraspObject& o, int i) {
              if (i < 0 || static_cast<std::size_t>(i) >= o.num_points()) throw py::index_error("point index out of range");
-             const auto& p = o.exact_points();
-             return index_array(std::vector<int>(p.neighbours.begin() + p.neighbour_offsets[i],
-                                                 p.neighbours.begin() + p.neighbour_offsets[i + 1]));
+             const auto nb = o.neighbours(i);
+             return index_array(std::vector<int>(nb.begin(), nb.end()));
            },
            py::arg("index"), "neighbours of point `index` (ascending int64 array)")
       .def_property_readonly("center", [](const cg::GraspObject& o) { return fraction_vec3(o.center()); },

@@ -1,10 +1,14 @@
 #include "certgrasp/grasp_object.hpp"
 
+#include <CGAL/Interval_nt.h>
+
 #include <algorithm>
 #include <set>
+#include <type_traits>
 
 #include "certgrasp/errors.hpp"
 #include "certgrasp/mesh/mass_properties.hpp"
+#include "mesh/point_geometry.hpp"
 
 namespace certgrasp {
 
@@ -34,8 +38,9 @@ GraspObject GraspObject::from_mesh(Mesh mesh, const ObjectOptions& options) {
   }
   g.mesh_ = std::move(mesh);
   for (const auto& n : g.mesh_.notes) g.notes_.push_back(n);
-  g.exact_points_ = contact_points<Exact>(g.mesh_, g.topology_, g.kind_);
   g.float_points_ = contact_points<Float>(g.mesh_, g.topology_, g.kind_);
+  if (g.kind_ == PointKind::vertices) internal::vertex_faces(g.mesh_, g.vertex_face_offsets_, g.vertex_faces_);
+  g.find_usable_points();
   if (g.kind_ == PointKind::vertices)
     g.notes_.push_back("vertex normals are area-weighted estimates, not exact surface normals");
   g.set_rho(options);
@@ -48,8 +53,8 @@ GraspObject GraspObject::from_cloud(const PointCloud& cloud, const CloudOptions&
   g.kind_ = PointKind::cloud;
   g.mesh_.vertices = cloud.points;
   for (const auto& n : cloud.notes) g.notes_.push_back(n);
-  g.exact_points_ = cloud_contact_points<Exact>(cloud, cloud_options, &g.notes_);
-  g.float_points_ = cloud_contact_points<Float>(cloud, cloud_options, nullptr);
+  g.float_points_ = cloud_contact_points<Float>(cloud, cloud_options, &g.notes_);
+  g.find_usable_points();
   if (options.center) {
     g.center_ = *options.center;
     g.center_given_ = true;
@@ -72,15 +77,50 @@ void GraspObject::set_rho(const ObjectOptions& options) {
 }
 
 template <class T>
+Vec3<T> GraspObject::normal_in(int index) const {
+  const auto i = static_cast<std::size_t>(index);
+  switch (kind_) {
+    case PointKind::faces:
+      return internal::face_normal<T>(mesh_, i);
+    case PointKind::vertices:
+      return internal::vertex_normal<T>(
+          mesh_, std::span<const int>(vertex_faces_.data() + vertex_face_offsets_[i],
+                                      vertex_faces_.data() + vertex_face_offsets_[i + 1]));
+    case PointKind::cloud:
+      break;
+  }
+  return internal::to_scalar<T>(float_points_.normals[i]);
+}
+
+void GraspObject::find_usable_points() {
+  using Interval = CGAL::Interval_nt<false>;
+  usable_.assign(num_points(), 0);
+  std::vector<int> unsure;
+  {
+    CGAL::Protect_FPU_rounding<true> upward;
+    for (std::size_t i = 0; i < usable_.size(); ++i) {
+      const Vec3<Interval> n = normal_in<Interval>(static_cast<int>(i));
+      if (std::any_of(n.begin(), n.end(), [](const Interval& x) { return x.inf() > 0 || x.sup() < 0; }))
+        usable_[i] = 1;
+      else
+        unsure.push_back(static_cast<int>(i));
+    }
+  }
+  for (const int i : unsure) usable_[static_cast<std::size_t>(i)] = is_zero(normal_in<Exact>(i)) ? 0 : 1;
+}
+
+template <class T>
 Contact<T> GraspObject::contact(int index) const {
   if (index < 0 || static_cast<std::size_t>(index) >= num_points())
     throw InputError("contacts", std::to_string(index),
                      "index out of range (the object has " + std::to_string(num_points()) + " " +
                          to_string(kind_) + ")");
-  if constexpr (is_exact_v<T>) {
-    return {exact_points_.points[index], exact_points_.normals[index]};
+  const auto i = static_cast<std::size_t>(index);
+  if constexpr (std::is_same_v<T, Float>) {
+    return {float_points_.points[i], float_points_.normals[i]};
   } else {
-    return {float_points_.points[index], float_points_.normals[index]};
+    if (kind_ == PointKind::faces) return {internal::face_centroid<T>(mesh_, i), normal_in<T>(index)};
+    return {internal::to_scalar<T>(float_points_.points[i]), normal_in<T>(index)};
   }
 }
 
@@ -106,6 +146,7 @@ TorqueFrame<T> GraspObject::torque_frame() const {
 
 template Contact<Exact> GraspObject::contact<Exact>(int) const;
 template Contact<Float> GraspObject::contact<Float>(int) const;
+template Contact<CGAL::Interval_nt<false>> GraspObject::contact<CGAL::Interval_nt<false>>(int) const;
 template std::vector<Contact<Exact>> GraspObject::contacts<Exact>(const std::vector<int>&) const;
 template std::vector<Contact<Float>> GraspObject::contacts<Float>(const std::vector<int>&) const;
 template TorqueFrame<Exact> GraspObject::torque_frame<Exact>() const;

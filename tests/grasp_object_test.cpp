@@ -14,8 +14,11 @@
 #include <string>
 #include <vector>
 
+#include <CGAL/Interval_nt.h>
+
 #include "certgrasp/errors.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
+#include "icr/icr_test_support.hpp"
 #include "support/temp_dir.hpp"
 
 namespace certgrasp {
@@ -269,6 +272,88 @@ TEST_F(GraspObjectTest, DegenerateFaceAndUnusedVertexAreNotUsable) {
   for (int i = 0; i < 8; ++i) EXPECT_TRUE(gv.usable(i)) << i;
   EXPECT_FALSE(gv.usable(8));
   EXPECT_TRUE(gv.neighbours(8).empty());
+}
+
+TEST_F(GraspObjectTest, NearlyFlatFaceIsUsable) {
+  // u = c - a = (1 + 2^-30, 1 + 2^-29, 0), v = b - a = (1, 1 + 2^-30, 0): the exact normal u x v
+  // is (0, 0, 2^-60), but in double u_x v_y rounds to u_y v_x, so the enclosures of all three
+  // components contain 0 and only the exact recomputation shows the face is usable.
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "0 0 0\n1 %.17g 0\n%.17g %.17g 0\n", 1 + 0x1p-30, 1 + 0x1p-30, 1 + 0x1p-29);
+  ObjectOptions o;
+  o.center = Vec3<Exact>{0, 0, 1};
+  const GraspObject g = GraspObject::from_mesh(read_mesh(write("flat.off", off_text(buf, 3, {{0, 1, 2}}))), o);
+  Exact tiny(1);
+  mpq_div_2exp(tiny.get_mpq_t(), tiny.get_mpq_t(), 60);
+  EXPECT_EQ(g.contact<Exact>(0).normal, (Vec3<Exact>{0, 0, tiny}));
+  {
+    CGAL::Protect_FPU_rounding<true> upward;
+    const auto n = g.contact<CGAL::Interval_nt<false>>(0).normal;
+    for (int k = 0; k < 3; ++k) ASSERT_TRUE(n[k].inf() <= 0 && n[k].sup() >= 0) << k;
+  }
+  EXPECT_TRUE(g.usable(0));
+  EXPECT_NO_THROW(g.contacts<Exact>({0}));
+}
+
+/// True when the interval [lo, hi] contains x.
+bool contains(double lo, double hi, const Exact& x) { return Exact(lo) <= x && x <= Exact(hi); }
+
+// contact<Interval>(i) encloses contact<Exact>(i), and contact<Exact>(i) is the centroid and
+// normal computed here from the face list (vertex normals: a brute-force sum over every face that
+// names the vertex), on real meshes whose coordinates use all their digits.
+TEST(GraspObject, IntervalContactsEncloseTheExactContactsOfRealMeshes) {
+  using Interval = CGAL::Interval_nt<false>;
+  for (const char* name : {"elephant.off", "bunny00.off"}) {
+    const Mesh mesh = read_mesh(icr_test::real_mesh(name));
+    for (const PointKind kind : {PointKind::faces, PointKind::vertices}) {
+      ObjectOptions o;
+      o.points = kind;
+      const GraspObject g = GraspObject::from_mesh(mesh, o);
+      const Mesh& m = g.mesh();  // reoriented outward
+      const int step = std::max<int>(1, static_cast<int>(g.num_points()) / 400);
+      int checked = 0;
+      for (int i = 0; i < static_cast<int>(g.num_points()); i += step) {
+        const Contact<Exact> e = g.contact<Exact>(i);
+        auto exact_of = [&](int v) {
+          const auto& x = m.vertices[static_cast<std::size_t>(v)];
+          return Vec3<Exact>{Exact(x[0]), Exact(x[1]), Exact(x[2])};
+        };
+        auto normal_of = [&](std::size_t f) {
+          const auto& t = m.faces[f];
+          return cross(exact_of(t[2]) - exact_of(t[0]), exact_of(t[1]) - exact_of(t[0]));
+        };
+        Vec3<Exact> point, normal{0, 0, 0};
+        if (kind == PointKind::faces) {
+          const auto& t = m.faces[static_cast<std::size_t>(i)];
+          for (int k = 0; k < 3; ++k) point[k] = (exact_of(t[0])[k] + exact_of(t[1])[k] + exact_of(t[2])[k]) / 3;
+          normal = normal_of(static_cast<std::size_t>(i));
+        } else {
+          point = exact_of(i);
+          for (std::size_t f = 0; f < m.faces.size(); ++f)
+            for (int v : m.faces[f])
+              if (v == i) normal = normal + normal_of(f);
+        }
+        ASSERT_EQ(e.point, point) << name << " " << to_string(kind) << " " << i;
+        ASSERT_EQ(e.normal, normal) << name << " " << to_string(kind) << " " << i;
+        ASSERT_EQ(g.usable(i), !is_zero(normal)) << name << " " << i;
+        std::array<std::pair<double, double>, 6> box;
+        {
+          CGAL::Protect_FPU_rounding<true> upward;
+          const Contact<Interval> c = g.contact<Interval>(i);
+          for (int k = 0; k < 3; ++k) {
+            box[k] = {c.point[k].inf(), c.point[k].sup()};
+            box[3 + k] = {c.normal[k].inf(), c.normal[k].sup()};
+          }
+        }
+        for (int k = 0; k < 3; ++k) {
+          EXPECT_TRUE(contains(box[k].first, box[k].second, point[k])) << name << " point " << i << " " << k;
+          EXPECT_TRUE(contains(box[3 + k].first, box[3 + k].second, normal[k])) << name << " normal " << i << " " << k;
+        }
+        ++checked;
+      }
+      EXPECT_GE(checked, 300) << name;
+    }
+  }
 }
 
 }  // namespace

@@ -44,19 +44,25 @@ public:
   const Mesh& mesh() const { return mesh_; }
   const MeshTopology& topology() const { return topology_; }
   PointKind point_kind() const { return kind_; }
-  const ContactPointSet<Exact>& exact_points() const { return exact_points_; }
+  /// The points in double (points rounded, normals rounded; the neighbour arrays). The model
+  /// keeps no rationals per point: contact<Exact>(i) recomputes point i exactly from the mesh's
+  /// (or cloud's) doubles when asked, so memory per point is that of the doubles.
   const ContactPointSet<Float>& float_points() const { return float_points_; }
-  std::size_t num_points() const { return exact_points_.size(); }
+  std::size_t num_points() const { return float_points_.size(); }
+  /// True when normals are the surface normals themselves (faces), false for estimates
+  /// (vertices, cloud).
+  bool exact_normals() const { return float_points_.exact_normals; }
   /// The neighbours of point i, ascending, without i (a view of row i of the CSR neighbour
-  /// arrays of exact_points(): points sharing an edge for meshes, the symmetric k-nearest-
-  /// neighbour graph for clouds). Requires 0 <= i < num_points().
+  /// arrays: points sharing an edge for meshes, the symmetric k-nearest-neighbour graph for
+  /// clouds). Requires 0 <= i < num_points().
   std::span<const int> neighbours(int i) const {
-    const auto& p = exact_points_;
+    const auto& p = float_points_;
     return {p.neighbours.data() + p.neighbour_offsets[i], p.neighbours.data() + p.neighbour_offsets[i + 1]};
   }
   /// True when point i can be a contact: its exact normal is not the zero vector (false for a
-  /// zero-area face or a vertex no face uses). Requires 0 <= i < num_points().
-  bool usable(int i) const { return !is_zero(exact_points_.normals[i]); }
+  /// zero-area face or a vertex no face uses; decided exactly when the object is built).
+  /// Requires 0 <= i < num_points().
+  bool usable(int i) const { return usable_[static_cast<std::size_t>(i)] != 0; }
 
   const Vec3<Exact>& center() const { return center_; }
   bool center_given() const { return center_given_; }
@@ -69,7 +75,11 @@ public:
   /// (Contact = exact or double point and inward normal; T = Exact or Float.)
   template <class T>
   std::vector<Contact<T>> contacts(const std::vector<int>& indices) const;
-  /// The contact at one point (no validation beyond the range check).
+  /// The contact at one point (no validation beyond the range check). T = Float: the stored
+  /// doubles. T = Exact: computed from the doubles on each call (centroid (a + b + c) / 3 and
+  /// (c - a) x (b - a) of the face, the vertex, or the cloud's values). Also instantiated, for
+  /// the library's filters, for CGAL::Interval_nt<false>: enclosures of the exact values, to be
+  /// called under CGAL::Protect_FPU_rounding.
   template <class T>
   Contact<T> contact(int index) const;
   /// The reference point c and torque scale rho, converted to T.
@@ -82,8 +92,15 @@ private:
   Mesh mesh_;
   MeshTopology topology_;
   PointKind kind_ = PointKind::faces;
-  ContactPointSet<Exact> exact_points_;
+  /// The normal of point i in T (as contact<T>, without the point).
+  template <class T>
+  Vec3<T> normal_in(int index) const;
+  /// The exact test of usable() for every point, through an interval filter.
+  void find_usable_points();
   ContactPointSet<Float> float_points_;
+  std::vector<unsigned char> usable_;
+  /// Vertex points: the faces around each vertex (CSR), for the exact vertex normals.
+  std::vector<int> vertex_face_offsets_, vertex_faces_;
   Vec3<Exact> center_{0, 0, 0};
   bool center_given_ = false;
   Exact rho_ = 1;

@@ -66,7 +66,7 @@ struct IntervalZones {
 /// Enclosures of the exact primitive wrenches of the contact with enclosed `point` and `normal`
 /// (the generator and the wrench map of the exact path, on intervals); nothing when a choice of
 /// the exact generator (the smallest axis of N) cannot be certified.
-/// The caller holds CGAL::Protect_FPU_rounding (enclose() must run outside it).
+/// The caller holds CGAL::Protect_FPU_rounding.
 std::optional<std::vector<Wrench<Interval>>> interval_wrenches(const IVec3& point, const IVec3& normal,
                                                                const IntervalZones& z) {
   const auto prims = internal::generate_primitives<internal::IntervalRoots>(normal, z.model, z.terms);
@@ -165,13 +165,11 @@ std::vector<int> grow_region(const GraspObject& object, const ContactModel& mode
   auto passes = [&](int s) {
     if constexpr (is_exact_v<T>) {
       if (filter) {
-        const Contact<Exact> c = object.contact<Exact>(s);
-        IVec3 point, normal;
-        for (int i = 0; i < 3; ++i) point[i] = enclose(c.point[i]), normal[i] = enclose(c.normal[i]);
         Tri t = Tri::unknown;
         {
           CGAL::Protect_FPU_rounding<true> upward;
-          if (auto w = interval_wrenches(point, normal, *filter)) t = interval_passes_rule(*filter, *w, st.zone_tests);
+          const Contact<Interval> c = object.contact<Interval>(s);
+          if (auto w = interval_wrenches(c.point, c.normal, *filter)) t = interval_passes_rule(*filter, *w, st.zone_tests);
         }
         if (t != Tri::unknown) return t == Tri::yes;
         ++st.zone_tests.exact_fallbacks;

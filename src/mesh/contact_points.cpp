@@ -1,7 +1,7 @@
 #include "certgrasp/mesh/contact_points.hpp"
 
 #include "certgrasp/errors.hpp"
-#include "mesh/scaled_integer.hpp"
+#include "mesh/point_geometry.hpp"
 
 namespace certgrasp {
 
@@ -19,96 +19,47 @@ void check_topology(const Mesh& mesh, const MeshTopology& topo) {
                          "face " + std::to_string(f) + " has a vertex index out of range");
 }
 
-// (c-a) x (b-a) on integer coordinates, written into n.
-void integer_inward_normal(const Vec3<mpz_class>& a, const Vec3<mpz_class>& b,
-                           const Vec3<mpz_class>& c, Vec3<mpz_class>& u, Vec3<mpz_class>& v,
-                           Vec3<mpz_class>& n) {
-  for (int i = 0; i < 3; ++i) {
-    mpz_sub(u[i].get_mpz_t(), c[i].get_mpz_t(), a[i].get_mpz_t());
-    mpz_sub(v[i].get_mpz_t(), b[i].get_mpz_t(), a[i].get_mpz_t());
-  }
-  for (int i = 0; i < 3; ++i) {
-    const int j = (i + 1) % 3, k = (i + 2) % 3;
-    mpz_mul(n[i].get_mpz_t(), u[j].get_mpz_t(), v[k].get_mpz_t());
-    mpz_submul(n[i].get_mpz_t(), u[k].get_mpz_t(), v[j].get_mpz_t());
-  }
-}
-
-ContactPointSet<Exact> exact_points(const Mesh& mesh, PointKind kind) {
-  ContactPointSet<Exact> out;
-  ScaledIntegerVertices iv = scaled_integer_vertices(mesh);
-  const long e = iv.exponent;
-  Vec3<mpz_class> u, v, n;
-  auto face_vertex = [&](std::size_t f, int k) -> const Vec3<mpz_class>& {
-    return iv.coords[static_cast<std::size_t>(mesh.faces[f][k])];
-  };
+// The points and normals of `kind` in the number type T (mesh/point_geometry.hpp).
+template <class T>
+ContactPointSet<T> points_in(const Mesh& mesh, PointKind kind) {
+  ContactPointSet<T> out;
   if (kind == PointKind::faces) {
     out.points.resize(mesh.faces.size());
     out.normals.resize(mesh.faces.size());
-    mpz_class s;
     for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-      const auto &a = face_vertex(f, 0), &b = face_vertex(f, 1), &c = face_vertex(f, 2);
-      for (int i = 0; i < 3; ++i) {
-        mpz_add(s.get_mpz_t(), a[i].get_mpz_t(), b[i].get_mpz_t());
-        mpz_add(s.get_mpz_t(), s.get_mpz_t(), c[i].get_mpz_t());
-        out.points[f][i] = times_power_of_two(s, e) / Exact(3);
-      }
-      integer_inward_normal(a, b, c, u, v, n);
-      for (int i = 0; i < 3; ++i) out.normals[f][i] = times_power_of_two(n[i], 2 * e);
+      out.points[f] = internal::face_centroid<T>(mesh, f);
+      out.normals[f] = internal::face_normal<T>(mesh, f);
     }
   } else {
-    std::vector<Vec3<mpz_class>> sums(mesh.vertices.size());
-    for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-      integer_inward_normal(face_vertex(f, 0), face_vertex(f, 1), face_vertex(f, 2), u, v, n);
-      for (int k = 0; k < 3; ++k) {
-        auto& acc = sums[static_cast<std::size_t>(mesh.faces[f][k])];
-        for (int i = 0; i < 3; ++i) mpz_add(acc[i].get_mpz_t(), acc[i].get_mpz_t(), n[i].get_mpz_t());
-      }
-    }
+    std::vector<int> offsets, faces;
+    internal::vertex_faces(mesh, offsets, faces);
     out.points.resize(mesh.vertices.size());
     out.normals.resize(mesh.vertices.size());
-    for (std::size_t p = 0; p < mesh.vertices.size(); ++p)
-      for (int i = 0; i < 3; ++i) {
-        out.points[p][i] = times_power_of_two(iv.coords[p][i], e);
-        out.normals[p][i] = times_power_of_two(sums[p][i], 2 * e);
-      }
-  }
-  return out;
-}
-
-ContactPointSet<double> double_points(const Mesh& mesh, PointKind kind) {
-  ContactPointSet<double> out;
-  auto normal_of = [&](std::size_t f) {
-    const auto& a = mesh.vertices[static_cast<std::size_t>(mesh.faces[f][0])];
-    const auto& b = mesh.vertices[static_cast<std::size_t>(mesh.faces[f][1])];
-    const auto& c = mesh.vertices[static_cast<std::size_t>(mesh.faces[f][2])];
-    return cross(c - a, b - a);
-  };
-  if (kind == PointKind::faces) {
-    out.points.resize(mesh.faces.size());
-    out.normals.resize(mesh.faces.size());
-    for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-      const auto& a = mesh.vertices[static_cast<std::size_t>(mesh.faces[f][0])];
-      const auto& b = mesh.vertices[static_cast<std::size_t>(mesh.faces[f][1])];
-      const auto& c = mesh.vertices[static_cast<std::size_t>(mesh.faces[f][2])];
-      for (int i = 0; i < 3; ++i) out.points[f][i] = (a[i] + b[i] + c[i]) / 3.0;
-      out.normals[f] = normal_of(f);
-    }
-  } else {
-    out.points = mesh.vertices;
-    out.normals.assign(mesh.vertices.size(), Vec3<double>{0.0, 0.0, 0.0});
-    for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-      const Vec3<double> n = normal_of(f);
-      for (int k = 0; k < 3; ++k) {
-        auto& acc = out.normals[static_cast<std::size_t>(mesh.faces[f][k])];
-        acc = acc + n;
-      }
+    for (std::size_t p = 0; p < mesh.vertices.size(); ++p) {
+      out.points[p] = internal::to_scalar<T>(mesh.vertices[p]);
+      out.normals[p] = internal::vertex_normal<T>(
+          mesh, std::span<const int>(faces.data() + offsets[p], faces.data() + offsets[p + 1]));
     }
   }
   return out;
 }
 
 }  // namespace
+
+namespace internal {
+
+void vertex_faces(const Mesh& mesh, std::vector<int>& offsets, std::vector<int>& faces) {
+  offsets.assign(mesh.vertices.size() + 1, 0);
+  for (const auto& t : mesh.faces)
+    for (int k = 0; k < 3; ++k) ++offsets[static_cast<std::size_t>(t[k]) + 1];
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) offsets[v + 1] += offsets[v];
+  faces.assign(static_cast<std::size_t>(offsets.back()), 0);
+  std::vector<int> fill(offsets.begin(), offsets.end() - 1);
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f)
+    for (int k = 0; k < 3; ++k) faces[static_cast<std::size_t>(fill[static_cast<std::size_t>(mesh.faces[f][k])]++)] = static_cast<int>(f);
+}
+
+}  // namespace internal
 
 template <class T>
 ContactPointSet<T> contact_points(const Mesh& mesh, const MeshTopology& topology, PointKind kind) {
@@ -118,10 +69,7 @@ ContactPointSet<T> contact_points(const Mesh& mesh, const MeshTopology& topology
                      "with read_point_cloud and cloud_contact_points");
   check_topology(mesh, topology);
   ContactPointSet<T> out;
-  if constexpr (is_exact_v<T>)
-    out = exact_points(mesh, kind);
-  else
-    out = double_points(mesh, kind);
+  out = points_in<T>(mesh, kind);
   out.kind = kind;
   out.exact_normals = kind == PointKind::faces;
   if (kind == PointKind::faces) {

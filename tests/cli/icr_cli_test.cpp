@@ -188,7 +188,7 @@ Recheck recheck(const Json& j, const std::string& mesh_path, const ContactModel&
       for (int s : nb[p])
         if (!in.count(s)) outside.insert(s);
     for (int s : outside) {
-      if (is_zero(object.exact_points().normals[s])) continue;
+      if (is_zero(object.contact<Exact>(static_cast<int>(s)).normal)) continue;
       EXPECT_FALSE(independent_rule(z, paper, qr2, c, point_wrenches<Exact>(object, model, s)))
           << "neighbour " << s << " passes the re-check but is not in the region";
       ++rc.neighbours;

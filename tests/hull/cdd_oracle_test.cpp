@@ -491,7 +491,7 @@ int extreme_point(const GraspObject& object, const std::array<double, 3>& d) {
   int best = -1;
   double best_v = -1e300;
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    if (is_zero(object.exact_points().normals[i])) continue;
+    if (is_zero(object.contact<Exact>(static_cast<int>(i)).normal)) continue;
     const double v = pts.points[i][0] * d[0] + pts.points[i][1] * d[1] + pts.points[i][2] * d[2];
     if (v > best_v) {
       best_v = v;
@@ -528,7 +528,7 @@ std::vector<int> random_grasp(const GraspObject& object, int n, bool spread, std
   const int last = static_cast<int>(object.num_points()) - 1;
   while (static_cast<int>(idx.size()) < n) {
     const int p = pick(g, 0, last);
-    if (is_zero(object.exact_points().normals[static_cast<std::size_t>(p)])) continue;
+    if (is_zero(object.contact<Exact>(static_cast<int>(p)).normal)) continue;
     if (std::find(idx.begin(), idx.end(), p) == idx.end()) idx.push_back(p);
   }
   return idx;

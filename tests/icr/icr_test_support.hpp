@@ -106,7 +106,7 @@ inline int extreme_point(const GraspObject& object, const std::array<double, 3>&
   int best = -1;
   double best_v = -1e300;
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    if (is_zero(object.exact_points().normals[i])) continue;
+    if (is_zero(object.contact<Exact>(static_cast<int>(i)).normal)) continue;
     const double v = pts.points[i][0] * d[0] + pts.points[i][1] * d[1] + pts.points[i][2] * d[2];
     if (v > best_v) {
       best_v = v;
@@ -189,7 +189,7 @@ inline std::vector<int> find_nontrivial_paper_grasp(const GraspObject& object, c
 /// Points of `region` having a mesh neighbour outside it (the region's boundary points).
 inline std::vector<int> boundary_points(const GraspObject& object, const std::vector<int>& region) {
   const std::set<int> in(region.begin(), region.end());
-  const auto& pts = object.exact_points();
+  const auto& pts = object.float_points();
   std::vector<int> out;
   for (int p : region)
     for (int k = pts.neighbour_offsets[p]; k < pts.neighbour_offsets[p + 1]; ++k)
@@ -203,7 +203,7 @@ inline std::vector<int> boundary_points(const GraspObject& object, const std::ve
 /// Mesh neighbours of `region` that are not in it.
 inline std::vector<int> outer_neighbours(const GraspObject& object, const std::vector<int>& region) {
   const std::set<int> in(region.begin(), region.end());
-  const auto& pts = object.exact_points();
+  const auto& pts = object.float_points();
   std::set<int> out;
   for (int p : region)
     for (int k = pts.neighbour_offsets[p]; k < pts.neighbour_offsets[p + 1]; ++k)
@@ -399,7 +399,7 @@ inline bool independent_rule(const ZoneData& z, bool paper, const Exact& qr2, co
 inline bool connected(const GraspObject& object, const std::vector<int>& region) {
   if (region.empty()) return true;
   const std::set<int> in(region.begin(), region.end());
-  const auto& pts = object.exact_points();
+  const auto& pts = object.float_points();
   std::set<int> seen{region.front()};
   std::vector<int> stack{region.front()};
   while (!stack.empty()) {

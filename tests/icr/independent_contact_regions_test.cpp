@@ -291,7 +291,7 @@ TEST(IcrCertification, EllipsoidVerticesHardPrimitiveRule) {
   ObjectOptions opt;
   opt.points = PointKind::vertices;
   const GraspObject object = load_object(data_file("ellipsoid.off"), opt);
-  EXPECT_FALSE(object.exact_points().exact_normals);
+  EXPECT_FALSE(object.exact_normals());
   both_rules_case("ellipsoid vertices hard", object, hard4(), find_start_grasp(object, hard4()), 4, 0, 404, 4, false);
 }
 

@@ -114,7 +114,7 @@ void check_maximal(const std::string& name, const GraspObject& object, const Icr
     const std::vector<int> outside = outer_neighbours(object, region);
     for (int p : outside) {
       EXPECT_FALSE(point_in_zone(object, model, z, static_cast<int>(i), p)) << "neighbour " << p << " passes";
-      if (!is_zero(object.exact_points().normals[p])) {
+      if (!is_zero(object.contact<Exact>(static_cast<int>(p)).normal)) {
         EXPECT_FALSE(independent_rule(mine, paper, r.qr_squared, c, point_wrenches<Exact>(object, model, p)))
             << "neighbour " << p << " passes the rule written here: the region is not maximal";
       }
@@ -463,7 +463,7 @@ double closest_atom(const ZoneData& z, const Exact& qr2, const std::vector<Wrenc
 /// `decided`.
 std::set<int> component(const GraspObject& object, int start, const std::function<bool(int)>& pass,
                         std::map<int, bool>& decided) {
-  const auto& pts = object.exact_points();
+  const auto& pts = object.float_points();
   std::set<int> in{start};
   std::vector<int> stack{start};
   while (!stack.empty()) {
@@ -494,14 +494,14 @@ struct NearBoundary {
 std::optional<NearBoundary> near_boundary_qr(const GraspObject& object, const ContactModel& m,
                                              const ConvexHull<Exact>& hull, const WrenchSet<Exact>& w,
                                              const std::vector<int>& start, const Exact& qs2) {
-  const auto& pts = object.exact_points();
+  const auto& pts = object.float_points();
   std::optional<Exact> best_v2;
   NearBoundary out;
   for (int i = 0; i < static_cast<int>(start.size()); ++i) {
     const ZoneData z = independent_zones(hull, w, i);
     for (int k = pts.neighbour_offsets[start[i]]; k < pts.neighbour_offsets[start[i] + 1]; ++k) {
       const int p = pts.neighbours[k];
-      if (is_zero(pts.normals[p])) continue;
+      if (is_zero(object.contact<Exact>(p).normal)) continue;
       for (const auto& x : point_wrenches<Exact>(object, m, p))
         for (const auto& a : z.normals) {
           const Exact A = dot_exact(a, x);
@@ -606,7 +606,7 @@ TEST(IcrRegionGrowing, ExactFilteredAndFloatOnRealMeshes) {
         for (const auto& [p, pass] : exact_pass) decided.insert(p);
         for (const auto& [p, pass] : float_pass) decided.insert(p);
         for (int p : decided) {
-          if (is_zero(obj->exact_points().normals[p])) continue;
+          if (is_zero(obj->contact<Exact>(static_cast<int>(p)).normal)) continue;
           const bool e = exact_pass.count(p) ? exact_pass.at(p) : exact_rule(p);
           const bool f = float_pass.count(p) ? float_pass.at(p) : float_rule(p);
           ++compared;

@@ -394,7 +394,7 @@ TEST(IcrSearchZones, PassesRuleMatchesIndependentRule) {
   const GraspObject& obj = box();
   const ContactModel m = ContactModel::hard(rat(1, 2), 4);
   const StartHull& s = box_hard();
-  const auto& pts = obj.exact_points();
+  const auto& pts = obj.float_points();
   int checked = 0, passed = 0;
   for (const Exact& alpha2 : {rat(1, 4), rat(1, 100)}) {
     const Exact qr2 = alpha2 * s.closure.quality_squared;
@@ -480,7 +480,7 @@ TEST(IcrSearchZones, InclusionRuleNames) {
 
 /// Points within two neighbour rings of p.
 std::set<int> two_rings(const GraspObject& object, int p) {
-  const auto& pts = object.exact_points();
+  const auto& pts = object.float_points();
   std::set<int> ring{p};
   for (int r = 0; r < 2; ++r) {
     std::set<int> next = ring;
@@ -517,12 +517,12 @@ const Exact& just_below() {
 std::optional<BoundaryCase> boundary_case(const GraspObject& object, const ContactModel& m,
                                           const SearchZones<Exact>& z, const Exact& qs2, int contact,
                                           int start_point) {
-  const auto& pts = object.exact_points();
+  const auto& pts = object.float_points();
   const ContactZones& cz = z.contacts[contact];
   std::optional<BoundaryCase> best;
   for (int n = pts.neighbour_offsets[start_point]; n < pts.neighbour_offsets[start_point + 1]; ++n) {
     const int p = pts.neighbours[n];
-    if (is_zero(pts.normals[p])) continue;
+    if (is_zero(object.contact<Exact>(p).normal)) continue;
     const auto pw = point_wrenches<Exact>(object, m, p);
     std::optional<BoundaryCase> score;  // min over zones
     for (const auto& zone : cz.primitive_zones) {
@@ -575,7 +575,7 @@ void compare_filter_on_contact(const GraspObject& object, const ContactModel& m,
   }
   std::vector<std::vector<Wrench<Exact>>> wrenches;
   for (int p : points)
-    if (!is_zero(object.exact_points().normals[p])) wrenches.push_back(point_wrenches<Exact>(object, m, p));
+    if (!is_zero(object.contact<Exact>(static_cast<int>(p)).normal)) wrenches.push_back(point_wrenches<Exact>(object, m, p));
   ASSERT_FALSE(wrenches.empty());
   const std::vector<int>& own = z_off.contacts[i].facets;
   ASSERT_FALSE(own.empty());

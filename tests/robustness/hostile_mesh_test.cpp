@@ -179,11 +179,15 @@ TEST_F(HostileMesh, InwardFacingClosedMeshIsReorientedWithANote) {
   const GraspObject ref = GraspObject::from_mesh(cube());
   EXPECT_TRUE(has_note(g, "reversed")) << "no note about the repair";
   EXPECT_EQ(g.center(), (V{0, 0, 0}));
-  EXPECT_EQ(g.exact_points().normals, ref.exact_points().normals);
+  ASSERT_EQ(g.num_points(), ref.num_points());
+  for (int f = 0; f < static_cast<int>(g.num_points()); ++f)
+    EXPECT_EQ(g.contact<Exact>(f).normal, ref.contact<Exact>(f).normal) << f;
   EXPECT_EQ(solid_properties(g.mesh()).volume, 8);
   // Inward normals: n . (c - p) > 0 on a convex body.
-  for (std::size_t f = 0; f < g.num_points(); ++f)
-    EXPECT_GT(sgn(dot(g.exact_points().normals[f], g.center() - g.exact_points().points[f])), 0) << f;
+  for (int f = 0; f < static_cast<int>(g.num_points()); ++f) {
+    const Contact<Exact> c = g.contact<Exact>(f);
+    EXPECT_GT(sgn(dot(c.normal, g.center() - c.point)), 0) << f;
+  }
   EXPECT_EQ(quality(g, kGrasp).q2, quality(ref, kGrasp).q2);
 
   const CliRun r = quality_cli(write("inward.off", in), kGraspText);

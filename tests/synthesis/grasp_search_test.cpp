@@ -156,7 +156,7 @@ Exact exact_q2(const GraspObject& obj, const ContactModel& model, const std::vec
 }
 
 std::vector<int> neighbours(const GraspObject& obj, int p) {
-  const auto& pts = obj.exact_points();
+  const auto& pts = obj.float_points();
   return {pts.neighbours.begin() + pts.neighbour_offsets[p],
           pts.neighbours.begin() + pts.neighbour_offsets[p + 1]};
 }
