@@ -24,8 +24,6 @@ import sys
 import tempfile
 import time
 
-import numpy as np
-
 # `certgrasp grasp --mesh elephant.off --fingers 4 --mu 0.5` (seed 1), as cli_quality_ratio.py.
 START = [2804, 3280, 3970, 5455]
 MODEL = ["--mu", "0.5", "-m", "8", "--alpha", "0.5", "--rule", "primitive"]
@@ -72,6 +70,21 @@ def write_off(path, v, f):
         np.savetxt(out, np.concatenate([np.full((len(f), 1), 3), f], 1), fmt="%d")
 
 
+def prepare(mesh, levels, scratch):
+    """Writes level L's mesh to SCRATCH/levelL.off and its face count and start to levelL.txt."""
+    global np
+    import numpy as np  # only in the child that makes the meshes
+    v, f = read_off(mesh)
+    start = list(START)
+    for level in range(1, max(levels) + 1):
+        v, f = subdivide(v, f)
+        start = [4 * s + 3 for s in start]
+        if level in levels:
+            write_off(os.path.join(scratch, "level%d.off" % level), v, f)
+            with open(os.path.join(scratch, "level%d.txt" % level), "w") as out:
+                out.write("%d %s\n" % (len(f), ",".join(map(str, start))))
+
+
 def run(cmd, result):
     """Wall seconds, peak RSS (bytes) and RESULT.json's growing seconds of one process."""
     start = time.perf_counter()
@@ -93,21 +106,24 @@ def main():
     ap.add_argument("--levels", default="2,3,4")
     ap.add_argument("--threads", default="1,2")
     ap.add_argument("--runs", type=int, default=5)
+    ap.add_argument("--prepare", metavar="DIR", help=argparse.SUPPRESS)
     args = ap.parse_args()
     levels = [int(x) for x in args.levels.split(",")]
     threads = [int(x) for x in args.threads.split(",")]
+    if args.prepare:
+        prepare(args.mesh, levels, args.prepare)
+        return
     scratch = tempfile.mkdtemp(prefix="certgrasp-icr-ratio-")
     try:
-        v, f = read_off(args.mesh)
+        # The meshes are made by a child process: a forked child's peak RSS (getrusage) counts
+        # the parent's memory at the fork, so this process stays small.
+        subprocess.run([sys.executable, os.path.abspath(__file__), "--mesh", args.mesh, "--levels", args.levels,
+                        "--prepare", scratch], check=True)
         meshes = {}
-        start = list(START)
-        for level in range(1, max(levels) + 1):
-            v, f = subdivide(v, f)
-            start = [4 * s + 3 for s in start]
-            if level in levels:
-                path = os.path.join(scratch, "level%d.off" % level)
-                write_off(path, v, f)
-                meshes[level] = (path, len(f), ",".join(map(str, start)))
+        for level in levels:
+            with open(os.path.join(scratch, "level%d.txt" % level)) as f:
+                faces, contacts = f.read().split()
+            meshes[level] = (os.path.join(scratch, "level%d.off" % level), int(faces), contacts)
         print("| faces | threads | growing filtered (ms) | growing float (ms) | ratio | wall filtered (s) "
               "| wall float (s) | ratio | peak RSS filtered (MB) | float (MB) | filtered GB per M faces |")
         print("|---|---|---|---|---|---|---|---|---|---|---|")

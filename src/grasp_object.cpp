@@ -19,8 +19,8 @@ GraspObject GraspObject::from_mesh(Mesh mesh, const ObjectOptions& options) {
   g.kind_ = options.points;
   g.topology_ = mesh_topology(mesh);
   if (g.topology_.closed() && g.topology_.consistently_oriented()) {
-    orient_outward(mesh);
-    if (!options.center) g.center_ = solid_properties(mesh).centroid;
+    const SolidProperties solid = orient_outward(mesh, &g.topology_);
+    if (!options.center) g.center_ = solid.centroid;
   } else if (!options.center) {
     throw GeometryError(
         "the mesh is open or inconsistently oriented (" +

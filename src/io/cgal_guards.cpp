@@ -14,7 +14,7 @@
 
 namespace certgrasp::internal {
 
-std::string off_colour_problem(const std::vector<std::string_view>& tokens, std::size_t first, bool& seen) {
+std::string off_colour_problem(std::span<const std::string_view> tokens, std::size_t first, bool& seen) {
   if constexpr (!kGuardCgalReaders) return "";
   const std::size_t n = tokens.size() > first ? tokens.size() - first : 0;
   if (tokens.size() < first) return "too few values";
@@ -47,8 +47,8 @@ void check_binary_off(const std::string& name, std::string_view text) {
   for (std::size_t start = 0; keyword.empty(); start = eol + 1) {
     eol = text.find('\n', start);
     if (eol == std::string_view::npos) return;
-    const auto lines = split_lines(text.substr(start, eol - start), true);
-    if (!lines.empty()) keyword = std::string(lines[0].tokens[0]);
+    const SplitLines split = split_lines(text.substr(start, eol - start), true);
+    if (!split.lines.empty()) keyword = std::string(split.lines[0].tokens[0]);
   }
 
   std::size_t pos = eol + 1;

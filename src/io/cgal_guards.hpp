@@ -11,6 +11,7 @@
 #include <CGAL/config.h>
 #include <CGAL/version.h>
 
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -28,7 +29,7 @@ inline constexpr bool kGuardCgalReaders = CGAL_VERSION_NR >= CGAL_VERSION_NUMBER
 /// casts three or four values to unsigned char (out of range: undefined), and once a record had
 /// colours reads three values for every later record (`seen` carries that state). Returns the
 /// problem, or an empty string.
-std::string off_colour_problem(const std::vector<std::string_view>& tokens, std::size_t first, bool& seen);
+std::string off_colour_problem(std::span<const std::string_view> tokens, std::size_t first, bool& seen);
 
 /// Binary OFF: CGAL 5.5 resizes its arrays to the header counts and each polygon to its vertex
 /// count as read, and reads the int32 counts without checking the stream (an uninitialised

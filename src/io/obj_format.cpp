@@ -19,7 +19,8 @@ std::optional<long long> obj_corner(std::string_view t) {
 
 MeshScan scan_obj(std::string_view text) {
   MeshScan s;
-  std::vector<Line> lines = split_lines(text, true);
+  const SplitLines split = split_lines(text, true);
+  const std::vector<Line>& lines = split.lines;
   static const char* const ignored[] = {
       "vt", "vn", "vp", "bevel", "lod", "ctech", "c_interp", "usemap", "usemtl", "stech", "d_interp",
       "mtllib", "shadow_obj", "trace_obj", "o", "g", "s", "p", "cstype", "deg", "step", "bmat",

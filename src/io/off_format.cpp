@@ -13,7 +13,8 @@ namespace certgrasp::internal {
 
 MeshScan scan_off(std::string_view text) {
   MeshScan s;
-  std::vector<Line> lines = split_lines(text, true);
+  const SplitLines split = split_lines(text, true);
+  const std::vector<Line>& lines = split.lines;
   if (lines.empty()) {
     s.fail(0, "empty file");
     return s;
@@ -65,11 +66,11 @@ MeshScan scan_off(std::string_view text) {
   }
   const auto nv = static_cast<std::size_t>(counts[0]), nf = static_cast<std::size_t>(counts[1]);
   // Records: the rest of the count line (if any), then one line each.
-  std::vector<std::pair<int, std::vector<std::string_view>>> records;
+  std::vector<std::pair<int, std::span<const std::string_view>>> records;
   if (li < lines.size()) {
     const Line& l = lines[li];
     if (ti < l.tokens.size())
-      records.emplace_back(l.number, std::vector<std::string_view>(l.tokens.begin() + static_cast<long>(ti), l.tokens.end()));
+      records.emplace_back(l.number, l.tokens.subspan(ti));
     ++li;
   }
   for (; li < lines.size() && records.size() < nv + nf; ++li)
@@ -96,7 +97,7 @@ MeshScan scan_off(std::string_view text) {
       }
     }
     if (colours) {
-      std::vector<std::string_view> t(tokens.begin(), tokens.end() - static_cast<long>(std::min(texture, tokens.size())));
+      const auto t = tokens.first(tokens.size() - std::min(texture, tokens.size()));
       if (auto why = off_colour_problem(t, colour_at, vertex_colours); !why.empty())
         s.fail(number, "vertex " + std::to_string(i) + ": " + why);
     }

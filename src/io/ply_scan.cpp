@@ -12,7 +12,8 @@ namespace certgrasp::internal {
 
 MeshScan scan_ply_mesh(std::string_view text, const PlyHeader& h) {
   MeshScan s;
-  const std::vector<Line> lines = split_lines(text, false);
+  const SplitLines split = split_lines(text, false);
+  const std::vector<Line>& lines = split.lines;
   if (lines.empty() || lines[0].tokens[0] != "ply") {
     s.fail(lines.empty() ? 0 : lines[0].number, "missing 'ply' signature");
     return s;

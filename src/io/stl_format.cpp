@@ -9,7 +9,8 @@ namespace certgrasp::internal {
 
 MeshScan scan_stl(std::string_view text) {
   MeshScan s;
-  std::vector<Line> lines = split_lines(text, false);
+  const SplitLines split = split_lines(text, false);
+  const std::vector<Line>& lines = split.lines;
   if (lines.empty() || lines[0].tokens[0] != "solid") {
     s.binary = true;
     return s;

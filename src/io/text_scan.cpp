@@ -28,17 +28,27 @@ void tokenize(std::string_view line, std::vector<std::string_view>& tokens) {
   }
 }
 
-std::vector<Line> split_lines(std::string_view text, bool strip_hash_comments) {
-  std::vector<Line> lines;
+SplitLines split_lines(std::string_view text, bool strip_hash_comments) {
+  SplitLines out;
   std::vector<std::string_view> tokens;
+  std::vector<std::pair<int, std::size_t>> ends;  // line number, end of its tokens in out.tokens
   for_each_line(text, [&](int number, std::string_view line) {
     if (strip_hash_comments)
       if (auto h = line.find('#'); h != std::string_view::npos) line = line.substr(0, h);
     tokenize(line, tokens);
-    if (!tokens.empty()) lines.push_back({number, tokens});
+    if (!tokens.empty()) {
+      out.tokens.insert(out.tokens.end(), tokens.begin(), tokens.end());
+      ends.emplace_back(number, out.tokens.size());
+    }
     return true;
   });
-  return lines;
+  out.lines.reserve(ends.size());
+  std::size_t begin = 0;
+  for (const auto& [number, end] : ends) {
+    out.lines.push_back({number, std::span<const std::string_view>(out.tokens.data() + begin, end - begin)});
+    begin = end;
+  }
+  return out;
 }
 
 bool is_number(std::string_view t) {

@@ -3,6 +3,7 @@
 // records for error messages and check values before CGAL parses (internal to the library).
 
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -35,12 +36,25 @@ void for_each_line(std::string_view text, F&& f) {
 
 /// A line with at least one token.
 struct Line {
-  int number;                            ///< 1-based
-  std::vector<std::string_view> tokens;  ///< after removing '#' comments (when asked)
+  int number;                                  ///< 1-based
+  std::span<const std::string_view> tokens;    ///< after removing '#' comments (when asked)
 };
 
-/// The lines of `text` that hold a token (blank lines are left out, numbers are kept).
-std::vector<Line> split_lines(std::string_view text, bool strip_hash_comments);
+/// The lines of a text that hold a token (blank lines are left out, numbers are kept). The
+/// tokens of all lines are kept in one array (a million-line mesh needs no allocation per line);
+/// the lines' spans point into it, so the object can be moved but not copied.
+struct SplitLines {
+  SplitLines() = default;
+  SplitLines(SplitLines&&) = default;
+  SplitLines& operator=(SplitLines&&) = default;
+  SplitLines(const SplitLines&) = delete;
+  SplitLines& operator=(const SplitLines&) = delete;
+  std::vector<std::string_view> tokens;
+  std::vector<Line> lines;
+};
+
+/// The lines of `text` that hold a token.
+SplitLines split_lines(std::string_view text, bool strip_hash_comments);
 
 /// True when `t` is a finite decimal number (digits, '.', 'e', signs only; strtod).
 bool is_number(std::string_view t);

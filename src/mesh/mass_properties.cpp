@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -44,9 +45,12 @@ void add_face_moments(const Vec3<mpz_class>& a, const Vec3<mpz_class>& b, const 
   }
 }
 
-MeshTopology require_closed_oriented(const Mesh& mesh, const char* what) {
-  MeshTopology topo = mesh_topology(mesh);
-  if (topo.closed() && topo.consistently_oriented()) return topo;
+// Checks `topo` (mesh_topology(mesh)) for a closed, consistently oriented surface.
+void require_closed_oriented(const Mesh& mesh, const MeshTopology& topo, const char* what) {
+  if (topo.face_neighbour_offsets.size() != mesh.faces.size() + 1)
+    throw InputError("topology", std::to_string(topo.face_neighbour_offsets.size()),
+                     "the topology was not computed from this mesh");
+  if (topo.closed() && topo.consistently_oriented()) return;
   std::string msg = std::string(what) + ": the mesh is not a closed, consistently oriented surface (" +
                     std::to_string(topo.boundary_edges) + " boundary edges, " +
                     std::to_string(topo.non_manifold_edges) + " non-manifold edges, " +
@@ -228,8 +232,11 @@ struct Solid {
   long exponent = 0;
 };
 
-Solid analyse_solid(const Mesh& mesh, const char* what) {
-  const MeshTopology topo = require_closed_oriented(mesh, what);
+Solid analyse_solid(const Mesh& mesh, const MeshTopology* given, const char* what) {
+  std::optional<MeshTopology> own;
+  if (!given) own = mesh_topology(mesh);
+  const MeshTopology& topo = given ? *given : *own;
+  require_closed_oriented(mesh, topo, what);
   const ScaledIntegerVertices iv = scaled_integer_vertices(mesh);
   Solid s;
   s.exponent = iv.exponent;
@@ -301,41 +308,53 @@ Solid analyse_solid(const Mesh& mesh, const char* what) {
   return s;
 }
 
+// volume = s 2^(3e) / 6; centroid = (sp 2^(4e) / 24) / (s 2^(3e) / 6) = sp 2^e / (4 s).
+SolidProperties properties_of(const IntegerMoments& m, long exponent) {
+  if (sgn(m.s) == 0) throw GeometryError("solid volume and centroid: the mesh encloses zero volume");
+  SolidProperties out;
+  out.volume = times_power_of_two(m.s, 3 * exponent) / Exact(6);
+  for (int i = 0; i < 3; ++i) {
+    Exact c(m.sp[i], m.s);
+    c.canonicalize();
+    out.centroid[i] = times_power_of_two(1, exponent) * c / Exact(4);
+  }
+  return out;
+}
+
 }  // namespace
 
-SolidProperties solid_properties(const Mesh& mesh) {
-  const Solid solid = analyse_solid(mesh, "solid volume and centroid");
+SolidProperties solid_properties(const Mesh& mesh, const MeshTopology* topology) {
+  const Solid solid = analyse_solid(mesh, topology, "solid volume and centroid");
   const bool any_reversed = std::find(solid.reversed.begin(), solid.reversed.end(), true) != solid.reversed.end();
   const bool all_reversed = std::find(solid.reversed.begin(), solid.reversed.end(), false) == solid.reversed.end();
   if (any_reversed && !all_reversed)
     throw GeometryError(
         "solid volume and centroid: some components are inward-oriented and others outward (disjoint "
         "inward components are not cavities); orient each component outward first (orient_outward)");
-  const IntegerMoments& m = solid.total;
-  if (sgn(m.s) == 0) throw GeometryError("solid volume and centroid: the mesh encloses zero volume");
-  SolidProperties out;
-  // volume = s 2^(3e) / 6
-  out.volume = times_power_of_two(m.s, 3 * solid.exponent) / Exact(6);
-  // centroid = (sp 2^(4e) / 24) / (s 2^(3e) / 6) = sp 2^e / (4 s)
-  for (int i = 0; i < 3; ++i) {
-    Exact c(m.sp[i], m.s);
-    c.canonicalize();
-    out.centroid[i] = times_power_of_two(1, solid.exponent) * c / Exact(4);
-  }
-  return out;
+  return properties_of(solid.total, solid.exponent);
 }
 
-void orient_outward(Mesh& mesh) {
-  const Solid solid = analyse_solid(mesh, "outward orientation");
+SolidProperties orient_outward(Mesh& mesh, const MeshTopology* topology) {
+  const Solid solid = analyse_solid(mesh, topology, "outward orientation");
+  // Reversing a face negates its moments: the oriented solid's are the components' with the
+  // reversed ones negated.
+  IntegerMoments outward;
+  for (std::size_t ci = 0; ci < solid.components.size(); ++ci) {
+    const IntegerMoments& m = solid.components[ci].moments;
+    const int sign = solid.reversed[ci] ? -1 : 1;
+    outward.s += sign * m.s;
+    for (int i = 0; i < 3; ++i) outward.sp[i] += sign * m.sp[i];
+  }
+  const SolidProperties properties = properties_of(outward, solid.exponent);
   std::size_t reversed_roots = 0;
   for (int r : solid.roots) reversed_roots += solid.reversed[static_cast<std::size_t>(r)] ? 1 : 0;
-  if (reversed_roots == 0) return;
+  if (reversed_roots == 0) return properties;
   for (std::size_t ci = 0; ci < solid.components.size(); ++ci)
     if (solid.reversed[ci])
       for (int f : solid.components[ci].faces) std::swap(mesh.faces[static_cast<std::size_t>(f)][1], mesh.faces[static_cast<std::size_t>(f)][2]);
   if (reversed_roots == solid.roots.size()) {
     mesh.notes.push_back("faces were inward-oriented (negative volume); all faces reversed");
-    return;
+    return properties;
   }
   std::string list;
   for (std::size_t k = 0, shown = 0; k < solid.roots.size(); ++k) {
@@ -350,6 +369,7 @@ void orient_outward(Mesh& mesh) {
   mesh.notes.push_back(std::to_string(reversed_roots) + " of the mesh's " + std::to_string(solid.roots.size()) +
                        " separate closed parts were inward-oriented (negative volume, inside no other part, "
                        "hence not cavities); their faces were reversed (the parts containing faces " + list + ")");
+  return properties;
 }
 
 Exact auto_rho(const Mesh& mesh, const Vec3<Exact>& center) {

@@ -188,8 +188,11 @@ TEST(OrientOutward, ReversedCube) {
   for (auto& f : m.faces) std::swap(f[0], f[1]);
   EXPECT_EQ(solid_properties(m).volume, Exact(-8));
   EXPECT_EQ(solid_properties(m).centroid[0], Exact(0));
-  orient_outward(m);
+  const SolidProperties returned = orient_outward(m);
   EXPECT_EQ(solid_properties(m).volume, Exact(8));
+  // The properties returned are those of the oriented mesh (computed from the same pass).
+  EXPECT_EQ(returned.volume, Exact(8));
+  EXPECT_EQ(returned.centroid, solid_properties(m).centroid);
   ASSERT_EQ(m.notes.size(), 1u);
   EXPECT_EQ(m.notes[0], "faces were inward-oriented (negative volume); all faces reversed");
   // Each face is the original one, up to rotation.

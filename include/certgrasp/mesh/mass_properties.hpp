@@ -24,8 +24,9 @@ struct SolidProperties {
 /// opposite (a wholly inward mesh: negative volume, the same centroid). Components are assumed
 /// not to intersect each other (not checked, as self-intersection is not). Linear time in mpz
 /// arithmetic for one component (a 100k-face mesh takes a few milliseconds); with several, one
-/// exact ray-crossing count per pair of components whose bounding boxes overlap.
-SolidProperties solid_properties(const Mesh& mesh);
+/// exact ray-crossing count per pair of components whose bounding boxes overlap. `topology`, if
+/// given, must be mesh_topology(mesh) (computed here otherwise).
+SolidProperties solid_properties(const Mesh& mesh, const MeshTopology* topology = nullptr);
 
 /// Makes a closed, consistently oriented mesh outward oriented, per separate part: a part is an
 /// outermost connected component with every component nested inside it. Nesting is decided
@@ -39,7 +40,9 @@ SolidProperties solid_properties(const Mesh& mesh);
 /// and for a nested component oriented against the rule (an outward shell inside an outward
 /// component: a cavity with reversed faces and an overlapping second shell cannot be told
 /// apart), for components that touch so that nesting is undecidable, or that do not nest.
-void orient_outward(Mesh& mesh);
+/// Returns solid_properties of the oriented mesh (from the same pass). `topology`, if given, must
+/// be mesh_topology(mesh) (reversing faces does not change it).
+SolidProperties orient_outward(Mesh& mesh, const MeshTopology* topology = nullptr);
 
 /// The largest Euclidean distance from `center` to a vertex used by a face (vertices no face
 /// uses are ignored; a mesh without faces, such as a point cloud's points, uses all its
