@@ -134,9 +134,9 @@ int max_level() {
 // Arguments: subdivision level, threads growing the regions.
 BENCHMARK(BM_GrowFiltered)
     ->ArgsProduct({benchmark::CreateDenseRange(1, max_level(), 1), {1, 2}})
-    ->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+    ->UseManualTime()->Iterations(7)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GrowFloat)
     ->ArgsProduct({benchmark::CreateDenseRange(1, max_level(), 1), {1, 2}})
-    ->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+    ->UseManualTime()->Iterations(7)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GrowExact)->ArgsProduct({{1, 2}, {1}})->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -37,20 +37,19 @@ struct IntervalZones {
     const TorqueFrame<Exact> frame = object.torque_frame<Exact>();
     for (int i = 0; i < 3; ++i) center[i] = enclose(frame.center[i]);
     inv_rho = enclose(Exact(1) / frame.rho);
-    // Facet data scaled by 2^-bits (|a_i| <= 1; numeric/scaled_double.hpp) and truncated: the
-    // exact scaled value lies within one ulp, so [prev, next] encloses it; a flushed entry lies
-    // in [-kScaledFlush, kScaledFlush]; a threshold outside the scaled range in [0, inf).
+    // The zones' filter data: the facet normal scaled by 2^-e (|a_i| <= 1;
+    // numeric/scaled_double.hpp) and truncated, so the exact scaled value lies within one ulp and
+    // [prev, next] encloses it; a flushed entry lies in [-kScaledFlush, kScaledFlush]; the
+    // threshold scaled by 2^-2e likewise, or in [0, inf) when it is outside the scaled range.
     auto around = [](double d) { return Interval(std::nextafter(d, -HUGE_VAL), std::nextafter(d, HUGE_VAL)); };
     const Interval flushed(-internal::kScaledFlush, internal::kScaledFlush);
     for (int k : cz.facets) {
       const ZoneFacet<Exact>& f = zones.facets[k];
-      const internal::ScaledVector<6> scaled(f.normal);
       std::array<Interval, 6> a;
       for (int i = 0; i < 6; ++i)
-        a[i] = scaled.value[i] == 0 && sgn(f.normal[i]) != 0 ? flushed : around(scaled.value[i]);
-      const std::optional<double> t = internal::scaled_double(f.threshold, 2 * scaled.bits, 2);
+        a[i] = f.filter_normal[i] == 0 && sgn(f.normal[i]) != 0 ? flushed : around(f.filter_normal[i]);
       normals.push_back(a);
-      thresholds.push_back(t ? around(*t) : Interval(0, HUGE_VAL));
+      thresholds.push_back(f.filter_usable ? around(f.filter_threshold) : Interval(0, HUGE_VAL));
     }
   }
   const ContactModel& model;
@@ -155,8 +154,12 @@ std::vector<int> grow_region(const GraspObject& object, const ContactModel& mode
   const std::size_t n = object.num_points();
   if (start < 0 || static_cast<std::size_t>(start) >= n)
     throw InputError("contacts", std::to_string(start), "start point out of range");
-  GrowthStats local;
-  GrowthStats& st = stats ? *stats : local;
+  // Counted locally and stored at the end: the regions grow on several threads, and counters
+  // in adjacent slots of the caller's array would share cache lines.
+  GrowthStats st;
+  auto store = [&] {
+    if (stats) *stats = st;
+  };
   // Exact mode without position uncertainty: the interval filter answers first.
   std::optional<IntervalZones> filter;
   if constexpr (is_exact_v<T>) {
@@ -182,7 +185,10 @@ std::vector<int> grow_region(const GraspObject& object, const ContactModel& mode
   std::vector<int> region;
   if (!keep_start) {
     ++st.points_tested;
-    if (!object.usable(start) || !passes(start)) return region;
+    if (!object.usable(start) || !passes(start)) {
+      store();
+      return region;
+    }
   }
   std::vector<unsigned char> seen(n, 0);
   std::deque<int> open;
@@ -208,6 +214,7 @@ std::vector<int> grow_region(const GraspObject& object, const ContactModel& mode
     }
   }
   stage.finish(st.points_tested);
+  store();
   return region;
 }
 

@@ -37,6 +37,7 @@ SearchZones<T> search_zones(const ConvexHull<T>& hull, const WrenchSet<T>& w, co
       const internal::ScaledVector<6> scaled(f.normal);
       zf.filter_normal = scaled.value;
       const std::optional<double> td = internal::scaled_double(zf.threshold, 2 * scaled.bits, 2);
+      zf.filter_threshold = td ? *td : 0.0;
       zf.filter_root_threshold = td ? std::sqrt(*td) : 0.0;
       zf.filter_usable = td.has_value();
     } else {

@@ -31,7 +31,8 @@ bool point_in_zone(const GraspObject& object, const ContactModel& model, const S
 /// `keep_start` (docs/design.md section 4: no position uncertainty), otherwise it must pass the rule
 /// and the region is empty when it does not. Returns point indices in BFS order, start first.
 /// `control` is polled per tested point (stage "region <contact + 1>", done = points tested);
-/// throws Cancelled when its token asks, InputError for a start out of range.
+/// throws Cancelled when its token asks, InputError for a start out of range. `stats`, if given,
+/// receives this growth's counters (overwritten, also when the start fails).
 template <class T>
 std::vector<int> grow_region(const GraspObject& object, const ContactModel& model,
                              const SearchZones<T>& zones, int contact, int start, bool keep_start,

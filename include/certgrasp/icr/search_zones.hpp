@@ -51,6 +51,7 @@ struct ZoneFacet {
   /// Exact mode only, a semi-static filter in front of the exact test: a scaled by a power of
   /// two 2^-e so that |a_i| <= 1, rounded to double, and sqrt(Q_r^2 |a|^2 2^-2e) rounded.
   std::array<double, 6> filter_normal{};
+  double filter_threshold = 0;       ///< Q_r^2 |a|^2 2^-2e, within one ulp (when filter_usable)
   double filter_root_threshold = 0;
   bool filter_usable = false;
 };
