@@ -24,7 +24,7 @@ import sys
 import tempfile
 import time
 
-# `certgrasp grasp --mesh elephant.off --fingers 4 --mu 0.5` (seed 1), as cli_quality_ratio.py.
+# `certgrasp grasp --mesh elephant.off --fingers 4 --mu 0.5 --move-radius 1` (seed 1), as cli_quality_ratio.py.
 START = [2804, 3280, 3970, 5455]
 MODEL = ["--mu", "0.5", "-m", "8", "--alpha", "0.5", "--rule", "primitive"]
 

@@ -19,7 +19,7 @@ import tempfile
 import time
 from fractions import Fraction
 
-# Grasps found by `certgrasp grasp --mesh M --fingers 4 --mu 0.5` (seed 1).
+# Grasps found by `certgrasp grasp --mesh M --fingers 4 --mu 0.5 --move-radius 1` (seed 1).
 GRASPS = [("ellipsoid.off", "1228,1292,2540,2727"), ("elephant.off", "2804,3280,3970,5455")]
 MODELS = [("hard m = 8", ["--mu", "0.5", "-m", "8"]),
           ("hard m = 16", ["--mu", "0.5", "-m", "16"]),

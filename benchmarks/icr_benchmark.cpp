@@ -76,6 +76,7 @@ const Scene& scene(int level) {
     const GraspObject object = GraspObject::from_mesh(base);
     SynthesisSettings s{.model = model(), .fingers = 4};
     s.restarts = 4;
+    s.move_radius = 1;  // the start grasp of benchmarks/RESULTS.md (neighbour moves only)
     const SynthesisResult r = synthesize(object, s);
     if (r.grasps.empty()) throw GeometryError("no force-closure start grasp on the benchmark mesh");
     return r.grasps.front().contacts;

@@ -5,7 +5,7 @@
 // (short rational coordinates); and the same models on grasps on real meshes, whose normals and
 // centroid use all their digits: data/ellipsoid.off (in the repository) and elephant.off from
 // Debian's libcgal-demo ($CERTGRASP_BENCH_MESH_DIR, default build/test-data, filled by
-// scripts/fetch_test_data.sh). The grasps were found by `certgrasp grasp --mesh M --fingers 4
+// scripts/fetch_test_data.sh). The grasps were found by `certgrasp grasp --mesh M --fingers 4 --move-radius 1
 // --mu 0.5` (seed 1). Filtered quality is what `grasp_quality` runs: certified_closure.
 // Run: build/benchmarks/quality_benchmark, then benchmarks/ratio_table.py (see RESULTS.md).
 #include <benchmark/benchmark.h>

@@ -1408,6 +1408,7 @@ PYBIND11_MODULE(_certgrasp, m) {
       .def_property_readonly("evaluations", [](const Synthesis& s) { return s.result.evaluations; })
       .def_property_readonly("hull_failures", [](const Synthesis& s) { return s.result.hull_failures; })
       .def_property_readonly("exact_evaluations", [](const Synthesis& s) { return s.result.exact_evaluations; })
+      .def_property_readonly("moves", [](const Synthesis& s) { return s.result.moves; })
       .def_property_readonly("restarts_done", [](const Synthesis& s) { return s.result.restarts_done; })
       .def_property_readonly("local_optima", [](const Synthesis& s) { return s.result.local_optima; })
       .def_property_readonly("budget_exhausted", [](const Synthesis& s) { return s.result.budget_exhausted; })
@@ -1416,13 +1417,15 @@ PYBIND11_MODULE(_certgrasp, m) {
   m.def(
       "synthesize",
       [](const cg::GraspObject& object, const cg::ContactModel& model, int fingers, std::uint64_t seed, int restarts,
-         int max_iterations, double time_budget, int best, int min_spacing, std::optional<std::vector<int>> initial,
-         bool verify_local_optimum, const std::string& arith, py::object progress) {
+         int max_iterations, int move_radius, double time_budget, int best, int min_spacing,
+         std::optional<std::vector<int>> initial, bool verify_local_optimum, const std::string& arith,
+         py::object progress) {
         const cg::SynthesisSettings s{.model = model,
                                       .fingers = fingers,
                                       .seed = seed,
                                       .restarts = restarts,
                                       .max_iterations = max_iterations,
+                                      .move_radius = move_radius,
                                       .time_budget_seconds = time_budget,
                                       .best = best,
                                       .min_spacing = min_spacing,
@@ -1443,7 +1446,8 @@ PYBIND11_MODULE(_certgrasp, m) {
             s.certification, model.primitives_per_contact()};
       },
       py::arg("object"), py::arg("model"), py::arg("fingers"), py::kw_only(), py::arg("seed") = 1,
-      py::arg("restarts") = 8, py::arg("max_iterations") = 200, py::arg("time_budget") = 0.0, py::arg("best") = 1,
+      py::arg("restarts") = 8, py::arg("max_iterations") = 200, py::arg("move_radius") = 0,
+      py::arg("time_budget") = 0.0, py::arg("best") = 1,
       py::arg("min_spacing") = 0, py::arg("initial") = py::none(), py::arg("verify_local_optimum") = true,
       py::arg("arith") = "filtered", py::arg("progress") = py::none(),
       "Locally optimal force-closure grasps by hill climbing with random restarts (float search, exact "

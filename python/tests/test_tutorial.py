@@ -21,9 +21,9 @@ PYTHON_DIR = os.environ.get("CERTGRASP_PYTHON_DIR", os.path.join(SOURCE_DIR, "bu
 CLI = os.environ.get("CERTGRASP_CLI", os.path.join(SOURCE_DIR, "build", "certgrasp"))
 TUTORIAL = os.path.join(SOURCE_DIR, "docs", "tutorial.md")
 
-CONTACTS = [190, 582, 1027, 1951]
-REGION_SIZES = [127, 228, 78, 89]
-Q = 0.30736205819188456  # as the tutorial prints it; compared to 1e-12 (last bits may move)
+CONTACTS = [31, 928, 1025, 2013]
+REGION_SIZES = [100, 114, 101, 131]
+Q = 0.3515651115720474  # as the tutorial prints it; compared to 1e-12 (last bits may move)
 
 
 def tutorial():

@@ -21,6 +21,7 @@ struct GraspOptions {
   std::string seed = "1";
   std::string restarts = "8";
   std::string iterations = "200";
+  std::string move_radius = "0";
   std::string time_budget = "0";
   std::string best = "1";
   std::string min_spacing = "0";
@@ -64,6 +65,7 @@ int run(const GraspOptions& o) {
   s.seed = parse_seed(o.seed);
   s.restarts = parse_int(o.restarts, "restarts", 1, 100000000);
   s.max_iterations = parse_int(o.iterations, "iterations", 0, 100000000);
+  s.move_radius = parse_int(o.move_radius, "move-radius", 0, 1000000);
   s.time_budget_seconds = parse_seconds(o.time_budget);
   s.best = parse_int(o.best, "best", 1, 1000000);
   s.min_spacing = parse_int(o.min_spacing, "min-spacing", 0, 1000000);
@@ -157,6 +159,9 @@ void register_grasp(CLI::App& app, int& result) {
   sub->add_option("--restarts", opts->restarts, "number of climbs from different starts")
       ->capture_default_str();
   sub->add_option("--iterations", opts->iterations, "accepted moves per climb at most")
+      ->capture_default_str();
+  sub->add_option("--move-radius", opts->move_radius,
+                  "first move radius of a climb in neighbour rings, halved down to 1 (0 = automatic, 1 = neighbours only)")
       ->capture_default_str();
   sub->add_option("--time-budget", opts->time_budget, "wall-time bound of the search in seconds (0 = none)")
       ->capture_default_str();

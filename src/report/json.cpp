@@ -309,6 +309,7 @@ Json synthesis_settings_json(const SynthesisSettings& s) {
   out["seed"] = s.seed;
   out["restarts"] = s.restarts;
   out["iterations"] = s.max_iterations;
+  out["move_radius"] = s.move_radius;
   out["time_budget_seconds"] = s.time_budget_seconds;
   out["best"] = s.best;
   out["min_spacing"] = s.min_spacing;
@@ -348,6 +349,7 @@ Json synthesis_result_json(const GraspObject& object, const SynthesisSettings& s
   out["grasps"] = grasps;
   out["found"] = !r.grasps.empty();
   out["evaluations"] = r.evaluations;
+  out["moves"] = r.moves;
   out["exact_evaluations"] = r.exact_evaluations;
   out["arithmetic"] = to_string(s.certification);
   if (s.certification == Arithmetic::filtered) {

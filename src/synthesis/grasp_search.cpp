@@ -26,6 +26,7 @@ constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 constexpr double kRelativeImprovement = 1e-10;
 constexpr int kStartCandidates = 8;
 constexpr int kMaxVerificationRounds = 5;  // 1 + at most 4 refinements
+constexpr std::size_t kRingSamples = 8;     // move targets per contact on a ring of radius > 1
 
 /// Unbiased integer in [0, n) from a 64-bit engine, by rejection of the short last block.
 /// Platform independent (mt19937_64's output sequence is fixed by the standard).
@@ -162,6 +163,7 @@ public:
       usable_[i] = object.usable(static_cast<int>(i)) && float_ok;
       if (usable_[i]) usable_list_.push_back(static_cast<int>(i));
     }
+    seen_.assign(object.num_points(), 0);
     // A budget beyond what the clock can represent from now (about 292 years of nanoseconds)
     // can never run out: no deadline, rather than an overflowed one in the past.
     const double representable =
@@ -198,9 +200,15 @@ private:
   }
 
   std::vector<int> random_start();
-  /// Steepest-ascent float climb from `g` (modified in place); returns its score. Throws
-  /// OutOfTime (with `g` and `current_score_` holding the last accepted grasp).
-  double climb(std::vector<int>& g, int restart);
+  /// Steepest-ascent float climb from `g` (modified in place) with moves of `radius` rings
+  /// first, halved whenever none improves, down to single neighbour moves; returns its score.
+  /// Throws OutOfTime (with `g` and `current_score_` holding the last accepted grasp).
+  double climb(std::vector<int>& g, int restart, int radius);
+  /// The move targets of point p at ring r: its neighbours for r = 1; otherwise up to
+  /// kRingSamples usable points at hop distance exactly r, evenly spaced in index order.
+  const std::vector<int>& ring(int p, int r);
+  /// The largest move radius of a climb (settings, or automatic).
+  int move_radius() const;
   bool too_close(const std::vector<int>& a, const std::vector<int>& b) const;
   std::set<int> ball(int p, int radius) const;
 
@@ -217,7 +225,19 @@ private:
   std::vector<int> usable_list_;
   double best_quality_ = 0;
   double current_score_ = kNegInf;
+  std::size_t moves_ = 0;
+  // ring(): visited stamps per point, BFS buffers and the result.
+  std::vector<unsigned> seen_;
+  unsigned stamp_ = 0;
+  std::vector<int> frontier_, next_, ring_;
 };
+
+int Search::move_radius() const {
+  if (settings_.move_radius > 0) return settings_.move_radius;
+  // About a sixteenth of the hop diameter of a surface with this many points.
+  const double side = std::sqrt(static_cast<double>(usable_list_.size()));
+  return std::max(1, static_cast<int>(side / 16));
+}
 
 std::vector<int> Search::random_start() {
   const int n = settings_.fingers;
@@ -245,17 +265,52 @@ std::vector<int> Search::random_start() {
   return g;
 }
 
-double Search::climb(std::vector<int>& g, int restart) {
+const std::vector<int>& Search::ring(int p, int r) {
+  ring_.clear();
+  if (r == 1) {
+    for (int nb : object_.neighbours(p)) ring_.push_back(nb);
+    return ring_;
+  }
+  // BFS to depth r with a stamp per search (no per-call allocation of the visited set).
+  if (++stamp_ == 0) {
+    std::fill(seen_.begin(), seen_.end(), 0u);
+    stamp_ = 1;
+  }
+  seen_[static_cast<std::size_t>(p)] = stamp_;
+  std::vector<int>& frontier = frontier_;
+  std::vector<int>& next = next_;
+  frontier.assign(1, p);
+  for (int depth = 0; depth < r && !frontier.empty(); ++depth) {
+    next.clear();
+    for (int q : frontier)
+      for (int nb : object_.neighbours(q))
+        if (seen_[static_cast<std::size_t>(nb)] != stamp_) {
+          seen_[static_cast<std::size_t>(nb)] = stamp_;
+          next.push_back(nb);
+        }
+    std::swap(frontier, next);
+  }
+  // The points at depth exactly r, ascending, thinned to kRingSamples evenly spaced ones.
+  std::vector<int> at(frontier.begin(), frontier.end());
+  std::sort(at.begin(), at.end());
+  at.erase(std::remove_if(at.begin(), at.end(), [&](int q) { return !usable_[static_cast<std::size_t>(q)]; }), at.end());
+  const std::size_t m = at.size(), k = std::min<std::size_t>(m, kRingSamples);
+  for (std::size_t j = 0; j < k; ++j) ring_.push_back(at[j * m / k]);
+  return ring_;
+}
+
+double Search::climb(std::vector<int>& g, int restart, int radius) {
   current_score_ = kNegInf;
   current_score_ = score(g);
   note_score(current_score_);
   report(restart, 0);
-  for (int it = 0; it < settings_.max_iterations; ++it) {
+  int r = std::max(1, radius);
+  for (int it = 0; it < settings_.max_iterations;) {
     std::vector<int> best_move;
     double best_score = current_score_;
     std::set<int> in_grasp(g.begin(), g.end());
     for (std::size_t i = 0; i < g.size(); ++i) {
-      for (int nb : object_.neighbours(g[i])) {
+      for (int nb : ring(g[i], r)) {
         if (!usable_[nb] || in_grasp.count(nb)) continue;
         std::vector<int> cand = g;
         cand[i] = nb;
@@ -263,11 +318,17 @@ double Search::climb(std::vector<int>& g, int restart) {
         if (improves(s, best_score)) best_score = s, best_move = std::move(cand);
       }
     }
-    if (best_move.empty()) break;
+    if (best_move.empty()) {
+      if (r == 1) break;
+      r /= 2;  // no better move this far out: look closer
+      continue;
+    }
     g = std::move(best_move);
     current_score_ = best_score;
+    ++moves_;
+    ++it;
     note_score(current_score_);
-    report(restart, it + 1);
+    report(restart, it);
   }
   return current_score_;
 }
@@ -313,7 +374,7 @@ SynthesisResult Search::run() {
     std::vector<int> g = (r == 0 && !s.initial.empty()) ? s.initial : random_start();
     ++result.restarts_done;
     try {
-      const double sc = climb(g, r);
+      const double sc = climb(g, r, move_radius());
       ends.push_back({g, sc, r});
     } catch (const OutOfTime&) {
       result.budget_exhausted = true;
@@ -388,7 +449,7 @@ SynthesisResult Search::run() {
       ++sg.refinements;
       try {
         check_time();
-        fscore = climb(g, c.restart);
+        fscore = climb(g, c.restart, 1);
       } catch (const OutOfTime&) {
         result.budget_exhausted = true;
         fscore = eval_.score(g);
@@ -426,6 +487,7 @@ SynthesisResult Search::run() {
 
   // ---- counters and message
   result.evaluations = counters_.evaluations;
+  result.moves = moves_;
   result.hull_failures = counters_.hull_failures;
   result.exact_evaluations = counters_.exact_evaluations;
   result.filter = counters_.filter;
@@ -480,6 +542,8 @@ SynthesisResult synthesize(const GraspObject& object, const SynthesisSettings& s
   if (s.restarts < 1) throw InputError("restarts", std::to_string(s.restarts), "must be >= 1");
   if (s.max_iterations < 0)
     throw InputError("iterations", std::to_string(s.max_iterations), "must be >= 0");
+  if (s.move_radius < 0)
+    throw InputError("move radius", std::to_string(s.move_radius), "must be >= 0 (0 = automatic)");
   if (!std::isfinite(s.time_budget_seconds) || s.time_budget_seconds < 0)
     throw InputError("time-budget", std::to_string(s.time_budget_seconds),
                      "must be a finite number of seconds >= 0 (0 = no limit)");

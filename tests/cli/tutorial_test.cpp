@@ -103,11 +103,11 @@ TEST(Tutorial, CppSnippetRunsAndPrintsWhatTheTutorialSays) {
                         regions),
             3)
       << out;
-  EXPECT_NEAR(q / 0.30736205819188456, 1, 1e-12);
-  EXPECT_NEAR(qr / 0.061472411638376905, 1, 1e-12);
-  EXPECT_EQ(std::string(regions), "127 228 78 89");
+  EXPECT_NEAR(q / 0.3515651115720474, 1, 1e-12);
+  EXPECT_NEAR(qr / 0.070313022314409487, 1, 1e-12);
+  EXPECT_EQ(std::string(regions), "100 114 101 131");
   const std::string md = slurp(std::string(CERTGRASP_SOURCE_DIR) + "/docs/tutorial.md");
-  EXPECT_NE(md.find("faces per region: 127 228 78 89"), std::string::npos);
+  EXPECT_NE(md.find("faces per region: 100 114 101 131"), std::string::npos);
 }
 
 }  // namespace

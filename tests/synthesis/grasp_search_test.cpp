@@ -426,6 +426,46 @@ TEST(Synthesis, SameSeedSameResultDifferentSeedsValid) {
   EXPECT_GT(distinct.size(), 1u);
 }
 
+// Ring moves (SynthesisSettings::move_radius): from a poor start and with only 3 accepted moves,
+// single neighbour moves can take the grasp at most 3 hops (Hausdorff distance over the
+// neighbour graph), ring moves of radius up to 8 at most 24; on this 1280-face sphere the ring
+// climb does go farther than 3 hops, and its grasp is better than the neighbour climb's.
+TEST(Synthesis, RingMovesTravelFartherInTheSameNumberOfMoves) {
+  const GraspObject sphere = object_of(icosphere(3), "synth_icosphere3_rings.off");
+  const ContactModel model = hard(1, 2, 4);
+  std::vector<int> start;
+  double start_q = 0;
+  std::mt19937 rng(11);
+  for (int t = 0; t < 200; ++t) {
+    std::vector<int> c;
+    while (c.size() < 3) {
+      const int p = static_cast<int>(rng() % sphere.num_points());
+      if (std::find(c.begin(), c.end(), p) == c.end()) c.push_back(p);
+    }
+    const double q = float_quality(sphere, model, c);
+    if (q > 0 && (start.empty() || q < start_q)) start = c, start_q = q;
+  }
+  ASSERT_FALSE(start.empty());
+  SynthesisSettings s{.model = model, .fingers = 3};
+  s.restarts = 1;
+  s.initial = start;
+  s.max_iterations = 3;
+  s.verify_local_optimum = false;
+  s.move_radius = 1;
+  const SynthesisResult near = synthesize(sphere, s);
+  s.move_radius = 8;
+  const SynthesisResult far = synthesize(sphere, s);
+  ASSERT_EQ(near.grasps.size(), 1u) << near.message;
+  ASSERT_EQ(far.grasps.size(), 1u) << far.message;
+  EXPECT_EQ(near.moves, 3u);
+  EXPECT_EQ(far.moves, 3u);
+  EXPECT_LE(hausdorff_hops(sphere, near.grasps[0].contacts, start), 3);
+  const int travelled = hausdorff_hops(sphere, far.grasps[0].contacts, start);
+  EXPECT_LE(travelled, 24);
+  EXPECT_GT(travelled, 3) << "the ring climb made only neighbour moves";
+  EXPECT_GT(far.grasps[0].exact.quality_squared, near.grasps[0].exact.quality_squared);
+}
+
 TEST(Synthesis, InitialGraspIsImprovedNotWorsened) {
   const GraspObject sphere = object_of(icosphere(1), "synth_icosphere1_init.off");
   const ContactModel model = hard(1, 2, 4);

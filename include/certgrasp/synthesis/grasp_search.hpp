@@ -18,13 +18,17 @@
 ///   also leads a start that is not force closure towards force closure. A degenerate W
 ///   (affine rank < 6) or a qhull failure (HullError, counted in hull_failures) scores -infinity:
 ///   such a candidate has quality 0 and is never accepted as an improvement.
-/// - Climbing. Steepest ascent: each iteration evaluates every move of one contact to one of its
-///   neighbours (skipping points already in the grasp) and accepts the best one, if it improves
-///   the score by more than a relative 1e-10 (so float noise between exactly equal qualities,
-///   frequent on symmetric objects, never makes the climb wander). Ties are broken by the first
-///   move found (contacts in grasp order, neighbours ascending). A climb stops at a float local
-///   optimum (no improving move), after max_iterations accepted moves, or when the time budget
-///   is exhausted.
+/// - Climbing. Steepest ascent, coarse to fine: each iteration evaluates moves of one contact
+///   (skipping points already in the grasp) and accepts the best one, if it improves the score
+///   by more than a relative 1e-10 (so float noise between exactly equal qualities, frequent on
+///   symmetric objects, never makes the climb wander). Moves go to ring r: for r = 1 every
+///   neighbour; for r > 1 up to 8 usable points at exactly r hops, evenly spaced in index order.
+///   A climb starts at r = move_radius (automatic: about sqrt(usable points) / 16, so a fine mesh
+///   is crossed in few moves) and halves r whenever no move improves; at r = 1 it is the single
+///   neighbour climb. Ties are broken by the first move found (contacts in grasp order, targets
+///   ascending). A climb stops at a float local optimum for single neighbour moves (no
+///   improving move at r = 1), after max_iterations accepted moves, or when the time budget is
+///   exhausted.
 /// - Starts. Restart 0 starts from `initial` when it is given. Other starts are random and spread
 ///   over the surface by best-candidate sampling: the first contact is a uniform random usable
 ///   point; each further contact is, among 8 uniform random usable points not yet chosen, the one
@@ -75,6 +79,7 @@ struct SynthesisSettings {
   std::uint64_t seed = 1;
   int restarts = 8;                   ///< climbs, >= 1 (restart 0 from `initial` when given)
   int max_iterations = 200;           ///< accepted moves per climb, >= 0
+  int move_radius = 0;                ///< first move radius in neighbour rings; 0 = automatic, 1 = neighbours only
   double time_budget_seconds = 0;     ///< wall-time bound of the search; 0 = none
   int best = 1;                       ///< how many distinct grasps to return, >= 1
   int min_spacing = 0;                ///< Hausdorff hop distance between kept grasps (see above)
@@ -100,6 +105,7 @@ struct SynthesizedGrasp {
 struct SynthesisResult {
   std::vector<SynthesizedGrasp> grasps;  ///< best first (by exact Q^2); empty if none was found
   std::size_t evaluations = 0;        ///< float hulls computed (distinct grasps; cached)
+  std::size_t moves = 0;              ///< accepted moves of all climbs (refinements included)
   std::size_t hull_failures = 0;      ///< float hulls that threw HullError (scored -infinity)
   std::size_t exact_evaluations = 0;  ///< exact hulls computed (certification, verification)
   FilterStats filter;                 ///< filtered certification: the filter's counts
@@ -120,7 +126,7 @@ using SynthesisProgress = std::function<void(int restart, int iteration, double 
 
 /// Finds up to settings.best locally optimal force-closure grasps (see the file comment).
 /// Throws InputError for invalid settings: fingers < 2 or more than the usable points,
-/// restarts < 1, max_iterations < 0, time budget negative or not finite, best < 1,
+/// restarts < 1, max_iterations < 0, move_radius < 0, time budget negative or not finite, best < 1,
 /// min_spacing < 0, an `initial` of the wrong size or with an invalid, duplicate or degenerate
 /// point. Throws Cancelled when the token of `control` asks (polled before every float and exact
 /// evaluation; run_control.hpp); its progress stage "climbs" counts the restarts. Never prints.
