@@ -36,6 +36,7 @@
 #include "certgrasp/contact/contact_model.hpp"
 #include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/quality/cross_check.hpp"
+#include "certgrasp/quality/quality_batch.hpp"
 #include "certgrasp/errors.hpp"
 #include "certgrasp/grasp_object.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
@@ -546,6 +547,76 @@ Quality grasp_quality_object(const cg::GraspObject& object, const std::vector<in
       interruptible([&](const cg::RunControl& control) { return cg::grasp_quality(object, contacts, settings, control); },
                     progress),
       settings.uncertainty.friction_changes()});
+}
+
+/// The rows of a batch call, handed to Python as numpy arrays.
+struct QualityBatch {
+  std::vector<cg::QualityRow> rows;
+  cg::Arithmetic arith = cg::Arithmetic::filtered;
+  bool exact_values = false;
+
+  template <class T, class F>
+  py::array_t<T> column(F&& f) const {
+    py::array_t<T> out(static_cast<py::ssize_t>(rows.size()));
+    auto v = out.template mutable_unchecked<1>();
+    for (std::size_t i = 0; i < rows.size(); ++i) v(static_cast<py::ssize_t>(i)) = f(rows[i]);
+    return out;
+  }
+  /// Status codes: the index in status_names, -1 for a row with an error.
+  py::array_t<std::int8_t> status() const {
+    return column<std::int8_t>([](const cg::QualityRow& r) {
+      return r.decided() ? static_cast<std::int8_t>(r.status) : std::int8_t{-1};
+    });
+  }
+  py::array_t<bool> force_closure() const {
+    return column<bool>([](const cg::QualityRow& r) { return r.decided() && r.status == cg::ClosureStatus::interior; });
+  }
+  py::array_t<std::int8_t> certifies() const {
+    return column<std::int8_t>([](const cg::QualityRow& r) {
+      return r.decided() ? static_cast<std::int8_t>(r.certifies) : static_cast<std::int8_t>(cg::Certifies::nothing);
+    });
+  }
+  py::object quality_squared() const {
+    if (!exact_values || !cg::is_certified(arith)) return py::none();
+    py::list out;
+    for (const auto& r : rows) out.append(r.quality_squared ? fraction(*r.quality_squared) : py::none());
+    return out;
+  }
+  py::dict errors() const {
+    py::dict out;
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      if (!rows[i].decided()) out[py::int_(i)] = rows[i].error;
+    return out;
+  }
+};
+
+template <class E>
+py::tuple enum_names() {
+  py::list out;
+  for (const auto& n : cg::EnumNames<E>::names) out.append(std::string(n.name));
+  return py::tuple(out);
+}
+
+/// Rows of point indices from a 2D integer array (or anything numpy.asarray makes one of).
+std::vector<std::vector<int>> grasp_rows(const py::object& contacts) {
+  const py::array a = py::module_::import("numpy").attr("asarray")(contacts);
+  if (a.ndim() != 2)
+    throw cg::InputError("contacts", std::to_string(a.ndim()) + " dimensions",
+                         "expected a (grasps, fingers) array of point indices");
+  const char kind = a.dtype().kind();
+  if (kind != 'i' && kind != 'u')
+    throw cg::InputError("contacts", std::string("dtype kind '") + kind + "'",
+                         "point indices must be integers (no rounding of floats is done)");
+  const auto idx = py::array_t<long long, py::array::c_style | py::array::forcecast>(a).unchecked<2>();
+  std::vector<std::vector<int>> rows(static_cast<std::size_t>(idx.shape(0)));
+  for (py::ssize_t r = 0; r < idx.shape(0); ++r)
+    for (py::ssize_t c = 0; c < idx.shape(1); ++c) {
+      const long long v = idx(r, c);
+      if (v < INT_MIN || v > INT_MAX)
+        throw cg::InputError("contacts", std::to_string(v), "row " + std::to_string(r) + ": index out of range");
+      rows[static_cast<std::size_t>(r)].push_back(static_cast<int>(v));
+    }
+  return rows;
 }
 
 Wrenches grasp_wrench_set(const cg::GraspObject& object, const std::vector<int>& contacts,
@@ -1201,6 +1272,78 @@ PYBIND11_MODULE(_certgrasp, m) {
       py::arg("wrenches"), py::arg("arith") = "filtered",
       "Status and quality of a wrench set: Wrenches, a k x 6 array (each double exactly) or rows of numbers "
       "(str such as '1/3', int, Fraction, float).");
+
+  py::class_<QualityBatch>(m, "QualityBatch",
+                           "The answers of grasp_quality_batch / wrench_quality_batch, one row per grasp, as numpy arrays.")
+      .def("__len__", [](const QualityBatch& b) { return b.rows.size(); })
+      .def_property_readonly("arithmetic", [](const QualityBatch& b) { return cg::to_string(b.arith); })
+      .def_property_readonly("status", &QualityBatch::status,
+                             "int8 codes: index in status_names, -1 for a row in `errors`")
+      .def_property_readonly_static("status_names", [](py::object) { return enum_names<cg::ClosureStatus>(); })
+      .def_property_readonly("force_closure", &QualityBatch::force_closure, "bool: status is interior")
+      .def_property_readonly("certifies", &QualityBatch::certifies,
+                             "int8 codes: index in certifies_names (what is proven about the true grasp)")
+      .def_property_readonly_static("certifies_names", [](py::object) { return enum_names<cg::Certifies>(); })
+      .def_property_readonly("quality", [](const QualityBatch& b) {
+        return b.column<double>([](const cg::QualityRow& r) { return r.quality; });
+      }, "float64: Q (0 unless interior), correctly rounded in the certified modes")
+      .def_property_readonly("quality_lower", [](const QualityBatch& b) {
+        return b.column<double>([](const cg::QualityRow& r) { return r.quality_lower; });
+      }, "float64: sandwich Q_inner (0 otherwise)")
+      .def_property_readonly("quality_upper", [](const QualityBatch& b) {
+        return b.column<double>([](const cg::QualityRow& r) { return r.quality_upper; });
+      }, "float64: sandwich Q_outer (0 otherwise)")
+      .def_property_readonly("rank", [](const QualityBatch& b) {
+        return b.column<std::int8_t>([](const cg::QualityRow& r) { return static_cast<std::int8_t>(r.rank); });
+      }, "int8: affine rank of the wrenches (-1 for a row in `errors`)")
+      .def_property_readonly("quality_squared", &QualityBatch::quality_squared,
+                             "list of the exact Q^2 (Fraction) when asked for with exact_values=True, else None")
+      .def_property_readonly("errors", &QualityBatch::errors,
+                             "{row: message} for the rows that could not be decided (float hull failure, ...)");
+  m.def(
+      "grasp_quality_batch",
+      [](const cg::GraspObject& object, py::object contacts, const cg::ContactModel& model, const std::string& arith,
+         int threads, bool exact_values, const std::string& linearisation, py::object kappa,
+         py::object normal_uncertainty, py::object progress) {
+        cg::GraspQualitySettings settings{model,
+                                          linearisation.empty()
+                                              ? cg::parse_quality_linearisation(cg::to_string(model.linearisation()))
+                                              : cg::parse_quality_linearisation(linearisation),
+                                          {},
+                                          cg::parse_arithmetic(arith)};
+        settings.uncertainty.kappa = to_exact(kappa, "kappa");
+        settings.uncertainty.theta_degrees = to_exact(normal_uncertainty, "normal_uncertainty");
+        const std::vector<std::vector<int>> rows = grasp_rows(contacts);
+        const cg::BatchSettings batch{.threads = threads, .exact_values = exact_values};
+        return QualityBatch{interruptible([&](const cg::RunControl& control) {
+                              return cg::grasp_quality_batch(object, rows, settings, batch, control);
+                            }, progress),
+                            settings.arithmetic, exact_values};
+      },
+      py::arg("object"), py::arg("contacts"), py::arg("model"), py::arg("arith") = "filtered", py::kw_only(),
+      py::arg("threads") = 0, py::arg("exact_values") = false, py::arg("linearisation") = "", py::arg("kappa") = 1,
+      py::arg("normal_uncertainty") = 0, py::arg("progress") = py::none(),
+      "grasp_quality for every row of `contacts`, a (grasps, fingers) integer array of point indices, on "
+      "`threads` threads (0: all cores) without the GIL: a QualityBatch of numpy arrays (status codes, "
+      "force_closure, quality, certifies; the exact Q^2 with exact_values=True). Ferrari-Canny Q = min_k b_k / "
+      "|a_k| over the facets of CH(W) (paper eq. 5). Every row is checked first (InputError names it).");
+  m.def(
+      "wrench_quality_batch",
+      [](py::list sets, const std::string& arith, int threads, bool exact_values, py::object progress) {
+        const cg::Arithmetic a = cg::parse_arithmetic(arith);
+        std::vector<cg::WrenchSet<Exact>> exact;
+        for (const auto& w : sets)
+          exact.push_back(py::isinstance<Wrenches>(w) ? w.cast<const Wrenches&>().as_exact() : to_exact_wrenches(w));
+        const cg::BatchSettings batch{.threads = threads, .exact_values = exact_values};
+        return QualityBatch{interruptible([&](const cg::RunControl& control) {
+                              return cg::wrench_set_quality_batch(exact, a, batch, control);
+                            }, progress),
+                            a, exact_values};
+      },
+      py::arg("sets"), py::arg("arith") = "filtered", py::kw_only(), py::arg("threads") = 0,
+      py::arg("exact_values") = false, py::arg("progress") = py::none(),
+      "wrench_quality for every wrench set of the list `sets` (Wrenches, k x 6 arrays or rows of numbers), on "
+      "`threads` threads without the GIL: a QualityBatch.");
 
   py::class_<CrossCheckResult>(m, "CrossCheck", "Exact vs float on the same wrenches.")
       .def_property_readonly("exact", [](const CrossCheckResult& r) { return make_quality(r.check.exact, r.wrenches); })

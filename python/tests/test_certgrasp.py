@@ -270,6 +270,56 @@ class GraspTest(unittest.TestCase):
         self.assertEqual(obj.num_points, 2000)
 
 
+class BatchTest(unittest.TestCase):
+    """grasp_quality_batch / wrench_quality_batch: numpy columns equal to the single calls."""
+
+    def grasps(self):
+        rng = np.random.default_rng(3)
+        rows = [GRASP] + [list(rng.choice(Box.obj().num_points, 4, replace=False)) for _ in range(11)]
+        return np.array(rows, dtype=np.int64)
+
+    def test_rows_equal_single_calls(self):
+        model = certgrasp.hard_finger(mu="1/2", edges=8)
+        grasps = self.grasps()
+        for arith in ("filtered", "float"):
+            b = certgrasp.grasp_quality_batch(Box.obj(), grasps, model, arith, threads=2, exact_values=True)
+            self.assertEqual(len(b), len(grasps))
+            self.assertEqual(b.arithmetic, arith)
+            self.assertEqual(b.status.dtype, np.int8)
+            self.assertEqual(b.force_closure.dtype, np.bool_)
+            self.assertEqual(b.quality.dtype, np.float64)
+            self.assertEqual(b.errors, {})
+            for i, g in enumerate(grasps):
+                q = certgrasp.grasp_quality(Box.obj(), [int(x) for x in g], model, arith)
+                self.assertEqual(certgrasp.QualityBatch.status_names[b.status[i]], q.status)
+                self.assertEqual(bool(b.force_closure[i]), q.force_closure)
+                self.assertEqual(certgrasp.QualityBatch.certifies_names[b.certifies[i]], q.certifies)
+                self.assertEqual(float(b.quality[i]), q.quality)
+                if arith == "filtered":
+                    self.assertEqual(b.quality_squared[i], q.quality_squared)
+            if arith == "float":
+                self.assertIsNone(b.quality_squared)
+        self.assertTrue(b.force_closure[0])
+
+    def test_wrench_sets(self):
+        flat = cross_polytope()[:10]  # +-e1..+-e5: rank 5
+        b = certgrasp.wrench_quality_batch([cross_polytope(), flat], exact_values=True)
+        self.assertEqual([certgrasp.QualityBatch.status_names[s] for s in b.status], ["interior", "degenerate"])
+        self.assertEqual(b.quality_squared[0], Fraction(1, 6))
+
+    def test_bad_input_is_refused(self):
+        model = certgrasp.hard_finger(mu="1/2")
+        with self.assertRaises(ValueError) as e:
+            certgrasp.grasp_quality_batch(Box.obj(), np.array([GRASP, [1, 2, 2, 3]]), model)
+        self.assertIn("row 1", str(e.exception))
+        with self.assertRaises(ValueError):  # floats are not rounded to indices
+            certgrasp.grasp_quality_batch(Box.obj(), np.array([GRASP], dtype=float), model)
+        with self.assertRaises(ValueError):
+            certgrasp.grasp_quality_batch(Box.obj(), np.array(GRASP), model)
+        with self.assertRaises(ValueError):
+            certgrasp.grasp_quality_batch(Box.obj(), np.array([GRASP]), model, threads=-1)
+
+
 class IcrTest(unittest.TestCase):
     def test_nominal_regions_match_cli(self):
         model = certgrasp.hard_finger(mu="1/2", edges=8)

@@ -1,0 +1,115 @@
+#include "certgrasp/quality/quality_batch.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "certgrasp/errors.hpp"
+#include "run_stage.hpp"
+
+namespace certgrasp {
+
+namespace {
+
+/// Runs row(i) for every i < n on `threads` workers (0: all cores) taking rows in order; the
+/// first exception (by row) is rethrown after all workers stop. `control`'s token stops them.
+template <class Row>
+void run_rows(std::size_t n, int threads, const RunControl& control, Row&& row) {
+  if (threads < 0) throw InputError("threads", std::to_string(threads), "must be >= 0 (0: all cores)");
+  const std::size_t workers =
+      std::max<std::size_t>(1, std::min<std::size_t>(n, threads > 0 ? static_cast<std::size_t>(threads)
+                                                                      : std::max(1u, std::thread::hardware_concurrency())));
+  std::vector<std::exception_ptr> errors(n);
+  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<bool> failed{false};
+  std::mutex progress_mutex;
+  internal::RunStage stage(control, "grasps", n);
+  // The rows' own hulls poll the token but report no progress (several run at once).
+  RunControl row_control;
+  row_control.token = control.token;
+  auto work = [&] {
+    for (std::size_t i = next++; i < n && !failed; i = next++) {
+      try {
+        control.check();
+        row(i, row_control);
+        const std::size_t d = ++done;
+        const std::lock_guard lock(progress_mutex);
+        stage.step(d);
+      } catch (...) {
+        errors[i] = std::current_exception();
+        failed = true;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < workers; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  stage.finish(n);
+}
+
+void fill_side(const QualitySide& side, bool certified, bool exact_values, QualityRow& row) {
+  row.status = side.status();
+  row.quality = side.quality();
+  row.rank = certified ? side.exact.rank : side.floating.rank;
+  if (certified && exact_values) row.quality_squared = side.exact.quality_squared;
+}
+
+}  // namespace
+
+std::vector<QualityRow> grasp_quality_batch(const GraspObject& object, const std::vector<std::vector<int>>& grasps,
+                                            const GraspQualitySettings& settings, const BatchSettings& batch,
+                                            const RunControl& control) {
+  for (std::size_t r = 0; r < grasps.size(); ++r) {
+    try {
+      object.contacts<Float>(grasps[r]);
+    } catch (const InputError& e) {
+      throw InputError("grasps", "", "row " + std::to_string(r) + ": " + e.what());
+    }
+  }
+  std::vector<QualityRow> rows(grasps.size());
+  const bool certified = is_certified(settings.arithmetic);
+  run_rows(grasps.size(), batch.threads, control, [&](std::size_t i, const RunControl& row_control) {
+    QualityRow& row = rows[i];
+    try {
+      const GraspQuality q = grasp_quality(object, grasps[i], settings, row_control);
+      fill_side(q.inner ? *q.inner : *q.outer, certified, batch.exact_values, row);
+      row.certifies = q.certifies;
+      row.quality_lower = q.quality_lower;
+      row.quality_upper = q.quality_upper;
+    } catch (const HullError& e) {
+      row.error = e.what();
+    } catch (const GeometryError& e) {
+      row.error = e.what();
+    }
+  });
+  return rows;
+}
+
+std::vector<QualityRow> wrench_set_quality_batch(const std::vector<WrenchSet<Exact>>& sets, Arithmetic mode,
+                                                 const BatchSettings& batch, const RunControl& control) {
+  std::vector<QualityRow> rows(sets.size());
+  const bool certified = is_certified(mode);
+  run_rows(sets.size(), batch.threads, control, [&](std::size_t i, const RunControl& row_control) {
+    QualityRow& row = rows[i];
+    try {
+      const WrenchSetQuality q = wrench_set_quality(sets[i], mode, row_control);
+      row.status = q.status();
+      row.quality = q.quality();
+      row.rank = certified ? q.exact.rank : q.floating.rank;
+      row.certifies = q.certifies;
+      if (certified && batch.exact_values) row.quality_squared = q.exact.quality_squared;
+    } catch (const HullError& e) {
+      row.error = e.what();
+    } catch (const GeometryError& e) {
+      row.error = e.what();
+    }
+  });
+  return rows;
+}
+
+}  // namespace certgrasp
