@@ -571,6 +571,9 @@ struct QualityBatch {
   py::array_t<bool> force_closure() const {
     return column<bool>([](const cg::QualityRow& r) { return r.decided() && r.status == cg::ClosureStatus::interior; });
   }
+  py::array_t<bool> by_intervals() const {
+    return column<bool>([](const cg::QualityRow& r) { return r.by_intervals; });
+  }
   py::array_t<std::int8_t> certifies() const {
     return column<std::int8_t>([](const cg::QualityRow& r) {
       return r.decided() ? static_cast<std::int8_t>(r.certifies) : static_cast<std::int8_t>(cg::Certifies::nothing);
@@ -1296,6 +1299,8 @@ PYBIND11_MODULE(_certgrasp, m) {
       .def_property_readonly("rank", [](const QualityBatch& b) {
         return b.column<std::int8_t>([](const cg::QualityRow& r) { return static_cast<std::int8_t>(r.rank); });
       }, "int8: affine rank of the wrenches (-1 for a row in `errors`)")
+      .def_property_readonly("by_intervals", &QualityBatch::by_intervals,
+                             "bool: decided 'outside' by interval enclosures alone, without a hull (filtered mode)")
       .def_property_readonly("quality_squared", &QualityBatch::quality_squared,
                              "list of the exact Q^2 (Fraction) when asked for with exact_values=True, else None")
       .def_property_readonly("errors", &QualityBatch::errors,

@@ -299,6 +299,11 @@ class BatchTest(unittest.TestCase):
                     self.assertEqual(b.quality_squared[i], q.quality_squared)
             if arith == "float":
                 self.assertIsNone(b.quality_squared)
+                self.assertFalse(b.by_intervals.any())
+            else:  # random grasps are mostly not force closure: proved outside without a hull
+                self.assertTrue(b.by_intervals.any())
+                outside = certgrasp.QualityBatch.status_names.index("outside")
+                self.assertTrue((b.status[b.by_intervals] == outside).all())
         self.assertTrue(b.force_closure[0])
 
     def test_wrench_sets(self):

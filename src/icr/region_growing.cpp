@@ -8,6 +8,7 @@
 
 #include "certgrasp/errors.hpp"
 #include "contact/generator.hpp"
+#include "contact/interval_wrenches.hpp"
 #include "numeric/scaled_double.hpp"
 #include "run_stage.hpp"
 
@@ -26,17 +27,11 @@ namespace {
 // decided by the exact path, so the region is the exact one.
 
 using internal::Interval;
-using internal::enclose;
-using IVec3 = Vec3<Interval>;
 
-/// Enclosures of the per-region constants: model terms, frame, facets.
+/// Enclosures of the per-region constants: the wrench generator and the facets.
 struct IntervalZones {
   IntervalZones(const GraspObject& object, const ContactModel& model, const SearchZones<Exact>& zones, int contact)
-      : model(model), terms(internal::generator_terms<internal::IntervalRoots>(model)), cz(zones.contacts[contact]),
-        rule(zones.rule) {
-    const TorqueFrame<Exact> frame = object.torque_frame<Exact>();
-    for (int i = 0; i < 3; ++i) center[i] = enclose(frame.center[i]);
-    inv_rho = enclose(Exact(1) / frame.rho);
+      : generator(object, model), cz(zones.contacts[contact]), rule(zones.rule) {
     // The zones' filter data: the facet normal scaled by 2^-e (|a_i| <= 1;
     // numeric/scaled_double.hpp) and truncated, so the exact scaled value lies within one ulp and
     // [prev, next] encloses it; a flushed entry lies in [-kScaledFlush, kScaledFlush]; the
@@ -52,31 +47,12 @@ struct IntervalZones {
       thresholds.push_back(f.filter_usable ? around(f.filter_threshold) : Interval(0, HUGE_VAL));
     }
   }
-  const ContactModel& model;
-  internal::GeneratorTerms<Interval> terms;
+  internal::IntervalWrenches generator;
   const ContactZones& cz;
   InclusionRule rule;
-  Interval inv_rho;
-  IVec3 center;
   std::vector<std::array<Interval, 6>> normals;  ///< facets of F(i), scaled by 2^-bits
   std::vector<Interval> thresholds;             ///< Q_r^2 |a|^2 scaled by 2^-2 bits
 };
-
-/// Enclosures of the exact primitive wrenches of the contact with enclosed `point` and `normal`
-/// (the generator and the wrench map of the exact path, on intervals); nothing when a choice of
-/// the exact generator (the smallest axis of N) cannot be certified.
-/// The caller holds CGAL::Protect_FPU_rounding.
-std::optional<std::vector<Wrench<Interval>>> interval_wrenches(const IVec3& point, const IVec3& normal,
-                                                               const IntervalZones& z) {
-  const auto prims = internal::generate_primitives<internal::IntervalRoots>(normal, z.model, z.terms);
-  if (!prims) return std::nullopt;
-  const IVec3 r = point - z.center;
-  std::vector<Wrench<Interval>> out;
-  out.reserve(prims->forces.size());
-  for (std::size_t j = 0; j < prims->forces.size(); ++j)
-    out.push_back(internal::contact_wrench(r, prims->forces[j], prims->torsion[j], normal, z.inv_rho));
-  return out;
-}
 
 enum class Tri : unsigned char { unknown, yes, no, untested };
 
@@ -162,6 +138,7 @@ std::vector<int> grow_region(const GraspObject& object, const ContactModel& mode
   };
   // Exact mode without position uncertainty: the interval filter answers first.
   std::optional<IntervalZones> filter;
+  std::vector<Wrench<Interval>> wrenches;  // the filter's enclosures of one point, reused
   if constexpr (is_exact_v<T>) {
     if (!zones.robust() && zones.use_filters) filter.emplace(object, model, zones, contact);
   }
@@ -171,8 +148,8 @@ std::vector<int> grow_region(const GraspObject& object, const ContactModel& mode
         Tri t = Tri::unknown;
         {
           CGAL::Protect_FPU_rounding<true> upward;
-          const Contact<Interval> c = object.contact<Interval>(s);
-          if (auto w = interval_wrenches(c.point, c.normal, *filter)) t = interval_passes_rule(*filter, *w, st.zone_tests);
+          wrenches.clear();
+          if (filter->generator.append(s, wrenches)) t = interval_passes_rule(*filter, wrenches, st.zone_tests);
         }
         if (t != Tri::unknown) return t == Tri::yes;
         ++st.zone_tests.exact_fallbacks;

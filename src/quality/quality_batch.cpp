@@ -6,7 +6,11 @@
 #include <mutex>
 #include <thread>
 
+#include <CGAL/Interval_nt.h>
+
 #include "certgrasp/errors.hpp"
+#include "contact/interval_wrenches.hpp"
+#include "quality/outside_certificate.hpp"
 #include "run_stage.hpp"
 
 namespace certgrasp {
@@ -73,8 +77,35 @@ std::vector<QualityRow> grasp_quality_batch(const GraspObject& object, const std
   }
   std::vector<QualityRow> rows(grasps.size());
   const bool certified = is_certified(settings.arithmetic);
+  // Filtered mode, one linearisation, no uncertainty: a row whose interval wrenches prove the
+  // origin outside (P3.3) needs no exact hull; it is exactly what grasp_quality would answer.
+  std::optional<internal::IntervalWrenches> filter;
+  Linearisation side = Linearisation::inner;
+  if (settings.arithmetic == Arithmetic::filtered && settings.linearisation != QualityLinearisation::sandwich &&
+      !settings.uncertainty.friction_changes() && sgn(settings.uncertainty.dp) == 0) {
+    side = settings.linearisation == QualityLinearisation::inner ? Linearisation::inner : Linearisation::outer;
+    filter.emplace(object, settings.model.with_linearisation(side));
+  }
   run_rows(grasps.size(), batch.threads, control, [&](std::size_t i, const RunControl& row_control) {
     QualityRow& row = rows[i];
+    if (filter) {
+      bool outside = false;
+      {
+        CGAL::Protect_FPU_rounding<true> upward;
+        std::vector<Wrench<CGAL::Interval_nt<false>>> boxes;
+        bool enclosed = true;
+        for (const int p : grasps[i]) enclosed = enclosed && filter->append(p, boxes);
+        outside = enclosed && internal::certify_outside(boxes);
+      }
+      if (outside) {
+        row.status = ClosureStatus::outside;
+        row.by_intervals = true;
+        row.rank = 6;
+        row.certifies = certifies(ClosureStatus::outside, side, settings.arithmetic);
+        if (batch.exact_values) row.quality_squared = Exact(0);
+        return;
+      }
+    }
     try {
       const GraspQuality q = grasp_quality(object, grasps[i], settings, row_control);
       fill_side(q.inner ? *q.inner : *q.outer, certified, batch.exact_values, row);

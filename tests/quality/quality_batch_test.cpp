@@ -11,6 +11,7 @@
 
 #include "certgrasp/errors.hpp"
 #include "icr/icr_test_support.hpp"
+#include "quality/outside_certificate.hpp"
 #include "support/wrench_fixtures.hpp"
 
 namespace certgrasp {
@@ -148,6 +149,40 @@ TEST(QualityBatch, WrenchSetRowsAreTheSingleSetAnswers) {
     EXPECT_EQ(rows[9].status, ClosureStatus::interior) << to_string(mode);
     if (is_certified(mode)) EXPECT_EQ(*rows[9].quality_squared, rat(1, 6));
   }
+}
+
+// internal::certify_outside (docs/design.md P3.3) on boxes around the cross-polytope shifted by
+// 3 e_1 (every point has w_1 >= 2: outside, rank 6); without the points +-e_6 (rank 5: the
+// status is degenerate, never outside); and with one more box that contains the origin but whose
+// midpoint lies on the far side (the separation must hold on the whole box, not the midpoint).
+TEST(OutsideCertificate, SeparationAndRankHoldOnEveryPointOfTheBoxes) {
+  using Interval = CGAL::Interval_nt<false>;
+  CGAL::Protect_FPU_rounding<true> upward;
+  auto boxes_of = [](const test_support::Points& pts, double halfwidth) {
+    std::vector<Wrench<Interval>> out;
+    for (const auto& p : pts) {
+      Wrench<Interval> w;
+      for (int k = 0; k < 6; ++k) {
+        const double x = to_double(p[k]) + (k == 0 ? 3.0 : 0.0);
+        w[k] = Interval(x - halfwidth, x + halfwidth);
+      }
+      out.push_back(w);
+    }
+    return out;
+  };
+  const test_support::Points cross = test_support::cross_polytope();
+  EXPECT_TRUE(internal::certify_outside(boxes_of(cross, 0)));
+  EXPECT_TRUE(internal::certify_outside(boxes_of(cross, 1e-9)));
+  const test_support::Points flat(cross.begin(), cross.begin() + 10);  // +-e_1 .. +-e_5
+  EXPECT_FALSE(internal::certify_outside(boxes_of(flat, 0)));
+  std::vector<Wrench<Interval>> with_origin = boxes_of(cross, 0);
+  Wrench<Interval> near;
+  for (int k = 0; k < 6; ++k) near[k] = Interval(0);
+  near[0] = Interval(-1e-3, 3e-3);  // contains 0; midpoint 1e-3 on the positive side
+  with_origin.push_back(near);
+  EXPECT_FALSE(internal::certify_outside(with_origin));
+  // Fewer than 7 boxes have rank < 6.
+  EXPECT_FALSE(internal::certify_outside(std::vector<Wrench<Interval>>(with_origin.begin(), with_origin.begin() + 6)));
 }
 
 TEST(QualityBatch, ACancelledBatchThrows) {

@@ -31,6 +31,9 @@ struct QualityRow {
   double quality = 0;       ///< Q (0 unless interior), correctly rounded in certified modes
   double quality_lower = 0, quality_upper = 0;  ///< sandwich bounds (0 otherwise)
   std::optional<Exact> quality_squared;         ///< exact Q^2 when BatchSettings::exact_values
+  /// Filtered mode: decided `outside` by interval enclosures alone (docs/design.md P3.3), without
+  /// rationals or a hull; the answer is the same.
+  bool by_intervals = false;
   bool decided() const { return error.empty(); }
 };
 
@@ -40,7 +43,8 @@ struct QualityRow {
 /// settings are checked as grasp_quality checks them. A row that fails while it is decided
 /// (HullError of the float engine, GeometryError) is kept with its error; the others are
 /// unaffected. Throws Cancelled when the token of `control` asks (polled by every hull); its
-/// progress stage "grasps" counts the rows done.
+/// progress stage "grasps" counts the rows done. In filtered mode with one linearisation and no
+/// uncertainty a row is first tried by the outside certificate of docs/design.md P3.3.
 std::vector<QualityRow> grasp_quality_batch(const GraspObject& object, const std::vector<std::vector<int>>& grasps,
                                             const GraspQualitySettings& settings, const BatchSettings& batch = {},
                                             const RunControl& control = {});
