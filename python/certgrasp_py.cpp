@@ -549,6 +549,20 @@ Quality grasp_quality_object(const cg::GraspObject& object, const std::vector<in
       settings.uncertainty.friction_changes()});
 }
 
+/// The settings of grasp_quality(_batch) from the Python arguments ('' linearisation: the model's).
+cg::GraspQualitySettings quality_settings(const cg::ContactModel& model, const std::string& arith,
+                                          const std::string& linearisation, const py::object& kappa,
+                                          const py::object& normal_uncertainty) {
+  cg::GraspQualitySettings settings{model,
+                                    cg::parse_quality_linearisation(
+                                        linearisation.empty() ? cg::to_string(model.linearisation()) : linearisation),
+                                    {},
+                                    cg::parse_arithmetic(arith)};
+  settings.uncertainty.kappa = to_exact(kappa, "kappa");
+  settings.uncertainty.theta_degrees = to_exact(normal_uncertainty, "normal_uncertainty");
+  return settings;
+}
+
 /// The rows of a batch call, handed to Python as numpy arrays.
 struct QualityBatch {
   std::vector<cg::QualityRow> rows;
@@ -1243,14 +1257,8 @@ PYBIND11_MODULE(_certgrasp, m) {
       [](const cg::GraspObject& object, const std::vector<int>& contacts, const cg::ContactModel& model,
          const std::string& arith, const std::string& linearisation, py::object kappa, py::object normal_uncertainty,
          py::object progress) {
-        cg::GraspQualitySettings settings{model,
-                                          linearisation.empty()
-                                              ? cg::parse_quality_linearisation(cg::to_string(model.linearisation()))
-                                              : cg::parse_quality_linearisation(linearisation),
-                                          {},
-                                          cg::parse_arithmetic(arith)};
-        settings.uncertainty.kappa = to_exact(kappa, "kappa");
-        settings.uncertainty.theta_degrees = to_exact(normal_uncertainty, "normal_uncertainty");
+        const cg::GraspQualitySettings settings =
+            quality_settings(model, arith, linearisation, kappa, normal_uncertainty);
         return grasp_quality_object(object, contacts, settings, progress);
       },
       py::arg("object"), py::arg("contacts"), py::arg("model"), py::arg("arith") = "filtered",
@@ -1310,14 +1318,8 @@ PYBIND11_MODULE(_certgrasp, m) {
       [](const cg::GraspObject& object, py::object contacts, const cg::ContactModel& model, const std::string& arith,
          int threads, bool exact_values, const std::string& linearisation, py::object kappa,
          py::object normal_uncertainty, py::object progress) {
-        cg::GraspQualitySettings settings{model,
-                                          linearisation.empty()
-                                              ? cg::parse_quality_linearisation(cg::to_string(model.linearisation()))
-                                              : cg::parse_quality_linearisation(linearisation),
-                                          {},
-                                          cg::parse_arithmetic(arith)};
-        settings.uncertainty.kappa = to_exact(kappa, "kappa");
-        settings.uncertainty.theta_degrees = to_exact(normal_uncertainty, "normal_uncertainty");
+        const cg::GraspQualitySettings settings =
+            quality_settings(model, arith, linearisation, kappa, normal_uncertainty);
         const std::vector<std::vector<int>> rows = grasp_rows(contacts);
         const cg::BatchSettings batch{.threads = threads, .exact_values = exact_values};
         return QualityBatch{interruptible([&](const cg::RunControl& control) {

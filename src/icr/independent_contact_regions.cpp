@@ -1,15 +1,13 @@
 #include "certgrasp/icr/independent_contact_regions.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <mutex>
-#include <thread>
 
 #include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/errors.hpp"
+#include "parallel_rows.hpp"
 
 namespace certgrasp {
 
@@ -101,12 +99,6 @@ RegionSet<T> region_set(const GraspObject& object, const IcrSettings& s, const C
   t0 = Clock::now();
   const bool keep_start = sgn(dp) == 0;
   // The n regions are independent: grown on up to `threads` threads, each writing its own slot.
-  const std::size_t workers =
-      std::min<std::size_t>(n, s.threads > 0 ? static_cast<std::size_t>(s.threads)
-                                             : std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<std::exception_ptr> errors(n);
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> failed{false};
   // The workers' progress reports, one at a time and named after the family ("nominal region 2").
   std::mutex progress_mutex;
   RunControl worker_control = control;
@@ -115,23 +107,10 @@ RegionSet<T> region_set(const GraspObject& object, const IcrSettings& s, const C
       const std::lock_guard lock(progress_mutex);
       control.progress(kind + " " + std::string(stage), done, total);
     };
-  auto work = [&] {
-    for (std::size_t i = next++; i < n && !failed; i = next++) {
-      try {
-        rs.regions[i] = grow_region(object, model, *rs.zones, static_cast<int>(i), s.contacts[i], keep_start,
-                                    &rs.stats[i], worker_control);
-      } catch (...) {
-        errors[i] = std::current_exception();
-        failed = true;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < workers; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  internal::parallel_rows(n, internal::worker_count(n, s.threads), [&](std::size_t i) {
+    rs.regions[i] = grow_region(object, model, *rs.zones, static_cast<int>(i), s.contacts[i], keep_start,
+                                &rs.stats[i], worker_control);
+  });
   for (std::size_t i = 0; i < n; ++i) {
     if (rs.regions[i].empty())
       rs.empty_reasons[i] = "the starting contact fails the robust zone test under position uncertainty dp = " +

@@ -2,15 +2,14 @@
 
 #include <algorithm>
 #include <atomic>
-#include <exception>
 #include <mutex>
-#include <thread>
 
 #include <CGAL/Interval_nt.h>
 
 #include "certgrasp/errors.hpp"
 #include "contact/interval_wrenches.hpp"
 #include "quality/outside_certificate.hpp"
+#include "parallel_rows.hpp"
 #include "run_stage.hpp"
 
 namespace certgrasp {
@@ -19,40 +18,24 @@ namespace {
 
 /// Runs row(i) for every i < n on `threads` workers (0: all cores) taking rows in order; the
 /// first exception (by row) is rethrown after all workers stop. `control`'s token stops them.
+/// Runs row(i, control) for every i < n on `threads` workers (0: all cores); the rows' hulls poll
+/// the token of `control` but report no progress (several run at once); the stage "grasps"
+/// counts the rows done.
 template <class Row>
 void run_rows(std::size_t n, int threads, const RunControl& control, Row&& row) {
   if (threads < 0) throw InputError("threads", std::to_string(threads), "must be >= 0 (0: all cores)");
-  const std::size_t workers =
-      std::max<std::size_t>(1, std::min<std::size_t>(n, threads > 0 ? static_cast<std::size_t>(threads)
-                                                                      : std::max(1u, std::thread::hardware_concurrency())));
-  std::vector<std::exception_ptr> errors(n);
-  std::atomic<std::size_t> next{0}, done{0};
-  std::atomic<bool> failed{false};
+  std::atomic<std::size_t> done{0};
   std::mutex progress_mutex;
   internal::RunStage stage(control, "grasps", n);
-  // The rows' own hulls poll the token but report no progress (several run at once).
   RunControl row_control;
   row_control.token = control.token;
-  auto work = [&] {
-    for (std::size_t i = next++; i < n && !failed; i = next++) {
-      try {
-        control.check();
-        row(i, row_control);
-        const std::size_t d = ++done;
-        const std::lock_guard lock(progress_mutex);
-        stage.step(d);
-      } catch (...) {
-        errors[i] = std::current_exception();
-        failed = true;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < workers; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  internal::parallel_rows(n, internal::worker_count(n, threads), [&](std::size_t i) {
+    control.check();
+    row(i, row_control);
+    const std::size_t d = ++done;
+    const std::lock_guard lock(progress_mutex);
+    stage.step(d);
+  });
   stage.finish(n);
 }
 

@@ -426,6 +426,23 @@ TEST(Synthesis, SameSeedSameResultDifferentSeedsValid) {
   EXPECT_GT(distinct.size(), 1u);
 }
 
+/// The force-closure triple of lowest float quality among 200 random triples (empty if none).
+std::vector<int> poor_start(const GraspObject& object, const ContactModel& model, unsigned seed) {
+  std::vector<int> start;
+  double start_q = 0;
+  std::mt19937 rng(seed);
+  for (int t = 0; t < 200; ++t) {
+    std::vector<int> c;
+    while (c.size() < 3) {
+      const int p = static_cast<int>(rng() % object.num_points());
+      if (std::find(c.begin(), c.end(), p) == c.end()) c.push_back(p);
+    }
+    const double q = float_quality(object, model, c);
+    if (q > 0 && (start.empty() || q < start_q)) start = c, start_q = q;
+  }
+  return start;
+}
+
 // Ring moves (SynthesisSettings::move_radius): from a poor start and with only 3 accepted moves,
 // single neighbour moves can take the grasp at most 3 hops (Hausdorff distance over the
 // neighbour graph), ring moves of radius up to 8 at most 24; on this 1280-face sphere the ring
@@ -433,18 +450,7 @@ TEST(Synthesis, SameSeedSameResultDifferentSeedsValid) {
 TEST(Synthesis, RingMovesTravelFartherInTheSameNumberOfMoves) {
   const GraspObject sphere = object_of(icosphere(3), "synth_icosphere3_rings.off");
   const ContactModel model = hard(1, 2, 4);
-  std::vector<int> start;
-  double start_q = 0;
-  std::mt19937 rng(11);
-  for (int t = 0; t < 200; ++t) {
-    std::vector<int> c;
-    while (c.size() < 3) {
-      const int p = static_cast<int>(rng() % sphere.num_points());
-      if (std::find(c.begin(), c.end(), p) == c.end()) c.push_back(p);
-    }
-    const double q = float_quality(sphere, model, c);
-    if (q > 0 && (start.empty() || q < start_q)) start = c, start_q = q;
-  }
+  const std::vector<int> start = poor_start(sphere, model, 11);
   ASSERT_FALSE(start.empty());
   SynthesisSettings s{.model = model, .fingers = 3};
   s.restarts = 1;
@@ -471,18 +477,7 @@ TEST(Synthesis, InitialGraspIsImprovedNotWorsened) {
   const ContactModel model = hard(1, 2, 4);
   // A poor but valid start: the force-closure triple of lowest float quality among 200 random
   // triples.
-  std::vector<int> start;
-  double start_q = 0;
-  std::mt19937 rng(7);
-  for (int t = 0; t < 200; ++t) {
-    std::vector<int> c;
-    while (c.size() < 3) {
-      const int p = static_cast<int>(rng() % sphere.num_points());
-      if (std::find(c.begin(), c.end(), p) == c.end()) c.push_back(p);
-    }
-    const double q = float_quality(sphere, model, c);
-    if (q > 0 && (start.empty() || q < start_q)) start = c, start_q = q;
-  }
+  const std::vector<int> start = poor_start(sphere, model, 7);
   ASSERT_FALSE(start.empty());
   SynthesisSettings s{.model = model, .fingers = 3};
   s.restarts = 1;
