@@ -13,6 +13,8 @@ Three ways in:
       from certgrasp import render
       render.render_result("result.json", "out.png")                 # a RESULT.json
       render.render_regions(obj, contacts, icr.regions, "out.png")   # objects in memory
+      fig = render.render_regions(obj, contacts, icr.regions)        # a Figure (notebooks)
+      render.render_regions(obj, contacts, icr.regions, "out.svg")   # PNG, PDF or SVG by extension
 
 * ``render_scene(scene, png)`` on a *scene*: a dict with ``kind`` ("faces", "vertices" or
   "cloud"), ``vertices`` (n x 3, file units), ``faces`` (m x 3 vertex indices, empty for clouds),
@@ -67,7 +69,6 @@ def _import_plotting():
         raise ImportError(
             f"{e.name} is not importable by {sys.executable}; "
             "install Debian's python3-matplotlib (scripts/install-deps.sh)") from e
-    matplotlib.use("Agg")
     return np, matplotlib
 
 
@@ -296,11 +297,30 @@ def _draw_view(ax, scene, elev, azim, np, zoom=1.5, far_labels=True):
     return not visible.all()
 
 
-def render_scene(scene, png_path, elev=None, azim=None, size=(800, 600), title=None, legend=True, views=None):
-    """Draws `scene` (see the module docstring) into the PNG file `png_path`, written as the
-    library writes its outputs (certgrasp.write_output_file): a regular file atomically (a
-    temporary file in the same directory, renamed over the target; a symbolic link is written
-    through to its target), a device or FIFO directly; a directory is refused (FileError).
+FORMATS = ("png", "pdf", "svg")
+
+
+def _output_format(path, format):
+    """The picture format: `format` if given, else the extension of `path` (PNG without one)."""
+    if format is None:
+        ext = os.path.splitext(os.fspath(path))[1].lower().lstrip(".")
+        format = ext if ext else "png"
+    if format not in FORMATS:
+        raise SceneError(f"format: png, pdf or svg (got {format!r}; from the option, else from the file "
+                         f"name's extension)")
+    return format
+
+
+def render_scene(scene, png_path=None, elev=None, azim=None, size=(800, 600), title=None, legend=True, views=None,
+                 format=None):
+    """Draws `scene` (see the module docstring). With a path, writes the picture there and returns
+    the list of (elev, azim) used; the file is written as the library writes its outputs
+    (certgrasp.write_output_file): a regular file atomically (a temporary file in the same
+    directory, renamed over the target; a symbolic link is written through to its target), a
+    device or FIFO directly; a directory is refused (FileError). `format` is "png", "pdf" or
+    "svg"; by default the path's extension says which (PNG when it has none); another raises
+    SceneError before anything is drawn. Without a path (None), returns the matplotlib Figure
+    (a notebook shows it; nothing is written).
 
     `elev` and `azim` are degrees (matplotlib's view_init) of the first view; a missing one is
     chosen by default_views. `views` is 1 or 2 pictures side by side, None to add the second one
@@ -308,8 +328,9 @@ def render_scene(scene, png_path, elev=None, azim=None, size=(800, 600), title=N
     angles is the opposite side, (-elev, azim + 180). `size` is (width, height) in pixels; a
     title longer than MAX_TITLE_CHARACTERS raises SceneError. Returns the list of (elev, azim)
     used."""
+    fmt = _output_format(png_path, format) if png_path is not None else None
     np, matplotlib = _import_plotting()
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
@@ -347,7 +368,8 @@ def render_scene(scene, png_path, elev=None, azim=None, size=(800, 600), title=N
     if text is not None and len(str(text)) > MAX_TITLE_CHARACTERS:
         raise SceneError(f"title: at most {MAX_TITLE_CHARACTERS} characters fit a picture (got {len(str(text))})")
     dpi = 100
-    fig = plt.figure(figsize=(width / dpi, height / dpi), dpi=dpi)
+    # A Figure without pyplot: no global state, no backend switched in the caller's session.
+    fig = Figure(figsize=(width / dpi, height / dpi), dpi=dpi)
     if text is None and "result" in scene:
         text = default_title(scene["result"], scene["result"].get("region_set", "certified"))
     hidden = False
@@ -389,14 +411,14 @@ def render_scene(scene, png_path, elev=None, azim=None, size=(800, 600), title=N
     if text:
         fig.suptitle(text, fontsize=max(8, min(13, int(11 * width / 800))), y=0.985)
 
+    if png_path is None:
+        return fig
+
     import certgrasp
 
-    try:
-        png = io.BytesIO()
-        fig.savefig(png, format="png", dpi=dpi)
-        certgrasp.write_output_file(os.fspath(png_path), png.getvalue())
-    finally:
-        plt.close(fig)
+    picture = io.BytesIO()
+    fig.savefig(picture, format=fmt, dpi=dpi)
+    certgrasp.write_output_file(os.fspath(png_path), picture.getvalue())
     return angles
 
 
@@ -455,12 +477,13 @@ def default_labels(contacts, regions, kind):
     return out
 
 
-def render_result(result, png_path, elev=None, azim=None, size=(800, 600), region_set=None,
-                  mesh_path=None, title=None, legend=True, views=None):
+def render_result(result, png_path=None, elev=None, azim=None, size=(800, 600), region_set=None,
+                  mesh_path=None, title=None, legend=True, views=None, format=None):
     """Renders a RESULT.json of `certgrasp icr` (or the JSON of `certgrasp grasp`) to `png_path`
-    (see render_scene); needs the `certgrasp` module. Returns the list of (elev, azim) used."""
+    (see render_scene: PNG, PDF or SVG; without a path, returns the Figure); needs the
+    `certgrasp` module. Returns the list of (elev, azim) used."""
     scene = scene_from_result(result, region_set, mesh_path)
-    return render_scene(scene, png_path, elev, azim, size, title, legend, views)
+    return render_scene(scene, png_path, elev, azim, size, title, legend, views, format)
 
 
 def scene_from_object(obj, contacts, regions=(), title=None):
@@ -490,10 +513,12 @@ def scene_from_object(obj, contacts, regions=(), title=None):
     return scene
 
 
-def render_regions(obj, contacts, regions, png_path, title=None, **options):
-    """Draws a `certgrasp.GraspObject` with `regions` and the starting `contacts` into `png_path`
-    (options as for render_scene: elev, azim, size, legend, views). Returns the views used."""
-    return render_scene(scene_from_object(obj, contacts, regions, title), png_path, title=title, **options)
+def render_regions(obj, contacts, regions, path=None, title=None, **options):
+    """Draws a `certgrasp.GraspObject` with `regions` and the starting `contacts` (options as for
+    render_scene: elev, azim, size, legend, views, format). With `path`, writes a PNG, PDF or SVG
+    (by `format` or the extension) and returns the views used; without, returns the matplotlib
+    Figure, which a notebook displays."""
+    return render_scene(scene_from_object(obj, contacts, regions, title), path, title=title, **options)
 
 
 def _parse_size(text):
@@ -580,7 +605,7 @@ def main(argv=None):
             scene = scene_from_result(result, args.regions, args.mesh, args.cloud)
             views = None if args.views == "auto" else int(args.views)
             angles = render_scene(scene, args.png, args.elev, args.azim, _parse_size(args.size), args.title,
-                                  not args.no_legend, views)
+                                  not args.no_legend, views, format="png")
         except certgrasp.InternalError as e:
             return _internal_error(e)
         except (certgrasp.Error, SceneError, OSError) as e:

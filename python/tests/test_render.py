@@ -181,6 +181,35 @@ class RenderTest(unittest.TestCase):
         self.assertFalse(os.path.exists(out))
         self.assertEqual([n for n in os.listdir(self.tmp.name) if n.startswith(".certgrasp")], [])
 
+    def test_figure_and_file_formats(self):
+        # Without a path a matplotlib Figure comes back (what a notebook displays); with one, the
+        # format follows the extension (or `format`): PNG, PDF, SVG, each recognised by its
+        # header; another format is refused before anything is written.
+        sys.path.insert(0, PYTHON_DIR)
+        import certgrasp
+        from certgrasp import render
+        from matplotlib.figure import Figure
+
+        obj = certgrasp.load_object(BOX)
+        contacts = [int(c) for c in GRASP.split(",")]
+        regions = [r for r in self.icr["regions"]]
+        fig = render.render_regions(obj, contacts, regions, views=1, size=(320, 240))
+        self.assertIsInstance(fig, Figure)
+        self.assertEqual(len(fig.axes), 1)
+        self.assertEqual(tuple(int(x) for x in fig.get_size_inches() * fig.dpi), (320, 240))
+        heads = {"x.png": b"\x89PNG", "x.pdf": b"%PDF", "x.svg": b"<?xml"}
+        for name, head in heads.items():
+            render.render_regions(obj, contacts, regions, self.path(name), views=1, size=(200, 150))
+            with open(self.path(name), "rb") as f:
+                self.assertEqual(f.read(len(head)), head, name)
+        render.render_regions(obj, contacts, regions, self.path("forced.png"), views=1, size=(200, 150),
+                              format="svg")
+        with open(self.path("forced.png"), "rb") as f:
+            self.assertEqual(f.read(5), b"<?xml")
+        with self.assertRaises(render.SceneError):
+            render.render_regions(obj, contacts, regions, self.path("x.jpg"))
+        self.assertFalse(os.path.exists(self.path("x.jpg")))
+
     def test_python_entry_point(self):
         # `python3 -m certgrasp.render` is the program behind `certgrasp render`: same exit codes.
         env = dict(os.environ, PYTHONPATH=PYTHON_DIR)
