@@ -282,7 +282,10 @@ def _draw_view(ax, scene, elev, azim, np, zoom=1.5, far_labels=True):
         front = bool(visible[i])
         ax.plot([tail[0], p[0]], [tail[1], p[1]], [tail[2], p[2]], color="black",
                 linestyle="-" if front else ":", linewidth=1.6, zorder=3 if front else 0)
-        ax.scatter([p[0]], [p[1]], [p[2]], s=70, marker="o", facecolors="black" if front else "white",
+        # The dot is filled with the finger's region colour: a region of one face (the contact's
+        # own) stays visible under its marker.
+        fill = scene["_palette"][i % len(scene["_palette"])] if i < len(scene["regions"]) else "black"
+        ax.scatter([p[0]], [p[1]], [p[2]], s=70, marker="o", facecolors=[fill] if front else "white",
                    edgecolors="black", linewidths=1.4, depthshade=False, zorder=4 if front else 0)
         # beyond the tail; a finger pointing (nearly) at the camera would hide its dot behind
         # the label: moved up on the screen then
@@ -394,7 +397,9 @@ def render_scene(scene, png_path=None, elev=None, azim=None, size=(800, 600), ti
                              label="not in a region"))
     if contacts:
         handles.append(Line2D([], [], color="black", marker="o", markersize=7, linewidth=1.6,
-                              label="starting contact and finger direction"))
+                              markerfacecolor=palette[0] if scene["regions"] else "black",
+                              label="starting contact (in its region's colour) and finger direction"
+                              if scene["regions"] else "starting contact and finger direction"))
         if hidden:
             handles.append(Line2D([], [], color="black", marker="o", markerfacecolor="white", markersize=7,
                                   linestyle=":", linewidth=1.6, label="contact on the far side (hidden)"))

@@ -210,6 +210,21 @@ class RenderTest(unittest.TestCase):
             render.render_regions(obj, contacts, regions, self.path("x.jpg"))
         self.assertFalse(os.path.exists(self.path("x.jpg")))
 
+    def test_one_face_regions_are_visible(self):
+        # Regions of one face each (the contact's own face): the contact marker must not hide
+        # them; every region colour shows in the picture.
+        sys.path.insert(0, PYTHON_DIR)
+        import certgrasp
+        from certgrasp import render
+
+        obj = certgrasp.load_object(BOX)
+        contacts = [int(c) for c in GRASP.split(",")]
+        out = self.path("one-face.png")
+        render.render_regions(obj, contacts, [[c] for c in contacts], out, size=(800, 600), legend=False, views=2)
+        img = self.read_png(out)
+        for i, rgb in enumerate(REGION_RGB):
+            self.assertGreater(hue_pixels(img, rgb), 0, f"region {i + 1} of one face is hidden")
+
     def test_python_entry_point(self):
         # `python3 -m certgrasp.render` is the program behind `certgrasp render`: same exit codes.
         env = dict(os.environ, PYTHONPATH=PYTHON_DIR)
