@@ -398,8 +398,7 @@ def render_scene(scene, png_path=None, elev=None, azim=None, size=(800, 600), ti
     if contacts:
         handles.append(Line2D([], [], color="black", marker="o", markersize=7, linewidth=1.6,
                               markerfacecolor=palette[0] if scene["regions"] else "black",
-                              label="starting contact (in its region's colour) and finger direction"
-                              if scene["regions"] else "starting contact and finger direction"))
+                              label="starting contact and finger direction"))
         if hidden:
             handles.append(Line2D([], [], color="black", marker="o", markerfacecolor="white", markersize=7,
                                   linestyle=":", linewidth=1.6, label="contact on the far side (hidden)"))
