@@ -1,6 +1,7 @@
 #include "cli_common.hpp"
 
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "certgrasp/errors.hpp"
@@ -174,6 +175,27 @@ void write_json(const std::string& path, const Json& j) {
     return;
   }
   write_file_atomically(path, [&](std::ostream& out) { out << j.dump(2) << '\n'; });
+}
+
+void name_option_types(CLI::App& app) {
+  static const std::map<std::string, std::string> types = {
+      {"mesh", "FILE"}, {"cloud", "FILE"}, {"out", "FILE"}, {"ply", "FILE"}, {"png", "FILE"},
+      {"dump-wrenches", "FILE"}, {"wrenches", "FILE"}, {"python", "FILE"}, {"result", "FILE"},
+      {"mu", "NUMBER"}, {"mu-torsion", "NUMBER"}, {"alpha", "NUMBER"}, {"qr", "NUMBER"}, {"kappa", "NUMBER"},
+      {"normal-uncertainty", "DEGREES"}, {"position-uncertainty", "NUMBER"}, {"rho", "NUMBER|auto"},
+      {"azim", "DEGREES"}, {"elev", "DEGREES"}, {"time-budget", "SECONDS"},
+      {"J", "INT"}, {"K", "INT"}, {"best", "INT"}, {"fingers", "INT"}, {"iterations", "INT"}, {"min-spacing", "INT"},
+      {"move-radius", "INT"}, {"neighbours", "INT"}, {"restarts", "INT"}, {"seed", "INT"}, {"threads", "INT"},
+      {"edges", "INT"},
+      {"contacts", "LIST"}, {"initial", "LIST"}, {"center", "X,Y,Z"}, {"size", "WxH"}, {"title", "WORDS"},
+      {"arith", "filtered|exact|float"}, {"cloud-normals", "inward|outward"},
+      {"linearisation", "inner|outer|sandwich"}, {"model", "hard|sfl|sfe"}, {"points", "faces|vertices"},
+      {"regions", "certified|nominal|maximal"}, {"rule", "primitive|paper"}, {"views", "auto|1|2"}};
+  for (CLI::Option* o : app.get_options()) {
+    const auto it = types.find(o->get_single_name());
+    if (it != types.end() && o->get_type_size() != 0) o->type_name(it->second);
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) name_option_types(*sub);
 }
 
 }  // namespace certgrasp::cli

@@ -62,6 +62,11 @@ struct ModelOptions {
 /// user gave `option` to `app` (whatever its value: an option left out keeps its default).
 void refuse_if_given(const CLI::App& app, const std::string& option, const std::string& why);
 
+/// Gives every option of `app` and of its subcommands the type word its --help shows (FILE,
+/// NUMBER, INT, LIST, X,Y,Z or the choices), by its long name; an option without an entry keeps
+/// CLI11's TEXT (the tests require none).
+void name_option_types(CLI::App& app);
+
 int parse_int(const std::string& text, const std::string& field, long lo, long hi);
 std::vector<int> parse_index_list(const std::string& text, const std::string& field);
 /// The contact indices of a grasp, within the input limits of its hull size (check_grasp_size).

@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
   cli::register_icr(app, result);
   cli::register_grasp(app, result);
   cli::register_render(app, result);
+  cli::name_option_types(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

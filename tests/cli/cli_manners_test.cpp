@@ -53,6 +53,23 @@ TEST_F(CliManners, EverySubcommandHelpShowsExamples) {
   }
 }
 
+// Every option's --help shows what it takes (FILE, NUMBER, INT, LIST, the choices, ...), never
+// CLI11's catch-all TEXT; spot checks of the words.
+TEST_F(CliManners, EveryOptionShowsTheTypeOfItsValue) {
+  for (const auto& sub : kSubcommands) {
+    SCOPED_TRACE(sub);
+    const CliRun r = cli(sub + " --help");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_FALSE(std::regex_search(r.out, std::regex("\\bTEXT\\b"))) << r.out;
+  }
+  const std::string icr = cli("icr --help").out;
+  EXPECT_NE(icr.find("--mesh FILE"), std::string::npos) << icr;
+  EXPECT_NE(icr.find("--mu NUMBER"), std::string::npos) << icr;
+  EXPECT_NE(icr.find("--model hard|sfl|sfe"), std::string::npos) << icr;
+  EXPECT_NE(icr.find("--contacts LIST"), std::string::npos) << icr;
+  EXPECT_NE(icr.find("--threads INT"), std::string::npos) << icr;
+}
+
 TEST_F(CliManners, TopLevelHelpListsSubcommandsAndExitCodes) {
   const CliRun r = cli("--help");
   EXPECT_EQ(r.code, 0) << r.err;
