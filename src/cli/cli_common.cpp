@@ -26,8 +26,8 @@ void ModelOptions::add_to(CLI::App& app, bool object_required) {
   app.add_option("--mu", mu, "friction coefficient (decimal or p/q, exact)");
   app.add_option("--edges,-m", edges, "cone edges m (hard, sfl)")->capture_default_str();
   app.add_option("--mu-torsion", mu_torsion, "torsional coefficient: mu_l (sfl) or mu_e (sfe)");
-  app.add_option("--J", J, "SFE: points per latitude")->capture_default_str();
-  app.add_option("--K", K, "SFE: latitudes per hemisphere")->capture_default_str();
+  app.add_option("--j,--J", J, "SFE: points per latitude, J (--J: the paper's name)")->capture_default_str();
+  app.add_option("--k,--K", K, "SFE: latitudes per hemisphere, K (--K: the paper's name)")->capture_default_str();
   app.add_option("--linearisation", linearisation,
                  "inner (inscribed: certifies force closure), outer (circumscribed: certifies only its absence)"
                  " or, for quality, sandwich (both)")
@@ -39,7 +39,7 @@ void ModelOptions::add_to(CLI::App& app, bool object_required) {
 const std::vector<std::string>& ModelOptions::option_names() {
   static const std::vector<std::string> names{
       "--mesh",  "--cloud",      "--neighbours", "--cloud-normals", "--points",         "--model", "--mu",
-      "--edges", "--mu-torsion", "--J",          "--K",             "--linearisation", "--rho",   "--center"};
+      "--edges", "--mu-torsion", "--j",          "--k",             "--linearisation", "--rho",   "--center"};
   return names;
 }
 
@@ -53,15 +53,15 @@ void ModelOptions::refuse_options_that_do_not_apply() const {
   switch (parse_contact_type(model)) {
     case ContactType::hard:
       refuse_if_given(*app, "--mu-torsion", "the hard model has no torsional friction (sfl and sfe have)");
-      refuse_if_given(*app, "--J", "J is a parameter of the sfe model");
-      refuse_if_given(*app, "--K", "K is a parameter of the sfe model");
+      refuse_if_given(*app, "--j", "J is a parameter of the sfe model");
+      refuse_if_given(*app, "--k", "K is a parameter of the sfe model");
       break;
     case ContactType::sfl:
-      refuse_if_given(*app, "--J", "J is a parameter of the sfe model");
-      refuse_if_given(*app, "--K", "K is a parameter of the sfe model");
+      refuse_if_given(*app, "--j", "J is a parameter of the sfe model");
+      refuse_if_given(*app, "--k", "K is a parameter of the sfe model");
       break;
     case ContactType::sfe:
-      refuse_if_given(*app, "--edges", "the sfe model's primitives are set by --J and --K");
+      refuse_if_given(*app, "--edges", "the sfe model's primitives are set by --j and --k");
       break;
   }
 }
@@ -184,7 +184,7 @@ void name_option_types(CLI::App& app) {
       {"mu", "NUMBER"}, {"mu-torsion", "NUMBER"}, {"alpha", "NUMBER"}, {"qr", "NUMBER"}, {"kappa", "NUMBER"},
       {"normal-uncertainty", "DEGREES"}, {"position-uncertainty", "NUMBER"}, {"rho", "NUMBER|auto"},
       {"azim", "DEGREES"}, {"elev", "DEGREES"}, {"time-budget", "SECONDS"},
-      {"J", "INT"}, {"K", "INT"}, {"best", "INT"}, {"fingers", "INT"}, {"iterations", "INT"}, {"min-spacing", "INT"},
+      {"j", "INT"}, {"k", "INT"}, {"best", "INT"}, {"fingers", "INT"}, {"iterations", "INT"}, {"min-spacing", "INT"},
       {"move-radius", "INT"}, {"neighbours", "INT"}, {"restarts", "INT"}, {"seed", "INT"}, {"threads", "INT"},
       {"edges", "INT"},
       {"contacts", "LIST"}, {"initial", "LIST"}, {"center", "X,Y,Z"}, {"size", "WxH"}, {"title", "WORDS"},

@@ -208,7 +208,7 @@ void register_quality(CLI::App& app, int& result) {
       "  certgrasp quality --mesh data/box.off --contacts 59,1151,1022 --mu 1/5 --edges 4 --linearisation sandwich\n"
       "  certgrasp quality --mesh data/box.off --contacts 2140,2212,2408,2646 --mu 1/2 --normal-uncertainty 10\n"
       "  certgrasp quality --mesh data/box.off --contacts 2140,2212,2408,2646 --model sfe --mu 0.3 \\\n"
-      "      --mu-torsion 0.1 --J 8 --K 3 --rho auto --dump-wrenches w.txt");
+      "      --mu-torsion 0.1 --j 8 --k 3 --rho auto --dump-wrenches w.txt");
   opts->model.add_to(*sub, false);
   sub->add_option("--wrenches", opts->wrenches, "wrench file: six numbers per line, '#' comments");
   sub->add_option("--contacts", opts->contacts, "contact point indices i,j,k,... (0-based)");

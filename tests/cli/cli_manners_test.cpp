@@ -122,6 +122,7 @@ TEST_F(CliManners, OptionNamesAreLowerCaseWithHyphens) {
       EXPECT_TRUE(names.count("--mu")) << sub;
     }
     if (sub == "quality" || sub == "icr") EXPECT_TRUE(names.count("--contacts")) << sub;
+    if (sub != "render") EXPECT_TRUE(names.count("--j") && names.count("--k")) << sub << ": lower-case --j/--k";
     if (sub != "quality") EXPECT_NE(options.find("-q,--quiet"), std::string::npos) << sub;
   }
 }

@@ -56,9 +56,9 @@ TEST_F(UserErrorCli, ModelOptionsThatTheModelDoesNotUseAreRefused) {
                              : sub == "icr" ? "icr " + kBoxGrasp + " --mu 1/2 --alpha 1/2 --out -"
                                             : "quality " + kBoxGrasp + " --mu 1/2";
     expect_refused(base + " --mu-torsion 1/10", 1, "--mu-torsion does not apply: the hard model has no torsional");
-    expect_refused(base + " --model hard --J 8", 1, "--J does not apply");
-    expect_refused(base + " --K 3", 1, "--K does not apply");
-    expect_refused(base + " --model sfl --mu-torsion 1/10 --K 2", 1, "--K does not apply");
+    expect_refused(base + " --model hard --J 8", 1, "--j does not apply");
+    expect_refused(base + " --K 3", 1, "--k does not apply");
+    expect_refused(base + " --model sfl --mu-torsion 1/10 --K 2", 1, "--k does not apply");
     expect_refused(base + " --model sfe --mu-torsion 1/10 --edges 8", 1, "--edges does not apply");
     expect_refused(base + " --model sfe --mu-torsion 1/10 -m 8", 1, "--edges does not apply");
     // Also when the value given is the default: the user asked for something that is not done.
@@ -81,12 +81,15 @@ TEST_F(UserErrorCli, ModelOptionsAreAcceptedWhereTheyApply) {
 
 TEST_F(UserErrorCli, GraspOptionsWithAWrenchFileAreRefused) {
   const std::string base = "quality --wrenches data/cross_polytope.txt";
-  for (const std::string opt : {"--mu 1/2", "--model hard", "--edges 8", "--mu-torsion 1/10", "--J 8", "--K 3",
+  for (const std::string opt : {"--mu 1/2", "--model hard", "--edges 8", "--mu-torsion 1/10", "--j 8", "--k 3",
                                 "--linearisation outer", "--rho 2", "--center 0,0,0", "--points vertices",
                                 "--neighbours 4", "--cloud-normals inward", "--contacts 1,2,3", "--kappa 1",
                                 "--normal-uncertainty 5"})
     expect_refused(base + " " + opt, 1,
                    opt.substr(0, opt.find(' ')) + " does not apply: it describes a grasp on an object");
+  // The paper's names --J and --K are aliases of --j and --k: refused alike, by the canonical name.
+  expect_refused(base + " --J 8", 1, "--j does not apply: it describes a grasp on an object");
+  expect_refused(base + " --K 3", 1, "--k does not apply: it describes a grasp on an object");
   const CliRun r = cli(base + " --arith exact --cross-check --json");
   EXPECT_EQ(r.code, 0) << r.err;
 }
