@@ -563,6 +563,32 @@ cg::GraspQualitySettings quality_settings(const cg::ContactModel& model, const s
   return settings;
 }
 
+/// An (n, 3) numeric array as exact rationals: floats read exactly as the doubles they hold,
+/// integers exactly; anything else (objects, complex) is refused.
+std::vector<cg::Vec3<Exact>> exact_rows3(const py::object& values, const std::string& field) {
+  const py::array a = py::module_::import("numpy").attr("asarray")(values);
+  if (a.ndim() != 2 || a.shape(1) != 3)
+    throw cg::InputError(field, std::to_string(a.ndim()) + " dimensions", "expected an (n, 3) array");
+  const char kind = a.dtype().kind();
+  std::vector<cg::Vec3<Exact>> out(static_cast<std::size_t>(a.shape(0)));
+  if (kind == 'f') {
+    const auto v = py::array_t<double, py::array::c_style | py::array::forcecast>(a).unchecked<2>();
+    for (py::ssize_t r = 0; r < v.shape(0); ++r)
+      for (int k = 0; k < 3; ++k) {
+        if (!std::isfinite(v(r, k)))
+          throw cg::InputError(field, std::to_string(v(r, k)), "row " + std::to_string(r) + ": not a finite number");
+        out[static_cast<std::size_t>(r)][k] = Exact(v(r, k));
+      }
+  } else if (kind == 'i' || kind == 'u') {
+    const auto v = py::array_t<long long, py::array::c_style | py::array::forcecast>(a).unchecked<2>();
+    for (py::ssize_t r = 0; r < v.shape(0); ++r)
+      for (int k = 0; k < 3; ++k) out[static_cast<std::size_t>(r)][k] = Exact(mpz_class(std::to_string(v(r, k))));
+  } else {
+    throw cg::InputError(field, std::string("dtype kind '") + kind + "'", "expected numbers (float or int)");
+  }
+  return out;
+}
+
 /// The rows of a batch call, handed to Python as numpy arrays.
 struct QualityBatch {
   std::vector<cg::QualityRow> rows;
@@ -1313,6 +1339,41 @@ PYBIND11_MODULE(_certgrasp, m) {
                              "list of the exact Q^2 (Fraction) when asked for with exact_values=True, else None")
       .def_property_readonly("errors", &QualityBatch::errors,
                              "{row: message} for the rows that could not be decided (float hull failure, ...)");
+  m.def(
+      "contact_quality",
+      [](py::object points, py::object normals, const cg::ContactModel& model, const std::string& arith,
+         py::object center, py::object rho, const std::string& normals_point, const std::string& linearisation,
+         py::object kappa, py::object normal_uncertainty, py::object progress) {
+        const std::vector<cg::Vec3<Exact>> p = exact_rows3(points, "points");
+        std::vector<cg::Vec3<Exact>> n = exact_rows3(normals, "normals");
+        if (p.size() != n.size())
+          throw cg::InputError("normals", std::to_string(n.size()) + " rows",
+                               "one normal per point is needed (" + std::to_string(p.size()) + " points)");
+        if (normals_point != "inward" && normals_point != "outward")
+          throw cg::InputError("normals_point", normals_point, "expected 'inward' or 'outward'");
+        std::vector<cg::Contact<Exact>> contacts;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+          if (normals_point == "outward")
+            for (auto& x : n[i]) x = -x;
+          contacts.push_back({p[i], n[i]});
+        }
+        cg::TorqueFrame<Exact> frame{to_exact_vec3(center, "center"), to_exact(rho, "rho")};
+        const cg::GraspQualitySettings settings =
+            quality_settings(model, arith, linearisation, kappa, normal_uncertainty);
+        return Quality(Quality::Grasp{
+            interruptible([&](const cg::RunControl& control) {
+              return cg::contact_quality(contacts, frame, settings, control);
+            }, progress),
+            settings.uncertainty.friction_changes()});
+      },
+      py::arg("points"), py::arg("normals"), py::arg("model"), py::arg("arith") = "filtered", py::kw_only(),
+      py::arg("center") = py::make_tuple(0, 0, 0), py::arg("rho") = 1, py::arg("normals_point") = "inward",
+      py::arg("linearisation") = "", py::arg("kappa") = 1, py::arg("normal_uncertainty") = 0,
+      py::arg("progress") = py::none(),
+      "Quality of a grasp given as contact points and normals, (n, 3) arrays read exactly (each double is "
+      "the rational it holds), without an object (Dex-Net's convention): torques about `center` scaled by "
+      "`rho` (paper eq. 2; pass obj.center and obj.rho to match an object), normals inward unless "
+      "normals_point='outward'. Otherwise as grasp_quality.");
   m.def(
       "grasp_quality_batch",
       [](const cg::GraspObject& object, py::object contacts, const cg::ContactModel& model, const std::string& arith,

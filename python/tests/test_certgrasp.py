@@ -270,6 +270,34 @@ class GraspTest(unittest.TestCase):
         self.assertEqual(obj.num_points, 2000)
 
 
+class ContactQualityTest(unittest.TestCase):
+    """contact_quality: a grasp as points and normals, without indices (Dex-Net's convention)."""
+
+    def test_points_and_normals(self):
+        obj = Box.obj()
+        model = certgrasp.hard_finger(mu="1/2", edges=8)
+        P = np.array([obj.points[i] for i in GRASP])
+        N = np.array([obj.normals[i] for i in GRASP])
+        frame = dict(center=obj.center, rho=obj.rho)
+        # Float mode: the same doubles as the object's float points, so the same answer exactly.
+        a = certgrasp.grasp_quality(obj, GRASP, model, "float")
+        b = certgrasp.contact_quality(P, N, model, "float", **frame)
+        self.assertEqual((b.status, b.quality), (a.status, a.quality))
+        # Certified: the rounded points are another grasp, but as close: the same status.
+        c = certgrasp.contact_quality(P, N, model, **frame)
+        self.assertEqual(c.status, certgrasp.grasp_quality(obj, GRASP, model).status)
+        self.assertEqual(c.certifies, "force_closure")
+        self.assertIsInstance(c.quality_squared, Fraction)
+        d = certgrasp.contact_quality(P, -3 * N, model, normals_point="outward", **frame)
+        self.assertEqual(d.quality_squared, c.quality_squared)
+        for bad in (dict(points=P[:, :2], normals=N), dict(points=P, normals=N[:3]),
+                    dict(points=P.astype(object), normals=N), dict(points=P, normals=0 * N)):
+            with self.assertRaises(ValueError):
+                certgrasp.contact_quality(bad["points"], bad["normals"], model, **frame)
+        with self.assertRaises(ValueError):
+            certgrasp.contact_quality(P, N, model, normals_point="sideways", **frame)
+
+
 class BatchTest(unittest.TestCase):
     """grasp_quality_batch / wrench_quality_batch: numpy columns equal to the single calls."""
 

@@ -27,24 +27,54 @@ double QualitySide::quality() const { return exact_wrenches.size() > 0 ? exact.q
 
 namespace {
 
-QualitySide evaluate_side(const GraspObject& object, const std::vector<int>& contacts, const ContactModel& model,
-                          Arithmetic mode, FilterStats& stats, const RunControl& control) {
+/// The contacts of a grasp on an object, in the number type a side needs.
+struct ObjectContacts {
+  const GraspObject& object;
+  const std::vector<int>& indices;
+  template <class T>
+  std::vector<Contact<T>> contacts() const { return object.contacts<T>(indices); }
+  template <class T>
+  TorqueFrame<T> frame() const { return object.torque_frame<T>(); }
+};
+
+/// Contacts given as exact points and normals; float mode rounds them.
+struct GivenContacts {
+  const std::vector<Contact<Exact>>& exact;
+  const TorqueFrame<Exact>& exact_frame;
+  template <class T>
+  std::vector<Contact<T>> contacts() const {
+    if constexpr (is_exact_v<T>) {
+      return exact;
+    } else {
+      std::vector<Contact<T>> out;
+      for (const auto& c : exact) out.push_back({vec3_from_exact<T>(c.point), vec3_from_exact<T>(c.normal)});
+      return out;
+    }
+  }
+  template <class T>
+  TorqueFrame<T> frame() const {
+    return {vec3_from_exact<T>(exact_frame.center), from_exact<T>(exact_frame.rho)};
+  }
+};
+
+template <class Source>
+QualitySide evaluate_side(const Source& grasp, const ContactModel& model, Arithmetic mode, FilterStats& stats,
+                          const RunControl& control) {
   QualitySide side{model, {}, {}, {}, {}, {}};
   if (is_certified(mode)) {
     side.exact_wrenches =
-        primitive_wrenches(object.contacts<Exact>(contacts), model, object.torque_frame<Exact>(), &side.generator);
+        primitive_wrenches(grasp.template contacts<Exact>(), model, grasp.template frame<Exact>(), &side.generator);
     side.exact = certified_closure(side.exact_wrenches, mode, &stats, control);
   } else {
-    side.float_wrenches = primitive_wrenches(object.contacts<Float>(contacts), model, object.torque_frame<Float>());
+    side.float_wrenches =
+        primitive_wrenches(grasp.template contacts<Float>(), model, grasp.template frame<Float>());
     side.floating = evaluate_closure(convex_hull(side.float_wrenches.wrenches, control));
   }
   return side;
 }
 
-}  // namespace
-
-GraspQuality grasp_quality(const GraspObject& object, const std::vector<int>& contacts,
-                           const GraspQualitySettings& s, const RunControl& control) {
+template <class Source>
+GraspQuality quality_of(const Source& grasp, const GraspQualitySettings& s, const RunControl& control) {
   s.uncertainty.validate();
   if (sgn(s.uncertainty.dp) != 0)
     throw InputError("position-uncertainty", to_string(s.uncertainty.dp),
@@ -62,11 +92,11 @@ GraspQuality grasp_quality(const GraspObject& object, const std::vector<int>& co
     if (!m)
       throw GeometryError("the normal uncertainty of " + to_string(s.uncertainty.theta_degrees) +
                           " degrees leaves no friction (theta >= atan(mu / kappa)): nothing is certified");
-    out.inner = evaluate_side(object, contacts, *m, s.arithmetic, out.filter, control);
+    out.inner = evaluate_side(grasp, *m, s.arithmetic, out.filter, control);
   }
   if (want_outer)
-    out.outer = evaluate_side(object, contacts, s.model.with_linearisation(Linearisation::outer), s.arithmetic,
-                              out.filter, control);
+    out.outer = evaluate_side(grasp, s.model.with_linearisation(Linearisation::outer), s.arithmetic, out.filter,
+                              control);
 
   // Whichever side decides (both cannot: that would contradict Q_inner <= Q_outer).
   const Certifies by_inner =
@@ -88,6 +118,23 @@ GraspQuality grasp_quality(const GraspObject& object, const std::vector<int>& co
     out.quality_upper = out.outer->quality();
   }
   return out;
+}
+
+}  // namespace
+
+GraspQuality grasp_quality(const GraspObject& object, const std::vector<int>& contacts,
+                           const GraspQualitySettings& settings, const RunControl& control) {
+  return quality_of(ObjectContacts{object, contacts}, settings, control);
+}
+
+GraspQuality contact_quality(const std::vector<Contact<Exact>>& contacts, const TorqueFrame<Exact>& frame,
+                             const GraspQualitySettings& settings, const RunControl& control) {
+  if (contacts.empty()) throw InputError("contacts", "", "a grasp needs at least one contact");
+  for (std::size_t i = 0; i < contacts.size(); ++i)
+    if (is_zero(contacts[i].normal))
+      throw InputError("normals", std::to_string(i), "contact " + std::to_string(i) + " has a zero normal");
+  if (sgn(frame.rho) <= 0) throw InputError("rho", to_string(frame.rho), "must be > 0");
+  return quality_of(GivenContacts{contacts, frame}, settings, control);
 }
 
 ClosureStatus WrenchSetQuality::status() const { return is_certified(arithmetic) ? exact.status : floating.status; }

@@ -174,5 +174,50 @@ TEST(GraspQuality, NormalUncertaintyScalesTheMinimalModel) {
             used.force_scale() * used.force_scale() * plain.inner->exact.quality_squared);
 }
 
+// contact_quality: the grasp given as points and normals (the object's exact contacts and frame)
+// answers what grasp_quality answers for the indices, in every mode and linearisation; float
+// mode rounds the exact contacts itself (the object keeps its own rounded points), so there the
+// status agrees and Q to 1e-12.
+TEST(ContactQuality, PointsAndNormalsAnswerWhatTheIndicesAnswer) {
+  const GraspObject& object = ellipsoid();
+  const ContactModel model = ContactModel::hard(rat(1, 2), 6);
+  const std::vector<int> grasp = icr_test::find_start_grasp(object, model, 4);
+  ASSERT_FALSE(grasp.empty());
+  const std::vector<Contact<Exact>> contacts = object.contacts<Exact>(grasp);
+  for (const QualityLinearisation lin :
+       {QualityLinearisation::inner, QualityLinearisation::outer, QualityLinearisation::sandwich}) {
+    for (const Arithmetic mode : {Arithmetic::filtered, Arithmetic::exact, Arithmetic::floating}) {
+      const GraspQualitySettings settings{model, lin, {}, mode};
+      const GraspQuality a = grasp_quality(object, grasp, settings);
+      const GraspQuality b = contact_quality(contacts, object.torque_frame<Exact>(), settings);
+      const std::string where = to_string(lin) + " " + to_string(mode);
+      EXPECT_EQ(b.certifies, a.certifies) << where;
+      const QualitySide& sa = a.inner ? *a.inner : *a.outer;
+      const QualitySide& sb = b.inner ? *b.inner : *b.outer;
+      EXPECT_EQ(sb.status(), sa.status()) << where;
+      if (is_certified(mode)) {
+        EXPECT_EQ(sb.exact.quality_squared, sa.exact.quality_squared) << where;
+        EXPECT_EQ(b.quality_upper_squared, a.quality_upper_squared) << where;
+      } else {
+        EXPECT_NEAR(sb.quality(), sa.quality(), 1e-12 * sa.quality()) << where;
+      }
+    }
+  }
+  const GraspQualitySettings settings{model, QualityLinearisation::inner, {}, Arithmetic::filtered};
+  EXPECT_THROW(contact_quality({}, object.torque_frame<Exact>(), settings), InputError);
+  std::vector<Contact<Exact>> zero = contacts;
+  zero[2].normal = {0, 0, 0};
+  try {
+    contact_quality(zero, object.torque_frame<Exact>(), settings);
+    ADD_FAILURE() << "a zero normal was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "normals");
+    EXPECT_NE(std::string(e.what()).find("contact 2"), std::string::npos) << e.what();
+  }
+  TorqueFrame<Exact> bad = object.torque_frame<Exact>();
+  bad.rho = 0;
+  EXPECT_THROW(contact_quality(contacts, bad, settings), InputError);
+}
+
 }  // namespace
 }  // namespace certgrasp

@@ -102,6 +102,13 @@ struct GraspQuality {
 GraspQuality grasp_quality(const GraspObject& object, const std::vector<int>& contacts,
                            const GraspQualitySettings& settings, const RunControl& control = {});
 
+/// The quality of a grasp given as contact points and inward normals (any positive length; mesh
+/// units), without an object: the Dex-Net convention. Torques are taken about frame.center and
+/// scaled by frame.rho (paper eq. 2); everything else as grasp_quality. Throws InputError for no
+/// contact, a zero normal (naming the contact) or rho <= 0.
+GraspQuality contact_quality(const std::vector<Contact<Exact>>& contacts, const TorqueFrame<Exact>& frame,
+                             const GraspQualitySettings& settings, const RunControl& control = {});
+
 /// The quality of a given wrench set (a wrench file is its own contact model, docs/design.md
 /// section 3): the closure of CH(W) in the exact member (certified modes) or, in float mode, of
 /// the wrenches rounded to double, and what it proves (certifies_wrench_set).
