@@ -37,6 +37,7 @@
 #include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/quality/cross_check.hpp"
 #include "certgrasp/quality/quality_batch.hpp"
+#include "certgrasp/mesh/nearest_point.hpp"
 #include "certgrasp/errors.hpp"
 #include "certgrasp/grasp_object.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
@@ -1339,6 +1340,25 @@ PYBIND11_MODULE(_certgrasp, m) {
                              "list of the exact Q^2 (Fraction) when asked for with exact_values=True, else None")
       .def_property_readonly("errors", &QualityBatch::errors,
                              "{row: message} for the rows that could not be decided (float hull failure, ...)");
+  m.def(
+      "nearest_points",
+      [](const cg::GraspObject& object, py::object points) {
+        const py::array a = py::module_::import("numpy").attr("asarray")(points);
+        const char kind = a.dtype().kind();
+        if (a.ndim() != 2 || a.shape(1) != 3 || (kind != 'f' && kind != 'i' && kind != 'u'))
+          throw cg::InputError("points", std::to_string(a.ndim()) + " dimensions, dtype kind '" + kind + "'",
+                               "expected an (n, 3) array of numbers");
+        const auto v = py::array_t<double, py::array::c_style | py::array::forcecast>(a).unchecked<2>();
+        std::vector<cg::Vec3<double>> queries(static_cast<std::size_t>(v.shape(0)));
+        for (py::ssize_t r = 0; r < v.shape(0); ++r) queries[static_cast<std::size_t>(r)] = {v(r, 0), v(r, 1), v(r, 2)};
+        std::vector<int> out;
+        without_gil([&] { out = cg::nearest_points(object, queries); });
+        return index_array(out);
+      },
+      py::arg("object"), py::arg("points"),
+      "For each row of the (n, 3) array `points` (mesh units), the index of the object's usable contact point "
+      "nearest to it: the closest face for face points, the nearest point for vertices and clouds (in double; a "
+      "helper for choosing indices, the quality of the chosen indices is what is certified).");
   m.def(
       "contact_quality",
       [](py::object points, py::object normals, const cg::ContactModel& model, const std::string& arith,

@@ -297,6 +297,18 @@ class ContactQualityTest(unittest.TestCase):
         with self.assertRaises(ValueError):
             certgrasp.contact_quality(P, N, model, normals_point="sideways", **frame)
 
+    def test_nearest_points_give_indices_for_positions(self):
+        # A face's own centroid is on that face; a point far above the box maps to a top face
+        # (its inward normal points down); bad shapes are refused.
+        obj = Box.obj()
+        idx = certgrasp.nearest_points(obj, obj.points[GRASP])
+        self.assertEqual(list(map(int, idx)), GRASP)
+        self.assertEqual(idx.dtype, np.int64)
+        top = int(certgrasp.nearest_points(obj, [[0.0, 0.0, 10.0]])[0])
+        self.assertLess(obj.normals[top][2], 0)
+        with self.assertRaises(ValueError):
+            certgrasp.nearest_points(obj, [0.0, 0.0, 1.0])
+
 
 class BatchTest(unittest.TestCase):
     """grasp_quality_batch / wrench_quality_batch: numpy columns equal to the single calls."""
