@@ -1081,6 +1081,25 @@ PYBIND11_MODULE(_certgrasp, m) {
       py::arg("vertices"), py::arg("faces"), py::kw_only(), py::arg("points") = "faces", py::arg("center") = py::none(),
       py::arg("rho") = 1, "GraspObject of the mesh (V n x 3 float64, F m x 3 int).");
   m.def(
+      "object_from_mesh",
+      [](py::object mesh, const std::string& points, py::object center, py::object rho) {
+        // trimesh.Trimesh: .vertices / .faces; Open3D's TriangleMesh: .vertices / .triangles.
+        const char* faces = py::hasattr(mesh, "faces") ? "faces" : (py::hasattr(mesh, "triangles") ? "triangles" : nullptr);
+        if (!py::hasattr(mesh, "vertices") || !faces)
+          throw cg::InputError("mesh", py::str(py::type::of(mesh).attr("__name__")).cast<std::string>(),
+                               "expected an object with .vertices and .faces (trimesh) or .triangles (Open3D)");
+        const py::object np = py::module_::import("numpy");
+        const cg::ObjectOptions o = object_options(points, center, rho);
+        return make_object(mesh_from_arrays(np.attr("asarray")(mesh.attr("vertices")),
+                                            np.attr("asarray")(mesh.attr(faces))),
+                           o);
+      },
+      py::arg("mesh"), py::kw_only(), py::arg("points") = "faces", py::arg("center") = py::none(),
+      py::arg("rho") = 1,
+      "GraspObject of any mesh object with .vertices (n x 3) and .faces (m x 3), as trimesh's Trimesh, or "
+      ".triangles, as Open3D's TriangleMesh (read with numpy.asarray); the arrays are read as object_from_arrays "
+      "reads them.");
+  m.def(
       "load_cloud",
       [](const std::string& path, int neighbours, const std::string& normals, py::object center, py::object rho) {
         const cg::PointCloud cloud = without_gil([&] { return cg::read_point_cloud(path); });

@@ -297,6 +297,30 @@ class ContactQualityTest(unittest.TestCase):
         with self.assertRaises(ValueError):
             certgrasp.contact_quality(P, N, model, normals_point="sideways", **frame)
 
+    def test_object_from_any_mesh_object(self):
+        # Duck typing as trimesh (.vertices, .faces) and Open3D (.vertices, .triangles) meshes:
+        # the same object as from the arrays.
+        class Trimesh:
+            pass
+
+        class Open3DMesh:
+            pass
+
+        V = np.array(Box.obj().mesh.vertices)
+        F = np.array(Box.obj().mesh.faces)
+        t, o = Trimesh(), Open3DMesh()
+        t.vertices, t.faces = V, F
+        o.vertices, o.triangles = V.tolist(), F.tolist()
+        ref = certgrasp.object_from_arrays(V, F)
+        model = certgrasp.hard_finger(mu="1/2")
+        for m in (t, o):
+            obj = certgrasp.object_from_mesh(m)
+            self.assertEqual(obj.num_points, ref.num_points)
+            self.assertEqual(certgrasp.grasp_quality(obj, GRASP, model).quality_squared,
+                             certgrasp.grasp_quality(ref, GRASP, model).quality_squared)
+        with self.assertRaises(ValueError):
+            certgrasp.object_from_mesh(object())
+
     def test_nearest_points_give_indices_for_positions(self):
         # A face's own centroid is on that face; a point far above the box maps to a top face
         # (its inward normal points down); bad shapes are refused.
