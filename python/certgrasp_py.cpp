@@ -871,64 +871,6 @@ PYBIND11_MODULE(_certgrasp, m) {
                std::to_string(f.exact_fallbacks) + ", hulls=" + std::to_string(f.hulls) + ", hull_fallbacks=" +
                std::to_string(f.hull_fallbacks) + ")";
       });
-  py::class_<cg::report::ResultFile>(
-      m, "ResultFile", "A RESULT.json of `certgrasp icr` (or the JSON of `certgrasp grasp --json`) read back.")
-      .def_readonly("path", &cg::report::ResultFile::path)
-      .def_readonly("command", &cg::report::ResultFile::command, "'icr' or 'grasp'")
-      .def_readonly("cloud", &cg::report::ResultFile::cloud, "the object is a point cloud")
-      .def_readonly("object_path", &cg::report::ResultFile::object_path, "the mesh or cloud path as written")
-      .def_property_readonly("settings",
-                             [](const cg::report::ResultFile& r) {
-                               return py::module_::import("json").attr("loads")(r.settings.dump());
-                             },
-                             "the options of the computation as written (dict)")
-      .def_readonly("center", &cg::report::ResultFile::center, "reference point (Fractions) or None")
-      .def_readonly("num_points", &cg::report::ResultFile::num_points)
-      .def_readonly("contacts", &cg::report::ResultFile::contacts, "icr: the starting grasp; grasp: the best one")
-      .def_readonly("q_s", &cg::report::ResultFile::q_s)
-      .def_readonly("q_r", &cg::report::ResultFile::q_r)
-      .def_readonly("regions_kind", &cg::report::ResultFile::regions_kind)
-      .def_readonly("certified", &cg::report::ResultFile::certified)
-      .def_readonly("regions", &cg::report::ResultFile::regions, "icr: the certified regions")
-      .def_readonly("nominal_regions", &cg::report::ResultFile::nominal_regions)
-      .def_readonly("maximal_regions", &cg::report::ResultFile::maximal_regions)
-      .def("regions_named", &cg::report::ResultFile::regions_named, py::arg("which"),
-           "the regions of family 'certified', 'nominal' or 'maximal'")
-      .def("resolved_object_path", &cg::report::ResultFile::resolved_object_path)
-      .def(
-          "object",
-          [](const cg::report::ResultFile& r, const std::string& object_file, std::optional<bool> cloud) {
-            return without_gil([&] {
-              return std::make_shared<cg::GraspObject>(object_file.empty() ? r.object()
-                                                                           : r.object(object_file, cloud.value_or(r.cloud)));
-            });
-          },
-          py::arg("object_file") = "", py::arg("cloud") = py::none(),
-          "the GraspObject as the computation built it, checked against the file: from `object_file` (default: the "
-          "path in the file; cloud: read it as a point cloud, default as the result's object)")
-      .def("to_json",
-           [](const cg::report::ResultFile& r) {
-             return py::module_::import("json").attr("loads")(cg::report::to_json(r).dump());
-           },
-           "the fields read, under their names in the result document (dict)")
-      .def("__repr__", [](const cg::report::ResultFile& r) {
-        return "ResultFile(" + r.command + ", " + r.object_path + ", " + std::to_string(r.regions.size()) +
-               " regions)";
-      });
-  m.def("read_result_file", [](const std::string& path) { return without_gil([&] { return cg::report::read_result_file(path); }); },
-        py::arg("path"), "Reads and validates a RESULT.json; raises FileError naming the field.");
-  m.def(
-      "write_region_ply",
-      [](const std::string& path, const cg::GraspObject& object, const std::vector<std::vector<int>>& regions,
-         const std::vector<int>& contacts) {
-        without_gil([&] {
-          cg::report::write_region_ply(path, object, regions, contacts);
-          return 0;
-        });
-      },
-      py::arg("path"), py::arg("object"), py::arg("regions"), py::arg("contacts"),
-      "Writes the object with one colour per region and the contacts dark, as PLY (the file of `icr --ply`).");
-
   // Output files (docs/robustness.md, "Output files").
   m.def("check_output_paths",
         [](const std::vector<std::string>& inputs, const std::vector<std::string>& outputs) {
@@ -1064,6 +1006,63 @@ PYBIND11_MODULE(_certgrasp, m) {
         return "GraspObject(" + std::to_string(o.num_points()) + " " + cg::to_string(o.point_kind()) + " points, rho=" +
                cg::to_string(o.rho()) + ")";
       });
+  py::class_<cg::report::ResultFile>(
+      m, "ResultFile", "A RESULT.json of `certgrasp icr` (or the JSON of `certgrasp grasp --json`) read back.")
+      .def_readonly("path", &cg::report::ResultFile::path)
+      .def_readonly("command", &cg::report::ResultFile::command, "'icr' or 'grasp'")
+      .def_readonly("cloud", &cg::report::ResultFile::cloud, "the object is a point cloud")
+      .def_readonly("object_path", &cg::report::ResultFile::object_path, "the mesh or cloud path as written")
+      .def_property_readonly("settings",
+                             [](const cg::report::ResultFile& r) {
+                               return py::module_::import("json").attr("loads")(r.settings.dump());
+                             },
+                             "the options of the computation as written (dict)")
+      .def_readonly("center", &cg::report::ResultFile::center, "reference point (Fractions) or None")
+      .def_readonly("num_points", &cg::report::ResultFile::num_points)
+      .def_readonly("contacts", &cg::report::ResultFile::contacts, "icr: the starting grasp; grasp: the best one")
+      .def_readonly("q_s", &cg::report::ResultFile::q_s)
+      .def_readonly("q_r", &cg::report::ResultFile::q_r)
+      .def_readonly("regions_kind", &cg::report::ResultFile::regions_kind)
+      .def_readonly("certified", &cg::report::ResultFile::certified)
+      .def_readonly("regions", &cg::report::ResultFile::regions, "icr: the certified regions")
+      .def_readonly("nominal_regions", &cg::report::ResultFile::nominal_regions)
+      .def_readonly("maximal_regions", &cg::report::ResultFile::maximal_regions)
+      .def("regions_named", &cg::report::ResultFile::regions_named, py::arg("which"),
+           "the regions of family 'certified', 'nominal' or 'maximal'")
+      .def("resolved_object_path", &cg::report::ResultFile::resolved_object_path)
+      .def(
+          "object",
+          [](const cg::report::ResultFile& r, const std::string& object_file, std::optional<bool> cloud) {
+            return without_gil([&] {
+              return std::make_shared<cg::GraspObject>(object_file.empty() ? r.object()
+                                                                           : r.object(object_file, cloud.value_or(r.cloud)));
+            });
+          },
+          py::arg("object_file") = "", py::arg("cloud") = py::none(),
+          "the GraspObject as the computation built it, checked against the file: from `object_file` (default: the "
+          "path in the file; cloud: read it as a point cloud, default as the result's object)")
+      .def("to_json",
+           [](const cg::report::ResultFile& r) {
+             return py::module_::import("json").attr("loads")(cg::report::to_json(r).dump());
+           },
+           "the fields read, under their names in the result document (dict)")
+      .def("__repr__", [](const cg::report::ResultFile& r) {
+        return "ResultFile(" + r.command + ", " + r.object_path + ", " + std::to_string(r.regions.size()) +
+               " regions)";
+      });
+  m.def("read_result_file", [](const std::string& path) { return without_gil([&] { return cg::report::read_result_file(path); }); },
+        py::arg("path"), "Reads and validates a RESULT.json; raises FileError naming the field.");
+  m.def(
+      "write_region_ply",
+      [](const std::string& path, const cg::GraspObject& object, const std::vector<std::vector<int>>& regions,
+         const std::vector<int>& contacts) {
+        without_gil([&] {
+          cg::report::write_region_ply(path, object, regions, contacts);
+          return 0;
+        });
+      },
+      py::arg("path"), py::arg("object"), py::arg("regions"), py::arg("contacts"),
+      "Writes the object with one colour per region and the contacts dark, as PLY (the file of `icr --ply`).");
   m.def(
       "load_object",
       [](const std::string& path, const std::string& points, py::object center, py::object rho) {

@@ -334,6 +334,36 @@ class ContactQualityTest(unittest.TestCase):
             certgrasp.nearest_points(obj, [0.0, 0.0, 1.0])
 
 
+class ApiTest(unittest.TestCase):
+    """The package as a Python user inspects it: signatures and docstrings."""
+
+    def test_every_function_has_a_signature(self):
+        import inspect
+        import types
+
+        for name in certgrasp.__all__:
+            if isinstance(getattr(certgrasp._certgrasp, name), types.BuiltinFunctionType):
+                with self.subTest(name=name):
+                    sig = inspect.signature(getattr(certgrasp, name))
+                    self.assertTrue(getattr(certgrasp, name).__doc__)
+                    self.assertIsInstance(sig, inspect.Signature)
+        sig = inspect.signature(certgrasp.grasp_quality_batch)
+        self.assertEqual(list(sig.parameters)[:4], ["object", "contacts", "model", "arith"])
+        self.assertEqual(sig.parameters["arith"].default, "filtered")
+        self.assertEqual(sig.parameters["threads"].kind, inspect.Parameter.KEYWORD_ONLY)
+        self.assertEqual(inspect.signature(certgrasp.contact_quality).parameters["center"].default, (0, 0, 0))
+
+    def test_docstrings_name_python_types_only(self):
+        # A C++ type name (certgrasp::...) in a signature means a binding used a type before its
+        # class was registered.
+        m = certgrasp._certgrasp
+        for name in dir(m):
+            value = getattr(m, name)
+            members = [value] + ([getattr(value, k) for k in dir(value)] if isinstance(value, type) else [])
+            for v in members:
+                self.assertNotIn("::", getattr(v, "__doc__", "") or "", name)
+
+
 class BatchTest(unittest.TestCase):
     """grasp_quality_batch / wrench_quality_batch: numpy columns equal to the single calls."""
 
