@@ -61,6 +61,31 @@ target_compile_definitions(certgrasp_python PRIVATE CERTGRASP_VERSION_STRING="${
 target_link_libraries(certgrasp_python PRIVATE certgrasp)
 install(TARGETS certgrasp_python LIBRARY DESTINATION "${CERTGRASP_PYTHON_INSTALL_DIR}/certgrasp")
 
+# Type stubs (.pyi, with the PEP 561 marker py.typed), made after the module by make_stubs.py
+# (mypy's stubgen, Debian's python3-mypy, plus the keyword-only signatures stubgen cannot read) and
+# shipped next to the sources. Without mypy the package is built without stubs.
+execute_process(COMMAND "${Python_EXECUTABLE}" -c "import mypy.stubgen"
+                RESULT_VARIABLE _certgrasp_no_stubgen OUTPUT_QUIET ERROR_QUIET)
+if(_certgrasp_no_stubgen EQUAL 0)
+  set(_stub_dir "${CMAKE_CURRENT_BINARY_DIR}/stubs")
+  set(_package "${CMAKE_CURRENT_BINARY_DIR}/certgrasp")
+  set(_stubs "${_package}/_certgrasp.pyi" "${_package}/__init__.pyi" "${_package}/render.pyi")
+  add_custom_command(
+    OUTPUT ${_stubs} "${_package}/py.typed"
+    COMMAND "${CMAKE_COMMAND}" -E env PYTHONDONTWRITEBYTECODE=1
+            "${Python_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/make_stubs.py" "${CMAKE_CURRENT_BINARY_DIR}" "${_stub_dir}"
+    COMMAND "${CMAKE_COMMAND}" -E copy "${_stub_dir}/certgrasp/_certgrasp.pyi" "${_stub_dir}/certgrasp/__init__.pyi"
+            "${_stub_dir}/certgrasp/render.pyi" "${_package}/"
+    COMMAND "${CMAKE_COMMAND}" -E touch "${_package}/py.typed"
+    DEPENDS certgrasp_python ${CERTGRASP_PYTHON_SOURCES} "${CMAKE_CURRENT_SOURCE_DIR}/make_stubs.py"
+    COMMENT "Python type stubs (mypy stubgen)"
+    VERBATIM)
+  add_custom_target(certgrasp_python_stubs ALL DEPENDS ${_stubs})
+  install(FILES ${_stubs} "${_package}/py.typed" DESTINATION "${CERTGRASP_PYTHON_INSTALL_DIR}/certgrasp")
+else()
+  message(STATUS "certgrasp: no mypy (Debian python3-mypy): the Python package is built without type stubs")
+endif()
+
 if(CERTGRASP_BUILD_TESTS AND CERTGRASP_SANITIZE)
   message(STATUS "certgrasp: python_bindings test not added in a sanitizer build "
                  "(the interpreter would need the sanitizer runtime preloaded)")

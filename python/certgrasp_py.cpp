@@ -1019,12 +1019,12 @@ PYBIND11_MODULE(_certgrasp, m) {
                              "the options of the computation as written (dict)")
       .def_readonly("center", &cg::report::ResultFile::center, "reference point (Fractions) or None")
       .def_readonly("num_points", &cg::report::ResultFile::num_points)
-      .def_readonly("contacts", &cg::report::ResultFile::contacts, "icr: the starting grasp; grasp: the best one")
+      .def_readonly("contacts", &cg::report::ResultFile::contacts, "List[int]: the starting grasp (icr) or the best one (grasp)")
       .def_readonly("q_s", &cg::report::ResultFile::q_s)
       .def_readonly("q_r", &cg::report::ResultFile::q_r)
       .def_readonly("regions_kind", &cg::report::ResultFile::regions_kind)
       .def_readonly("certified", &cg::report::ResultFile::certified)
-      .def_readonly("regions", &cg::report::ResultFile::regions, "icr: the certified regions")
+      .def_readonly("regions", &cg::report::ResultFile::regions, "List[List[int]]: the certified regions (icr)")
       .def_readonly("nominal_regions", &cg::report::ResultFile::nominal_regions)
       .def_readonly("maximal_regions", &cg::report::ResultFile::maximal_regions)
       .def("regions_named", &cg::report::ResultFile::regions_named, py::arg("which"),
@@ -1269,22 +1269,22 @@ PYBIND11_MODULE(_certgrasp, m) {
       .def_property_readonly("facets", &Quality::facets, "number of hull facets")
       .def_property_readonly("wrenches", &Quality::wrenches, "number of wrenches")
       .def_property_readonly("mu_effective", &Quality::mu_effective,
-                             "grasps: the friction radius actually used (Fraction)")
+                             "Optional[fractions.Fraction]: the friction radius actually used (grasps)")
       .def_property_readonly("certifies", &Quality::certifies,
-                             "what is proven about the true grasp: 'force_closure', 'not_force_closure' or 'nothing'")
-      .def_property_readonly("linearisation", &Quality::linearisation, "grasps: 'inner', 'outer' or 'sandwich'")
+                             "str: what is proven about the true grasp, 'force_closure', 'not_force_closure' or 'nothing'")
+      .def_property_readonly("linearisation", &Quality::linearisation, "str: 'inner', 'outer' or 'sandwich' (grasps; '' otherwise)")
       .def_property_readonly("quality_lower", &Quality::quality_lower,
-                             "sandwich: Q_inner <= Q_true (float), else None")
+                             "Optional[float]: Q_inner <= Q_true (sandwich), else None")
       .def_property_readonly("quality_upper", &Quality::quality_upper,
-                             "sandwich: Q_true <= Q_outer (float), else None")
+                             "Optional[float]: Q_true <= Q_outer (sandwich), else None")
       .def_property_readonly("quality_lower_squared", &Quality::quality_lower_squared,
-                             "sandwich: Q_inner^2 (Fraction)")
+                             "Optional[fractions.Fraction]: Q_inner^2 (sandwich), else None")
       .def_property_readonly("quality_upper_squared", &Quality::quality_upper_squared,
-                             "sandwich: Q_outer^2 (Fraction)")
+                             "Optional[fractions.Fraction]: Q_outer^2 (sandwich), else None")
       .def_property_readonly("force_scale", &Quality::force_scale,
-                             "under uncertainty: the scale s of the certified minimal primitives (Fraction)")
+                             "Optional[fractions.Fraction]: under uncertainty, the scale s of the certified minimal primitives")
       .def_property_readonly("torsion_dropped", &Quality::torsion_dropped,
-                             "under normal uncertainty, soft fingers: only the force primitives were used")
+                             "bool: under normal uncertainty with soft fingers, only the force primitives were used")
       .def("__bool__", &Quality::force_closure)
       .def("__repr__", [](const Quality& q) {
         return repr_fields("Quality", std::vector<std::pair<std::string, py::object>>{
@@ -1334,26 +1334,26 @@ PYBIND11_MODULE(_certgrasp, m) {
       .def("__len__", [](const QualityBatch& b) { return b.rows.size(); })
       .def_property_readonly("arithmetic", [](const QualityBatch& b) { return cg::to_string(b.arith); })
       .def_property_readonly("status", &QualityBatch::status,
-                             "int8 codes: index in status_names, -1 for a row in `errors`")
+                             "numpy.ndarray: int8 codes, the index in status_names, -1 for a row in `errors`")
       .def_property_readonly_static("status_names", [](py::object) { return enum_names<cg::ClosureStatus>(); })
-      .def_property_readonly("force_closure", &QualityBatch::force_closure, "bool: status is interior")
+      .def_property_readonly("force_closure", &QualityBatch::force_closure, "numpy.ndarray: bool, status is interior")
       .def_property_readonly("certifies", &QualityBatch::certifies,
-                             "int8 codes: index in certifies_names (what is proven about the true grasp)")
+                             "numpy.ndarray: int8 codes, the index in certifies_names (what is proven about the true grasp)")
       .def_property_readonly_static("certifies_names", [](py::object) { return enum_names<cg::Certifies>(); })
       .def_property_readonly("quality", [](const QualityBatch& b) {
         return b.column<double>([](const cg::QualityRow& r) { return r.quality; });
-      }, "float64: Q (0 unless interior), correctly rounded in the certified modes")
+      }, "numpy.ndarray: float64, Q (0 unless interior), correctly rounded in the certified modes")
       .def_property_readonly("quality_lower", [](const QualityBatch& b) {
         return b.column<double>([](const cg::QualityRow& r) { return r.quality_lower; });
-      }, "float64: sandwich Q_inner (0 otherwise)")
+      }, "numpy.ndarray: float64, the sandwich's Q_inner (0 otherwise)")
       .def_property_readonly("quality_upper", [](const QualityBatch& b) {
         return b.column<double>([](const cg::QualityRow& r) { return r.quality_upper; });
-      }, "float64: sandwich Q_outer (0 otherwise)")
+      }, "numpy.ndarray: float64, the sandwich's Q_outer (0 otherwise)")
       .def_property_readonly("rank", [](const QualityBatch& b) {
         return b.column<std::int8_t>([](const cg::QualityRow& r) { return static_cast<std::int8_t>(r.rank); });
-      }, "int8: affine rank of the wrenches (-1 for a row in `errors`)")
+      }, "numpy.ndarray: int8, the affine rank of the wrenches (-1 for a row in `errors`)")
       .def_property_readonly("by_intervals", &QualityBatch::by_intervals,
-                             "bool: decided 'outside' by interval enclosures alone, without a hull (filtered mode)")
+                             "numpy.ndarray: bool, decided 'outside' by interval enclosures alone, without a hull (filtered mode)")
       .def_property_readonly("quality_squared", &QualityBatch::quality_squared,
                              "list of the exact Q^2 (Fraction) when asked for with exact_values=True, else None")
       .def_property_readonly("errors", &QualityBatch::errors,
@@ -1483,10 +1483,10 @@ PYBIND11_MODULE(_certgrasp, m) {
           "why not, '' when certified")
       .def_property_readonly(
           "force_scale", [](const RegionFamily& f) { return f.visit([](const auto& r) { return fraction(r.force_scale); }); },
-          "normal uncertainty: scale of the primitives (Fraction)")
+          "Optional[fractions.Fraction]: the scale of the primitives under normal uncertainty")
       .def_property_readonly(
           "torsion_dropped", [](const RegionFamily& f) { return f.visit([](const auto& r) { return r.torsion_dropped; }); },
-          "normal uncertainty, soft fingers: the force primitives only")
+          "bool: under normal uncertainty with soft fingers, the force primitives only")
       .def_property_readonly(
           "mu", [](const RegionFamily& f) { return f.visit([](const auto& r) { return fraction(r.mu); }); },
           "friction coefficient used (Fraction)")
@@ -1516,7 +1516,7 @@ PYBIND11_MODULE(_certgrasp, m) {
           [](const RegionFamily& f) {
             return f.visit([](const auto& r) { return r.zones ? zones_object(*r.zones) : py::object(py::none()); });
           },
-          "per contact: dict(facets=[dict(index, normal, offset)], primitive_zones, zone_primitive, "
+          "list: per contact, dict(facets=[dict(index, normal, offset)], primitive_zones, zone_primitive, "
           "threshold_squared, rule), or None when the start grasp fails under this mu")
       .def("__repr__", [](const RegionFamily& f) {
         return f.visit([](const auto& r) {
@@ -1530,7 +1530,7 @@ PYBIND11_MODULE(_certgrasp, m) {
                              [](const Icr& r) { return std::string(r.result.index() == 0 ? "exact" : "float"); })
       .def_readonly("threads", &Icr::threads, "threads growing the regions (0: all cores)")
       .def_property_readonly("filter", [](const Icr& r) { return r.visit([](const auto& x) { return x.filter; }); },
-                             "filtered mode: the hulls' and the closures' filter counts")
+                             "FilterStats: the hulls' and the closures' filter counts (filtered mode)")
       .def_readonly("contacts", &Icr::contacts)
       .def_property_readonly(
           "start", [](const Icr& r) { return r.visit([&](const auto& x) { return make_quality(x.start, r.start_wrenches); }); },
@@ -1561,7 +1561,7 @@ PYBIND11_MODULE(_certgrasp, m) {
                              [](const Icr& r) { return r.visit([](const auto& x) { return x.certified().kind; }); })
       .def_property_readonly(
           "regions", [](const Icr& r) { return r.visit([](const auto& x) { return index_arrays(x.certified().regions); }); },
-          "the certified regions: minimal under uncertainty, nominal otherwise")
+          "List[numpy.ndarray]: the certified regions, minimal under uncertainty, nominal otherwise")
       .def_property_readonly("nominal_regions",
                              [](const Icr& r) { return r.visit([](const auto& x) { return index_arrays(x.nominal.regions); }); })
       .def_property_readonly("minimal_regions",
@@ -1651,9 +1651,9 @@ PYBIND11_MODULE(_certgrasp, m) {
                              },
                              "best first (by exact Q^2)")
       .def_property_readonly("arithmetic", [](const Synthesis& s) { return cg::to_string(s.certification); },
-                             "engine of the certification: 'filtered' or 'exact'")
+                             "str: the engine of the certification, 'filtered' or 'exact'")
       .def_property_readonly("filter", [](const Synthesis& s) { return s.result.filter; },
-                             "filtered certification: the filter's counts")
+                             "FilterStats: the filter's counts (filtered certification)")
       .def_property_readonly("evaluations", [](const Synthesis& s) { return s.result.evaluations; })
       .def_property_readonly("hull_failures", [](const Synthesis& s) { return s.result.hull_failures; })
       .def_property_readonly("exact_evaluations", [](const Synthesis& s) { return s.result.exact_evaluations; })

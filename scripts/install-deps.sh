@@ -10,6 +10,7 @@ packages=(
   libcdd-dev                                                     # tests: cddlib (GMP rationals) hull oracle
   pybind11-dev python3-dev python3-numpy                         # Python module (python/)
   python3-matplotlib                                             # certgrasp render (PNG pictures)
+  python3-mypy                                                   # Python type stubs (stubgen) and their check
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -353,6 +353,53 @@ class ApiTest(unittest.TestCase):
         self.assertEqual(sig.parameters["threads"].kind, inspect.Parameter.KEYWORD_ONLY)
         self.assertEqual(inspect.signature(certgrasp.contact_quality).parameters["center"].default, (0, 0, 0))
 
+    def test_stubs_cover_every_name_and_type_check(self):
+        # The stubs the build makes (python/make_stubs.py: mypy's stubgen plus the keyword-only
+        # signatures) cover every public name of the extension and every public member of its
+        # classes, and mypy accepts them.
+        import ast
+        import importlib.util
+
+        package = os.path.dirname(certgrasp._certgrasp.__file__)
+        stub = os.path.join(package, "_certgrasp.pyi")
+        if not os.path.exists(stub):
+            if importlib.util.find_spec("mypy") is not None:
+                self.fail("mypy is installed but the build made no stubs: " + stub)
+            self.skipTest("no mypy (Debian python3-mypy): the package was built without stubs")
+        self.assertTrue(os.path.exists(os.path.join(package, "py.typed")))
+        with open(stub) as f:
+            text = f.read()
+        self.assertNotIn("(*args, **kwargs) -> Any", text)
+        top = {}
+        for node in ast.parse(text).body:
+            if isinstance(node, (ast.FunctionDef, ast.ClassDef)):
+                top[node.name] = node
+            elif isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
+                top[node.target.id] = node
+            elif isinstance(node, ast.Assign):
+                top.update({t.id: node for t in node.targets if isinstance(t, ast.Name)})
+        m = certgrasp._certgrasp
+        for name in (n for n in dir(m) if not n.startswith("_")):
+            with self.subTest(name=name):
+                self.assertIn(name, top)
+                value = getattr(m, name)
+                if isinstance(value, type) and isinstance(top[name], ast.ClassDef):
+                    members = set()
+                    for b in top[name].body:
+                        if isinstance(b, (ast.FunctionDef, ast.ClassDef)):
+                            members.add(b.name)
+                        elif isinstance(b, ast.AnnAssign) and isinstance(b.target, ast.Name):
+                            members.add(b.target.id)
+                        elif isinstance(b, ast.Assign):
+                            members |= {t.id for t in b.targets if isinstance(t, ast.Name)}
+                    for member in (k for k in vars(value) if not k.startswith("_")):
+                        self.assertIn(member, members, f"{name}.{member}")
+        from mypy import api
+
+        out, err, code = api.run(["--no-incremental", "--cache-dir=" + os.devnull, os.path.join(package, "_certgrasp.pyi"),
+                                  os.path.join(package, "__init__.pyi"), os.path.join(package, "render.pyi")])
+        self.assertEqual(code, 0, out + err)
+
     def test_docstrings_name_python_types_only(self):
         # A C++ type name (certgrasp::...) in a signature means a binding used a type before its
         # class was registered.
