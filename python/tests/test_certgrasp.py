@@ -691,6 +691,33 @@ class ReadmeExampleTest(unittest.TestCase):
         self.assertEqual(regions_as_lists(env["icr"].regions), cli_icr("--mu", "1/2", "--alpha", "1/2")["regions"])
 
 
+class ReadmeBatchExampleTest(unittest.TestCase):
+    def test_readme_batch_example(self):
+        # The top-level README's batch example, run as written: 10,000 rows, each certified, and
+        # the float mode's extra force-closure grasps are exactly the boundary ones.
+        with open(os.path.join(SOURCE_DIR, "README.md")) as f:
+            blocks = re.findall(r"```python\n(.*?)```", f.read(), re.S)
+        code = next(b for b in blocks if "grasp_quality_batch" in b)
+        cwd = os.getcwd()
+        os.chdir(SOURCE_DIR)
+        try:
+            env = {}
+            exec(code, env)
+        finally:
+            os.chdir(cwd)
+        batch = env["batch"]
+        self.assertEqual(len(batch), 10000)
+        names = certgrasp.QualityBatch.status_names
+        certifies = certgrasp.QualityBatch.certifies_names
+        fc = batch.force_closure
+        self.assertTrue(all(certifies[c] == "force_closure" for c in batch.certifies[fc]))
+        self.assertTrue(all(certifies[c] == "nothing" for c in batch.certifies[~fc]))
+        fb = certgrasp.grasp_quality_batch(env["obj"], env["grasps"], env["model"], "float")
+        extra = fb.force_closure & ~fc
+        self.assertFalse((fc & ~fb.force_closure).any())
+        self.assertTrue(all(names[s] == "boundary" for s in batch.status[extra]))
+
+
 class SynthesisTest(unittest.TestCase):
     def test_synthesize_small(self):
         model = certgrasp.hard_finger(mu="1/2")
