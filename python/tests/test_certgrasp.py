@@ -675,18 +675,29 @@ class UserErrorTest(unittest.TestCase):
             self.assertEqual(os.listdir(d), [])
 
 
+def readme_block(readme, word):
+    """The first ```python block of `readme` (relative to the source) that contains `word`."""
+    with open(os.path.join(SOURCE_DIR, readme)) as f:
+        return next(b for b in re.findall(r"```python\n(.*?)```", f.read(), re.S) if word in b)
+
+
+def run_in_source_dir(code):
+    """Runs `code` from the top-level directory (as the READMEs say); returns its globals."""
+    cwd = os.getcwd()
+    os.chdir(SOURCE_DIR)
+    try:
+        env = {}
+        exec(code, env)
+    finally:
+        os.chdir(cwd)
+    return env
+
+
 class ReadmeExampleTest(unittest.TestCase):
     def test_python_readme_example(self):
-        with open(os.path.join(SOURCE_DIR, "python", "README.md")) as f:
-            code = re.search(r"```python\n(.*?)```", f.read(), re.S).group(1)
+        code = readme_block(os.path.join("python", "README.md"), "")
         self.assertLessEqual(len(code.strip().splitlines()), 5)
-        cwd = os.getcwd()
-        os.chdir(SOURCE_DIR)
-        try:
-            env = {}
-            exec(code, env)
-        finally:
-            os.chdir(cwd)
+        env = run_in_source_dir(code)
         self.assertTrue(env["q"].force_closure)
         self.assertEqual(regions_as_lists(env["icr"].regions), cli_icr("--mu", "1/2", "--alpha", "1/2")["regions"])
 
@@ -695,16 +706,7 @@ class ReadmeBatchExampleTest(unittest.TestCase):
     def test_readme_batch_example(self):
         # The top-level README's batch example, run as written: 10,000 rows, each certified, and
         # the float mode's extra force-closure grasps are exactly the boundary ones.
-        with open(os.path.join(SOURCE_DIR, "README.md")) as f:
-            blocks = re.findall(r"```python\n(.*?)```", f.read(), re.S)
-        code = next(b for b in blocks if "grasp_quality_batch" in b)
-        cwd = os.getcwd()
-        os.chdir(SOURCE_DIR)
-        try:
-            env = {}
-            exec(code, env)
-        finally:
-            os.chdir(cwd)
+        env = run_in_source_dir(readme_block("README.md", "grasp_quality_batch"))
         batch = env["batch"]
         self.assertEqual(len(batch), 10000)
         names = certgrasp.QualityBatch.status_names
