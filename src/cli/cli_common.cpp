@@ -177,6 +177,25 @@ void write_json(const std::string& path, const Json& j) {
   write_file_atomically(path, [&](std::ostream& out) { out << j.dump(2) << '\n'; });
 }
 
+double parse_seconds(const std::string& text) {
+  const Exact q = parse_rational(text, "time-budget");
+  if (sgn(q) < 0) throw InputError("time-budget", text, "must be >= 0 (0 = no limit)");
+  return to_double(q);
+}
+
+void ResultOutput::write(const Json& j) const {
+  if (json)
+    write_json("-", j);
+  else if (!out.empty())
+    write_json(out, j);
+}
+
+void add_result_options(CLI::App& app, ResultOutput& r, const std::string& what) {
+  CLI::Option* json = app.add_flag("--json", r.json, "print " + what + " as one JSON object on stdout");
+  CLI::Option* out = app.add_option("--out", r.out, "write " + what + " as JSON to FILE ('-' for stdout)");
+  json->excludes(out);
+}
+
 void name_option_types(CLI::App& app) {
   static const std::map<std::string, std::string> types = {
       {"mesh", "FILE"}, {"cloud", "FILE"}, {"out", "FILE"}, {"ply", "FILE"}, {"png", "FILE"},

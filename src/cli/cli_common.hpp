@@ -72,8 +72,25 @@ std::vector<int> parse_index_list(const std::string& text, const std::string& fi
 /// The contact indices of a grasp, within the input limits of its hull size (check_grasp_size).
 std::vector<int> parse_contacts(const std::string& text, const ContactModel& model);
 Vec3<Exact> parse_point(const std::string& text, const std::string& field);
+/// A time budget in seconds (exact decimal or p/q, >= 0; 0 = no limit), as a double.
+double parse_seconds(const std::string& text);
 
 /// Writes JSON to `path` atomically (or to stdout when path is "-").
 void write_json(const std::string& path, const Json& j);
+
+/// Where a subcommand's machine result goes, the same for quality, grasp and icr: `--json` prints
+/// it on stdout, `--out FILE` writes it atomically ('-': stdout). They exclude each other.
+struct ResultOutput {
+  bool json = false;
+  std::string out;
+  /// The JSON goes to stdout (then no human summary is printed there).
+  bool to_stdout() const { return json || out == "-"; }
+  bool given() const { return json || !out.empty(); }
+  /// The output file to check against the inputs (check_output_paths); empty for stdout.
+  std::string file() const { return to_stdout() ? "" : out; }
+  void write(const Json& j) const;
+};
+/// Adds --json and --out FILE (excluding each other) to `app`.
+void add_result_options(CLI::App& app, ResultOutput& r, const std::string& what);
 
 }  // namespace certgrasp::cli

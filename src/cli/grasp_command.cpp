@@ -8,6 +8,7 @@
 #include "certgrasp/errors.hpp"
 #include "certgrasp/io/input_limits.hpp"
 #include "certgrasp/synthesis/grasp_search.hpp"
+#include "certgrasp/io/output_path.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 
@@ -28,7 +29,7 @@ struct GraspOptions {
   std::string initial;
   std::string arith = "filtered";
   bool no_verify = false;
-  bool json = false;
+  ResultOutput result;
   bool quiet = false;
 };
 
@@ -39,12 +40,6 @@ std::uint64_t parse_seed(const std::string& text) {
   if (text.empty() || ec != std::errc() || ptr != end)
     throw InputError("seed", text, "must be an integer between 0 and 18446744073709551615");
   return v;
-}
-
-double parse_seconds(const std::string& text) {
-  const Exact q = parse_rational(text, "time-budget");
-  if (sgn(q) < 0) throw InputError("time-budget", text, "must be >= 0 (0 = no limit)");
-  return to_double(q);
 }
 
 std::string status_word(const SynthesizedGrasp& g) {
@@ -58,6 +53,7 @@ int run(const GraspOptions& o) {
   o.model.refuse_options_that_do_not_apply();
   if (parse_int(o.best, "best", 1, 1000000) == 1)
     refuse_if_given(*o.model.app, "--min-spacing", "it is the distance between returned grasps and --best is 1");
+  check_output_paths({o.model.mesh, o.model.cloud}, {o.result.file()});
   const ContactModel model = o.model.contact_model();
   const GraspObject object = o.model.object();
   SynthesisSettings s{.model = model, .fingers = parse_int(o.fingers, "fingers", 2, 1000000)};
@@ -106,9 +102,8 @@ int run(const GraspOptions& o) {
   out["seconds"] = seconds;
   if (!object.notes().empty()) out["notes"] = object.notes();
 
-  if (o.json) {
-    std::cout << out.dump(2) << '\n';
-  } else {
+  o.result.write(out);
+  if (!o.result.to_stdout()) {
     std::cout << "certgrasp grasp: " << s.fingers << " contacts on " << o.model.object_path() << " ("
               << object.num_points() << " " << to_string(object.point_kind())
               << (object.point_kind() == PointKind::cloud ? " points" : "") << "), model " << o.model.model
@@ -174,7 +169,7 @@ void register_grasp(CLI::App& app, int& result) {
                                          "in front) or exact")
       ->capture_default_str();
   sub->add_flag("--no-verify", opts->no_verify, "skip the exact local-optimum check of the result");
-  sub->add_flag("--json", opts->json, "print one JSON object on stdout");
+  add_result_options(*sub, opts->result, "the grasps found");
   sub->add_flag("--quiet,-q", opts->quiet, "no progress on stderr");
   sub->callback([opts, &result]() { result = run(*opts); });
 }

@@ -26,11 +26,12 @@ struct IcrOptions {
   std::string kappa = "1", theta = "0", dp = "0";
   std::string rule = "primitive";
   std::string arith = "filtered";
-  std::string out;
+  ResultOutput result;
   std::string ply;
   std::string fingers = "4";
   std::string seed = "1";
   std::string restarts = "8";
+  std::string time_budget = "0";
   std::string threads = "0";
   bool quiet = false;
 };
@@ -58,6 +59,7 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
     if (is_certified(arith)) ss.certification = arith;
     ss.seed = static_cast<std::uint64_t>(parse_int(o.seed, "seed", 0, 2000000000));
     ss.restarts = parse_int(o.restarts, "restarts", 1, 100000);
+    ss.time_budget_seconds = parse_seconds(o.time_budget);
     const SynthesisResult found = synthesize(object, ss);
     if (found.grasps.empty())
       throw GeometryError("--contacts auto found no force-closure grasp: " + found.message);
@@ -79,7 +81,7 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
   j.update(report::icr_result_json(object, s, r, {setup, total}));
   const RegionSet<T>& cert = r.certified();
   if (!o.ply.empty()) report::write_region_ply(o.ply, object, cert.regions, s.contacts);
-  write_json(o.out, j);
+  o.result.write(j);
   if (!o.quiet) {
     std::cerr << "certgrasp icr: Q_s = " << format_double(r.qs) << ", Q_r = " << format_double(r.qr) << ", "
               << cert.kind << " regions";
@@ -94,12 +96,13 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
 int run(const IcrOptions& o) {
   o.model.refuse_options_that_do_not_apply();
   if (o.contacts != "auto")
-    for (const char* name : {"--fingers", "--seed", "--restarts"})
+    for (const char* name : {"--fingers", "--seed", "--restarts", "--time-budget"})
       refuse_if_given(*o.model.app, name, "it sets the synthesis of the starting grasp, which runs only with "
                                           "--contacts auto");
   if (o.alpha.empty() == o.qr.empty()) throw InputError("icr", "", "give exactly one of --alpha A or --qr Q");
-  if (o.out.empty()) throw InputError("out", "", "--out RESULT.json is required ('-' for stdout)");
-  check_output_paths({o.model.mesh, o.model.cloud}, {o.out == "-" ? "" : o.out, o.ply});
+  if (!o.result.given())
+    throw InputError("out", "", "--out RESULT.json (or --json for stdout) is required");
+  check_output_paths({o.model.mesh, o.model.cloud}, {o.result.file(), o.ply});
   const Arithmetic arith = parse_arithmetic(o.arith);
   return is_certified(arith) ? run_mode<Exact>(o, arith) : run_mode<Float>(o, arith);
 }
@@ -124,6 +127,8 @@ void register_icr(CLI::App& app, int& result) {
   sub->add_option("--seed", opts->seed, "--contacts auto: random seed")->capture_default_str();
   sub->add_option("--restarts", opts->restarts, "--contacts auto: restarts of the local search")
       ->capture_default_str();
+  sub->add_option("--time-budget", opts->time_budget, "--contacts auto: wall-time bound of the search in seconds (0 = none)")
+      ->capture_default_str();
   sub->add_option("--alpha", opts->alpha, "Q_r = alpha Q_s, 0 < alpha <= 1");
   sub->add_option("--qr", opts->qr, "absolute required quality Q_r");
   sub->add_option("--kappa", opts->kappa, "friction uncertainty: mu_min = mu / kappa (eq. 3)")->capture_default_str();
@@ -133,7 +138,7 @@ void register_icr(CLI::App& app, int& result) {
       ->capture_default_str();
   sub->add_option("--rule", opts->rule, "inclusion rule: primitive or paper")->capture_default_str();
   sub->add_option("--arith", opts->arith, "arithmetic: filtered (exact answers, double filter in front), exact or float")->capture_default_str();
-  sub->add_option("--out", opts->out, "RESULT.json ('-' for stdout)")->required();
+  add_result_options(*sub, opts->result, "RESULT.json");
   sub->add_option("--ply", opts->ply, "write the mesh with the regions coloured (PLY)");
   sub->add_option("--threads", opts->threads, "threads growing the regions side by side (0: all cores)")
       ->capture_default_str();

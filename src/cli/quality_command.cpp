@@ -29,7 +29,7 @@ struct QualityOptions {
   std::string arith = "filtered";
   std::string dump;
   std::string kappa = "1", theta = "0";
-  bool json = false;
+  ResultOutput result;
   bool cross = false;
   bool quiet = false;
 };
@@ -100,7 +100,7 @@ int run(const QualityOptions& o) {
                       "it describes a grasp on an object (--mesh or --cloud); a wrench file is its own contact "
                       "model");
   }
-  check_output_paths({o.model.mesh, o.model.cloud, o.wrenches}, {o.dump});
+  check_output_paths({o.model.mesh, o.model.cloud, o.wrenches}, {o.dump, o.result.file()});
   Uncertainty u;
   u.kappa = parse_rational(o.kappa, "kappa");
   u.theta_degrees = parse_rational(o.theta, "normal-uncertainty");
@@ -151,10 +151,8 @@ int run(const QualityOptions& o) {
   }
   if (!notes.empty()) out["notes"] = notes;
 
-  if (o.json) {
-    std::cout << out.dump(2) << '\n';
-    return kOk;
-  }
+  o.result.write(out);
+  if (o.result.to_stdout()) return kOk;
   std::cout << "certgrasp quality (" << to_string(arith) << " arithmetic";
   if (g) std::cout << ", " << to_string(g->linearisation) << " linearisation";
   std::cout << ")\n";
@@ -219,7 +217,7 @@ void register_quality(CLI::App& app, int& result) {
   sub->add_option("--normal-uncertainty", opts->theta,
                   "half-angle theta of the cone of true normals, degrees: certified minimal primitives")
       ->capture_default_str();
-  sub->add_flag("--json", opts->json, "print one JSON object");
+  add_result_options(*sub, opts->result, "the result");
   sub->add_flag("--cross-check", opts->cross, "also run exact and float side by side and report disagreements");
   sub->add_flag("--quiet,-q", opts->quiet, "no progress on stderr (shown on a terminal for runs over a second)");
   sub->callback([opts, &result]() { result = run(*opts); });

@@ -7,8 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -18,6 +21,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using Json = nlohmann::json;
 
 using certgrasp::test_support::CliRun;
 using certgrasp::test_support::python_package_built;
@@ -96,9 +100,48 @@ TEST_F(UserErrorCli, GraspOptionsWithAWrenchFileAreRefused) {
 
 TEST_F(UserErrorCli, SynthesisOptionsNeedContactsAuto) {
   const std::string base = "icr " + kBoxGrasp + " --mu 1/2 --alpha 1/2 --out " + path("r.json");
-  for (const std::string opt : {"--fingers 4", "--seed 3", "--restarts 2"})
+  for (const std::string opt : {"--fingers 4", "--seed 3", "--restarts 2", "--time-budget 5"})
     expect_refused(base + " " + opt, 1, opt.substr(0, opt.find(' ')) + " does not apply: it sets the synthesis");
   EXPECT_FALSE(fs::exists(path("r.json")));
+}
+
+// One convention for machine results (README, "Output"): --json prints the JSON on stdout,
+// --out FILE writes the same JSON atomically ('-' is stdout); they exclude each other; icr needs
+// one of them. The JSON is the same either way (up to the timings).
+TEST_F(UserErrorCli, EverySubcommandWritesItsJsonByJsonOrOut) {
+  // Drops every timing ("timings", "seconds", "seconds_*"), at any depth.
+  std::function<Json(Json)> without_times = [&](Json j) {
+    if (j.is_object()) {
+      Json out = Json::object();
+      for (auto it = j.begin(); it != j.end(); ++it)
+        if (it.key() != "timings" && it.key().rfind("seconds", 0) != 0) out[it.key()] = without_times(it.value());
+      return out;
+    }
+    if (j.is_array())
+      for (auto& x : j) x = without_times(x);
+    return j;
+  };
+  const std::vector<std::string> commands = {
+      "quality " + kBoxGrasp + " --mu 1/2",
+      "grasp --mesh data/box.off --fingers 4 --mu 1/2 --restarts 1 --iterations 3 --no-verify -q "
+      "--initial 2140,2212,2408,2646",
+      "icr " + kBoxGrasp + " --mu 1/2 --alpha 1/2 -q"};
+  for (const std::string& c : commands) {
+    SCOPED_TRACE(c);
+    const CliRun a = cli(c + " --json");
+    ASSERT_EQ(a.code, 0) << a.err;
+    const CliRun b = cli(c + " --out " + path("out.json"));
+    ASSERT_EQ(b.code, 0) << b.err;
+    const Json from_file = Json::parse(certgrasp::test_support::slurp(path("out.json")));
+    EXPECT_TRUE(without_times(from_file) == without_times(Json::parse(a.out)));
+    const CliRun d = cli(c + " --out -");
+    ASSERT_EQ(d.code, 0) << d.err;
+    EXPECT_TRUE(without_times(Json::parse(d.out)) == without_times(Json::parse(a.out)));
+    expect_refused(c + " --json --out " + path("never.json"), 1, "excludes");
+    EXPECT_FALSE(fs::exists(path("never.json")));
+    fs::remove(path("out.json"));
+  }
+  expect_refused("icr " + kBoxGrasp + " --mu 1/2 --alpha 1/2", 2, "--out RESULT.json (or --json for stdout) is required");
 }
 
 TEST_F(UserErrorCli, MinSpacingNeedsMoreThanOneGrasp) {
