@@ -577,7 +577,9 @@ def main(argv=None):
                                 description="draw a RESULT.json (regions in colour, starting contacts marked) "
                                             "into a PNG with matplotlib")
     p.add_argument("result", help="RESULT.json of `certgrasp icr` (or the JSON of `certgrasp grasp --json`)")
-    p.add_argument("--png", required=True, help="output PNG")
+    output = p.add_mutually_exclusive_group(required=True)
+    output.add_argument("--png", help="output PNG")
+    output.add_argument("--out", help="output picture: PNG, PDF or SVG by the file name's extension")
     p.add_argument("--elev", type=float, help="camera elevation of the first view, degrees")
     p.add_argument("--azim", type=float, help="camera azimuth of the first view, degrees")
     p.add_argument("--size", default="800x600", help="WIDTHxHEIGHT in pixels")
@@ -591,6 +593,7 @@ def main(argv=None):
     p.add_argument("--no-legend", action="store_true", help="no legend")
     p.add_argument("--quiet", "-q", action="store_true", help="no summary on stderr")
     args = p.parse_args(argv)
+    target = args.png if args.png is not None else args.out
     try:
         # `certgrasp render` execs this program with these signals blocked: delivered from here on.
         signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM, signal.SIGHUP})
@@ -605,11 +608,11 @@ def main(argv=None):
             # Before any work: the PNG is neither an input nor where no file can be written.
             result = certgrasp.read_result_file(args.result)
             certgrasp.check_output_paths(
-                [args.result, args.mesh or args.cloud or result.resolved_object_path()], [args.png])
+                [args.result, args.mesh or args.cloud or result.resolved_object_path()], [target])
             scene = scene_from_result(result, args.regions, args.mesh, args.cloud)
             views = None if args.views == "auto" else int(args.views)
-            angles = render_scene(scene, args.png, args.elev, args.azim, _parse_size(args.size), args.title,
-                                  not args.no_legend, views, format="png")
+            angles = render_scene(scene, target, args.elev, args.azim, _parse_size(args.size), args.title,
+                                  not args.no_legend, views, format="png" if args.png is not None else None)
         except certgrasp.InternalError as e:
             return _internal_error(e)
         except (certgrasp.Error, SceneError, OSError) as e:
@@ -623,7 +626,7 @@ def main(argv=None):
     if not args.quiet:
         width, height = _parse_size(args.size)
         seen = "".join(f", view --elev {e:g} --azim {a:g}" for e, a in angles)
-        print(f"certgrasp render: wrote {args.png} ({width}x{height} pixels, {len(scene['regions'])} regions, "
+        print(f"certgrasp render: wrote {target} ({width}x{height} pixels, {len(scene['regions'])} regions, "
               f"{len(scene['contacts'])} contacts{seen})", file=sys.stderr)
     return 0
 

@@ -225,6 +225,22 @@ class RenderTest(unittest.TestCase):
         for i, rgb in enumerate(REGION_RGB):
             self.assertGreater(hue_pixels(img, rgb), 0, f"region {i + 1} of one face is hidden")
 
+    def test_out_writes_png_pdf_or_svg_by_extension(self):
+        # `render --out FILE`: the format by the extension; another extension is refused with no
+        # file; --png and --out exclude each other.
+        for name, head in (("out.svg", b"<?xml"), ("out.pdf", b"%PDF"), ("out.png", b"\x89PNG")):
+            p = run("render", self.result, "--out", self.path(name), "--views", "1", "--size", "200x150", "--quiet")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with open(self.path(name), "rb") as f:
+                self.assertEqual(f.read(len(head)), head, name)
+        p = run("render", self.result, "--out", self.path("out.jpg"), "--quiet")
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("format", p.stderr)
+        self.assertFalse(os.path.exists(self.path("out.jpg")))
+        p = run("render", self.result, "--png", self.path("a.png"), "--out", self.path("b.svg"))
+        self.assertEqual(p.returncode, 1, p.stderr)
+        self.assertFalse(os.path.exists(self.path("a.png")) or os.path.exists(self.path("b.svg")))
+
     def test_python_entry_point(self):
         # `python3 -m certgrasp.render` is the program behind `certgrasp render`: same exit codes.
         env = dict(os.environ, PYTHONPATH=PYTHON_DIR)
