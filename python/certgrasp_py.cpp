@@ -448,13 +448,26 @@ class Quality {
   std::string status() const { return with_closure([](const auto& r) { return cg::to_string(r.status); }); }
   /// True only when proven: a grasp follows the CLI's force_closure field (the library's report
   /// rule), a wrench set or a bare closure its own interior status.
-  bool force_closure() const {
+  /// The CLI's three-valued force_closure: True (proven), False (proven not), None (neither:
+  /// an inner hull without the origin inside, an outer hull with it).
+  py::object force_closure() const {
     if (const auto* g = std::get_if<Grasp>(&source_)) {
       const cg::GraspQuality& q = g->result;
+      if (q.linearisation == cg::QualityLinearisation::sandwich) {
+        if (q.certifies == cg::Certifies::force_closure) return py::bool_(true);
+        if (q.certifies == cg::Certifies::not_force_closure) return py::bool_(false);
+        return py::none();
+      }
       const auto lin = q.inner ? cg::Linearisation::inner : cg::Linearisation::outer;
-      return cg::report::force_closure_json(main_side(q).status(), lin) == cg::report::Json(true);
+      const cg::report::Json j = cg::report::force_closure_json(main_side(q).status(), lin);
+      return j.is_null() ? py::object(py::none()) : py::object(py::bool_(j.get<bool>()));
     }
-    return with_closure([](const auto& r) { return r.force_closure(); });
+    return py::bool_(with_closure([](const auto& r) { return r.force_closure(); }));
+  }
+  /// True only when force closure is proven (what `if quality:` asks).
+  bool proven_force_closure() const {
+    const py::object f = force_closure();
+    return !f.is_none() && f.cast<bool>();
   }
   int rank() const { return with_closure([](const auto& r) { return r.rank; }); }
   double quality() const { return with_closure([](const auto& r) { return r.quality; }); }
@@ -1255,7 +1268,9 @@ PYBIND11_MODULE(_certgrasp, m) {
   py::class_<Quality>(m, "Quality", "Force-closure status and Ferrari-Canny quality.")
       .def_property_readonly("arithmetic", &Quality::arithmetic, "'exact' or 'float'")
       .def_property_readonly("status", &Quality::status, "'interior', 'boundary', 'outside' or 'degenerate'")
-      .def_property_readonly("force_closure", &Quality::force_closure)
+      .def_property_readonly("force_closure", &Quality::force_closure,
+                             "Optional[bool]: True proven force closure, False proven not, None neither (an inner "
+                             "hull without the origin inside, an outer one with it), as the CLI's JSON says")
       .def_property_readonly("rank", &Quality::rank, "affine rank of the wrenches (0..6, -1 for none)")
       .def_property_readonly("quality", &Quality::quality, "Q as the nearest double")
       .def_property_readonly("quality_squared", &Quality::quality_squared, "Q^2: Fraction (exact) or float")
@@ -1285,11 +1300,11 @@ PYBIND11_MODULE(_certgrasp, m) {
                              "Optional[fractions.Fraction]: under uncertainty, the scale s of the certified minimal primitives")
       .def_property_readonly("torsion_dropped", &Quality::torsion_dropped,
                              "bool: under normal uncertainty with soft fingers, only the force primitives were used")
-      .def("__bool__", &Quality::force_closure)
+      .def("__bool__", &Quality::proven_force_closure)
       .def("__repr__", [](const Quality& q) {
         return repr_fields("Quality", std::vector<std::pair<std::string, py::object>>{
                                           {"status", py::str(q.status())},
-                                          {"force_closure", py::bool_(q.force_closure())},
+                                          {"force_closure", q.force_closure()},
                                           {"certifies", py::str(q.certifies())},
                                           {"rank", py::int_(q.rank())},
                                           {"quality", py::float_(q.quality())},

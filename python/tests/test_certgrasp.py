@@ -411,6 +411,43 @@ class ApiTest(unittest.TestCase):
                 self.assertNotIn("::", getattr(v, "__doc__", "") or "", name)
 
 
+class CliJsonTest(unittest.TestCase):
+    """Every field the quality JSON of the CLI and the Python Quality both have says the same."""
+
+    def assert_same_fields(self, j, q, where):
+        shared = [k for k in j if not k.startswith("_") and hasattr(q, k)]
+        self.assertGreaterEqual(len(shared), 6, where)
+        for k in shared:
+            py = getattr(q, k)
+            cli = j[k]
+            with self.subTest(where=where, field=k):
+                if isinstance(py, Fraction):
+                    self.assertEqual(Fraction(cli), py)
+                elif isinstance(py, float):
+                    self.assertEqual(float(cli), py)
+                else:
+                    self.assertEqual(cli, py)
+
+    def test_quality_fields_agree(self):
+        model = certgrasp.hard_finger(mu="1/2", edges=8)
+        for arith in ("filtered", "exact", "float"):
+            for lin in ("inner", "outer", "sandwich"):
+                if arith == "exact" and lin != "inner":
+                    continue  # the slow all-rational engine once is enough
+                j = json.loads(run_cli("quality", "--mesh", BOX, "--contacts", ",".join(map(str, GRASP)), "--mu",
+                                       "1/2", "--arith", arith, "--linearisation", lin, "--json"))
+                q = certgrasp.grasp_quality(Box.obj(), GRASP, model, arith, linearisation=lin)
+                self.assert_same_fields(j, q, f"{arith} {lin}")
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "w.txt")
+            with open(path, "w") as f:
+                f.writelines(" ".join(str(int(x)) for x in row) + "\n" for row in cross_polytope())
+            for arith in ("filtered", "float"):
+                j = json.loads(run_cli("quality", "--wrenches", path, "--arith", arith, "--json"))
+                q = certgrasp.wrench_quality(cross_polytope(), arith)
+                self.assert_same_fields(j, q, f"wrenches {arith}")
+
+
 class BatchTest(unittest.TestCase):
     """grasp_quality_batch / wrench_quality_batch: numpy columns equal to the single calls."""
 
@@ -433,7 +470,7 @@ class BatchTest(unittest.TestCase):
             for i, g in enumerate(grasps):
                 q = certgrasp.grasp_quality(Box.obj(), [int(x) for x in g], model, arith)
                 self.assertEqual(certgrasp.QualityBatch.status_names[b.status[i]], q.status)
-                self.assertEqual(bool(b.force_closure[i]), q.force_closure)
+                self.assertEqual(bool(b.force_closure[i]), q.force_closure is True)
                 self.assertEqual(certgrasp.QualityBatch.certifies_names[b.certifies[i]], q.certifies)
                 self.assertEqual(float(b.quality[i]), q.quality)
                 if arith == "filtered":
