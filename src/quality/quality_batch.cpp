@@ -16,11 +16,9 @@ namespace certgrasp {
 
 namespace {
 
-/// Runs row(i) for every i < n on `threads` workers (0: all cores) taking rows in order; the
-/// first exception (by row) is rethrown after all workers stop. `control`'s token stops them.
 /// Runs row(i, control) for every i < n on `threads` workers (0: all cores); the rows' hulls poll
 /// the token of `control` but report no progress (several run at once); the stage "grasps"
-/// counts the rows done.
+/// counts the rows done; the exception of the lowest failing row is rethrown (parallel_rows).
 template <class Row>
 void run_rows(std::size_t n, int threads, const RunControl& control, Row&& row) {
   if (threads < 0) throw InputError("threads", std::to_string(threads), "must be >= 0 (0: all cores)");
