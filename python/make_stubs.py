@@ -52,12 +52,18 @@ def names_used(code):
 
 def main():
     build, scratch = sys.argv[1], sys.argv[2]
-    sys.path.insert(0, build)
+    sys.path.insert(0, os.path.abspath(build))
     import certgrasp._certgrasp as module
     from mypy.stubgen import main as stubgen
 
     shutil.rmtree(scratch, ignore_errors=True)
+    os.makedirs(scratch)
+    # stubgen leaves a .mypy_cache in the working directory: run it in the scratch directory
+    # and remove that cache.
+    scratch = os.path.abspath(scratch)
+    os.chdir(scratch)
     stubgen(["-q", "-p", "certgrasp", "-o", scratch])
+    shutil.rmtree(os.path.join(scratch, ".mypy_cache"), ignore_errors=True)
     path = os.path.join(scratch, "certgrasp", "_certgrasp.pyi")
     with open(path) as f:
         lines = f.read().split("\n")
