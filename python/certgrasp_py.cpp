@@ -927,12 +927,16 @@ PYBIND11_MODULE(_certgrasp, m) {
       .def_property_readonly("num_vertices", &cg::Mesh::num_vertices)
       .def_property_readonly("num_faces", &cg::Mesh::num_faces)
       .def_readonly("notes", &cg::Mesh::notes, "repairs done while reading, human readable")
+      .def_readonly("source_faces", &cg::Mesh::source_faces,
+                    "for each face, the index of the file's face it was split from when the file had polygon "
+                    "faces; empty when every face was a triangle")
       .def("__repr__", [](const cg::Mesh& mesh) {
         return "Mesh(" + std::to_string(mesh.num_vertices()) + " vertices, " + std::to_string(mesh.num_faces()) +
                " faces)";
       });
   m.def("read_mesh", [](const std::string& path) { return without_gil([&] { return cg::read_mesh(path); }); },
-        py::arg("path"), "Reads a triangle mesh (.off, .obj, .ply, .stl); raises FileError.");
+        py::arg("path"), "Reads a mesh (.off, .obj, .ply, .stl), polygon faces split into triangles over their own vertices "
+        "(`Mesh.source_faces`); raises FileError.");
   m.def(
       "write_ply",
       [](const std::string& path, const cg::Mesh& mesh, py::object face_colors, py::object vertex_colors) {

@@ -235,6 +235,25 @@ class GraspTest(unittest.TestCase):
         self.assertEqual(obj2.num_points, obj.num_points)
         self.assertGreater(obj2.rho, 0)
 
+    def test_polygon_faces_are_split_and_mapped(self):
+        # A unit cube of six quads: twelve triangles, two per quad, each of its quad's corners.
+        quads = [[0, 3, 2, 1], [4, 5, 6, 7], [0, 1, 5, 4], [1, 2, 6, 5], [2, 3, 7, 6], [3, 0, 4, 7]]
+        corners = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)]
+        text = "OFF\n8 6 0\n" + "".join("%d %d %d\n" % c for c in corners)
+        text += "".join("4 " + " ".join(map(str, q)) + "\n" for q in quads)
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "quads.off")
+            with open(path, "w") as f:
+                f.write(text)
+            mesh = certgrasp.read_mesh(path)
+        self.assertEqual(mesh.num_faces, 12)
+        self.assertEqual(sorted(mesh.source_faces), sorted(list(range(6)) * 2))
+        for tri, src in zip(mesh.faces.tolist(), mesh.source_faces):
+            self.assertTrue(set(tri) <= set(quads[src]))
+        self.assertTrue(any("polygons" in n for n in mesh.notes))
+        obj = certgrasp.GraspObject(mesh)
+        self.assertEqual(obj.center, (Fraction(1, 2),) * 3)
+
     def test_object_accessors(self):
         obj = Box.obj()
         self.assertEqual(obj.point_kind, "faces")

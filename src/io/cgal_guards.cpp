@@ -1,5 +1,6 @@
 #include "io/cgal_guards.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -76,12 +77,12 @@ void check_binary_off(const std::string& name, std::string_view text) {
   if (pos > text.size()) throw FileError(name, 0, "the file ends inside the " + std::to_string(nv) + " vertices");
   for (long long j = 0; j < nf; ++j) {
     long long k = 0;
-    if (!i32(k) || pos + 12 > text.size())
+    if (!i32(k))
       throw FileError(name, 0, "the file ends after " + std::to_string(j) + " of " + std::to_string(nf) + " faces");
-    if (k != 3)
-      throw FileError(name, 0, "face " + std::to_string(j) + " has " + std::to_string(k) +
-                                   " vertices; only triangle meshes are supported");
-    pos += 12;
+    if (k < 3) throw FileError(name, 0, face_size_error(static_cast<std::size_t>(j), static_cast<std::size_t>(std::max(k, 0LL))));
+    if (static_cast<unsigned long long>(k) * 4 > text.size() - pos)
+      throw FileError(name, 0, "the file ends after " + std::to_string(j) + " of " + std::to_string(nf) + " faces");
+    pos += static_cast<std::size_t>(k) * 4;
   }
 }
 

@@ -16,7 +16,7 @@ void MeshScan::fail(int line, std::string why) {
 
 std::string face_size_error(std::size_t face, std::size_t count) {
   return "face " + std::to_string(face) + " has " + std::to_string(count) +
-         " vertices; only triangle meshes are supported";
+         " vertices; a face needs at least 3";
 }
 
 std::string index_error(std::size_t face, long long index, std::size_t nv, bool one_based) {

@@ -22,7 +22,7 @@ struct MeshScan {
   void fail(int line, std::string why);
 };
 
-/// "face j has n vertices; only triangle meshes are supported".
+/// "face j has n vertices; a face needs at least 3".
 std::string face_size_error(std::size_t face, std::size_t count);
 /// "face j uses vertex index i, out of range (...)".
 std::string index_error(std::size_t face, long long index, std::size_t nv, bool one_based);

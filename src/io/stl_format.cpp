@@ -31,7 +31,9 @@ MeshScan scan_stl(std::string_view text) {
             s.fail(l.number, "facet " + std::to_string(s.face_lines.size() - 1) +
                                  ": a vertex needs 3 finite numeric coordinates");
       } else if (w == "endfacet") {
-        if (corners != 3) s.fail(l.number, face_size_error(s.face_lines.size() - 1, corners));
+        if (corners != 3)
+          s.fail(l.number, "facet " + std::to_string(s.face_lines.size() - 1) + " has " + std::to_string(corners) +
+                               " vertices; an STL facet has 3");
         in_facet = false;
       }
     }

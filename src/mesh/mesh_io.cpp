@@ -6,6 +6,7 @@
 #include <CGAL/IO/STL.h>
 #include <CGAL/Simple_cartesian.h>
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <filesystem>
@@ -24,6 +25,7 @@
 #include "io/ply_scan.hpp"
 #include "io/stl_format.hpp"
 #include "io/text_scan.hpp"
+#include "mesh/polygon_triangulation.hpp"
 
 namespace certgrasp {
 
@@ -176,19 +178,38 @@ Mesh read_mesh_bytes(const std::string& name, MeshFormat format, std::string_vie
     mesh.vertices.push_back(v);
   }
   mesh.faces.reserve(polygons.size());
+  std::size_t split = 0, largest = 0;
   for (std::size_t j = 0; j < polygons.size(); ++j) {
     const Polygon& poly = polygons[j];
-    if (poly.size() != 3) reject(false, j, internal::face_size_error(j, poly.size()));
-    std::array<int, 3> f{};
-    for (int k = 0; k < 3; ++k) {
-      if (poly[k] >= points.size()) {
-        // CGAL stores OBJ's 1-based and relative indices 0-based; report the stored value.
-        reject(false, j, internal::index_error(j, static_cast<long long>(poly[k]), points.size(), false));
-      }
-      f[k] = static_cast<int>(poly[k]);
+    if (poly.size() < 3) reject(false, j, internal::face_size_error(j, poly.size()));
+    for (std::size_t index : poly)
+      // CGAL stores OBJ's 1-based and relative indices 0-based; report the stored value.
+      if (index >= points.size()) reject(false, j, internal::index_error(j, static_cast<long long>(index), points.size(), false));
+    if (poly.size() == 3) {
+      mesh.faces.push_back({static_cast<int>(poly[0]), static_cast<int>(poly[1]), static_cast<int>(poly[2])});
+      if (split) mesh.source_faces.push_back(static_cast<int>(j));
+      continue;
     }
-    mesh.faces.push_back(f);
+    const internal::PolygonTriangles t = internal::triangulate_polygon(mesh.vertices, poly);
+    if (!t.refusal.empty())
+      reject(false, j, "face " + std::to_string(j) + " (a polygon of " + std::to_string(poly.size()) +
+                           " vertices) cannot be split into triangles: " + t.refusal);
+    if (split++ == 0)  // the first polygon: the triangles before it come from faces 0, 1, ...
+      for (std::size_t f = 0; f < mesh.faces.size(); ++f) mesh.source_faces.push_back(static_cast<int>(f));
+    largest = std::max(largest, poly.size());
+    for (const auto& tri : t.triangles) {
+      mesh.faces.push_back(tri);
+      mesh.source_faces.push_back(static_cast<int>(j));
+    }
   }
+  if (mesh.faces.size() > static_cast<std::size_t>(INT_MAX) / 3)
+    throw FileError(name, 0, "the mesh is too large (more than 2^31 triangles)");
+  if (split)
+    mesh.notes.push_back(std::string(name_of(format)) + ": " + std::to_string(split) + " of the file's " +
+                         std::to_string(polygons.size()) + " faces are polygons (up to " + std::to_string(largest) +
+                         " vertices), split into " + std::to_string(mesh.faces.size() - (polygons.size() - split)) +
+                         " triangles by CGAL's hole filling over their own vertices (none added); face indices "
+                         "count the " + std::to_string(mesh.faces.size()) + " triangles");
   if (format == MeshFormat::stl)
     mesh.notes.push_back("STL: " + std::to_string(3 * mesh.faces.size()) +
                          " facet corners merged into " + std::to_string(mesh.vertices.size()) +

@@ -286,42 +286,161 @@ TEST_F(MeshIo, UnknownExtension) {
   EXPECT_THROW(read_mesh(write("noext", as_off(reference_cube()))), FileError);
 }
 
-TEST_F(MeshIo, NonTriangleFace) {
-  const std::string off = "OFF\n5 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n3 0 1 4\n4 0 1 2 3\n";
-  try {
-    read_mesh(write("quad.off", off));
-    FAIL() << "no exception";
-  } catch (const FileError& e) {
-    EXPECT_EQ(e.line(), 9);
-    EXPECT_NE(std::string(e.what()).find("face 1 has 4 vertices"), std::string::npos) << e.what();
+// The reference cube with its six faces as quads (each once, outward, in the order of quads[]).
+std::string quad_cube_off(const Soup& s) {
+  std::ostringstream o;
+  o << "OFF\n" << s.v.size() << " 6 0\n";
+  for (const auto& p : s.v) o << num(p[0]) << " " << num(p[1]) << " " << num(p[2]) << "\n";
+  for (std::size_t f = 0; f < s.f.size(); f += 2)
+    o << "4 " << s.f[f][0] << " " << s.f[f][1] << " " << s.f[f][2] << " " << s.f[f + 1][2] << "\n";
+  return o.str();
+}
+
+// Each triangle uses three corners of its source polygon and faces the polygon's way, exactly.
+void expect_triangles_of_polygons(const Mesh& m, const std::vector<std::vector<int>>& polygons) {
+  ASSERT_EQ(m.source_faces.size(), m.faces.size());
+  for (std::size_t f = 0; f < m.faces.size(); ++f) {
+    const std::vector<int>& poly = polygons.at(static_cast<std::size_t>(m.source_faces[f]));
+    std::array<std::size_t, 3> at{};
+    for (int k = 0; k < 3; ++k) {
+      const auto it = std::find(poly.begin(), poly.end(), m.faces[f][k]);
+      ASSERT_NE(it, poly.end()) << "triangle " << f << " uses a vertex outside its polygon";
+      at[k] = static_cast<std::size_t>(it - poly.begin());
+    }
+    // Corner positions in the polygon, rotated to start at the smallest: then increasing.
+    const std::size_t r = static_cast<std::size_t>(std::min_element(at.begin(), at.end()) - at.begin());
+    EXPECT_LT(at[r], at[(r + 1) % 3]) << "triangle " << f << " turns against its polygon";
+    EXPECT_LT(at[(r + 1) % 3], at[(r + 2) % 3]) << "triangle " << f << " turns against its polygon";
   }
-  const std::string obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
-  try {
-    read_mesh(write("quad.obj", obj));
-    FAIL() << "no exception";
-  } catch (const FileError& e) {
-    EXPECT_EQ(e.line(), 5);
-    EXPECT_NE(std::string(e.what()).find("face 0 has 4 vertices"), std::string::npos) << e.what();
+}
+
+TEST_F(MeshIo, PolygonFacesAreSplitIntoTriangles) {
+  const Soup cube = reference_cube();
+  std::vector<std::vector<int>> quads;
+  for (std::size_t f = 0; f < cube.f.size(); f += 2) quads.push_back({cube.f[f][0], cube.f[f][1], cube.f[f][2], cube.f[f + 1][2]});
+  const std::string off = quad_cube_off(cube);
+  std::string obj, ply = "ply\nformat ascii 1.0\nelement vertex 8\nproperty double x\nproperty double y\n"
+                         "property double z\nelement face 6\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const auto& p : cube.v) {
+    obj += "v " + num(p[0]) + " " + num(p[1]) + " " + num(p[2]) + "\n";
+    ply += num(p[0]) + " " + num(p[1]) + " " + num(p[2]) + "\n";
   }
-  const std::string ply =
-      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
-      "element face 2\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n"
-      "3 0 1 2\n4 0 1 2 3\n";
-  try {
-    read_mesh(write("quad.ply", ply));
-    FAIL() << "no exception";
-  } catch (const FileError& e) {
-    EXPECT_EQ(e.line(), 15);
-    EXPECT_NE(std::string(e.what()).find("face 1 has 4 vertices"), std::string::npos) << e.what();
+  for (const auto& q : quads) {
+    obj += "f";
+    ply += "4";
+    for (int i : q) {
+      obj += " " + std::to_string(i + 1);
+      ply += " " + std::to_string(i);
+    }
+    obj += "\n";
+    ply += "\n";
   }
+  std::string binary_off = "OFF BINARY\n";
+  auto be32 = [&](std::uint32_t u) {
+    for (int k = 3; k >= 0; --k) binary_off += static_cast<char>((u >> (8 * k)) & 0xff);
+  };
+  be32(8), be32(6), be32(0);
+  for (const auto& p : cube.v)
+    for (double x : p) {
+      const float f = static_cast<float>(x);
+      std::uint32_t u;
+      std::memcpy(&u, &f, 4);
+      be32(u);
+    }
+  for (const auto& q : quads) {
+    be32(4);
+    for (int i : q) be32(static_cast<std::uint32_t>(i));
+  }
+  for (const auto& [name, text] : {std::pair<std::string, std::string>{"quads.off", off}, {"quads.obj", obj},
+                                   {"quads.ply", ply}, {"quads-binary.off", binary_off}}) {
+    SCOPED_TRACE(name);
+    Mesh m = read_mesh(write(name, text));
+    ASSERT_EQ(m.faces.size(), 12u);
+    expect_triangles_of_polygons(m, quads);
+    for (std::size_t f = 0; f < 12; ++f) EXPECT_EQ(m.source_faces[f], static_cast<int>(f / 2));
+    ASSERT_FALSE(m.notes.empty());
+    EXPECT_NE(m.notes.back().find("6 of the file's 6 faces are polygons"), std::string::npos) << m.notes.back();
+    // The closed form: a 2 x 2 x 2 cube, closed and outward.
+    const SolidProperties solid = solid_properties(m);
+    EXPECT_EQ(solid.volume, Exact(8));
+    EXPECT_EQ(solid.centroid, (Vec3<Exact>{Exact(-1, 4), Exact(5, 8), Exact(3, 2)}));
+  }
+  // Triangles and polygons mixed: faces before and after the first polygon keep their sources.
+  const Mesh mixed = read_mesh(write("mixed.off", as_off(Soup{cube.v, {cube.f[0], cube.f[1]}}) + ""));
+  EXPECT_TRUE(mixed.source_faces.empty()) << "a file of triangles only has no source map";
+  std::string tail = "OFF\n8 3 0\n";
+  for (const auto& p : cube.v) tail += num(p[0]) + " " + num(p[1]) + " " + num(p[2]) + "\n";
+  tail += "3 0 1 3\n4 0 2 6 4\n3 4 5 7\n";
+  const Mesh m = read_mesh(write("tail.off", tail));
+  EXPECT_EQ(m.source_faces, (std::vector<int>{0, 1, 1, 2}));
+}
+
+TEST_F(MeshIo, NonConvexPolygonTilesItsArea) {
+  // A planar L (area 3) and a planar comb of 12 corners (area 11 by the shoelace formula, in
+  // z = 0); every triangle must face +z and the areas add up: the polygon is tiled, no fold.
+  const std::vector<std::vector<double>> shapes[2] = {
+      {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}},
+      {{0, 0}, {5, 0}, {5, 3}, {4, 3}, {4, 1}, {3, 1}, {3, 3}, {2, 3}, {2, 1}, {1, 1}, {1, 3}, {0, 3}}};
+  const Exact areas[2] = {Exact(3), Exact(11)};
+  for (int s = 0; s < 2; ++s) {
+    SCOPED_TRACE(s);
+    const auto& xy = shapes[s];
+    std::string off = "OFF\n" + std::to_string(xy.size() + 1) + " " + std::to_string(xy.size() + 1) + " 0\n";
+    for (const auto& p : xy) off += num(p[0]) + " " + num(p[1]) + " 0\n";
+    off += "1 1 1\n" + std::to_string(xy.size());
+    for (std::size_t i = xy.size(); i-- > 0;) off += " " + std::to_string(i);  // bottom: clockwise from above
+    off += "\n";
+    std::vector<std::vector<int>> polygons;
+    polygons.push_back({});
+    for (std::size_t i = xy.size(); i-- > 0;) polygons[0].push_back(static_cast<int>(i));
+    for (std::size_t i = 0; i < xy.size(); ++i) {
+      const std::size_t j = (i + 1) % xy.size();
+      off += "3 " + std::to_string(i) + " " + std::to_string(j) + " " + std::to_string(xy.size()) + "\n";
+      polygons.push_back({static_cast<int>(i), static_cast<int>(j), static_cast<int>(xy.size())});
+    }
+    const Mesh m = read_mesh(write("lshape.off", off));
+    ASSERT_EQ(m.faces.size(), 2 * xy.size() - 2);
+    expect_triangles_of_polygons(m, polygons);
+    Exact area = 0;
+    for (std::size_t f = 0; f < m.faces.size(); ++f) {
+      if (m.source_faces[f] != 0) continue;
+      const auto& a = m.vertices[m.faces[f][0]];
+      const auto& b = m.vertices[m.faces[f][1]];
+      const auto& c = m.vertices[m.faces[f][2]];
+      // Seen from above the bottom turns clockwise: each triangle's z-area is negative.
+      const Exact z = (Exact(b[0]) - a[0]) * (Exact(c[1]) - a[1]) - (Exact(b[1]) - a[1]) * (Exact(c[0]) - a[0]);
+      EXPECT_LT(z, 0) << "triangle " << f << " folds over";
+      area -= z / 2;
+    }
+    EXPECT_EQ(area, areas[s]);
+    EXPECT_NO_THROW(solid_properties(m));
+  }
+}
+
+TEST_F(MeshIo, FacesThatCannotBeTrianglesAreRefused) {
+  auto refused = [&](const std::string& file, const std::string& text, int line, const std::string& why) {
+    SCOPED_TRACE(file);
+    try {
+      read_mesh(write(file, text));
+      ADD_FAILURE() << "no exception";
+    } catch (const FileError& e) {
+      EXPECT_EQ(e.line(), line);
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  const std::string v5 = "OFF\n5 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n3 0 1 4\n";
+  refused("two.off", v5 + "2 0 1\n", 9, "face 1 has 2 vertices; a face needs at least 3");
+  refused("repeat.off", v5 + "4 0 1 2 1\n", 9, "face 1 (a polygon of 4 vertices) cannot be split into triangles: it lists a vertex twice");
+  refused("line.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 0\n4 0 1 2 3\n", 7, "cannot be split into triangles");
+  refused("bowtie.off", v5 + "4 0 1 3 2\n", 9, "cannot be split into triangles");
+  refused("two.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2\n", 4, "face 0 has 2 vertices");
+  refused("two.ply",
+          "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+          "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n1 1 0\n2 0 1\n",
+          13, "face 0 has 2 vertices");
   std::string stl = as_stl_ascii(reference_cube());
   stl.insert(stl.find("    endloop"), "      vertex 9 9 9\n");
-  try {
-    read_mesh(write("quad.stl", stl));
-    FAIL() << "no exception";
-  } catch (const FileError& e) {
-    EXPECT_NE(std::string(e.what()).find("4 vertices"), std::string::npos) << e.what();
-  }
+  refused("quad.stl", stl, 9, "facet 0 has 4 vertices; an STL facet has 3");
 }
 
 TEST_F(MeshIo, IndexOutOfRange) {
@@ -436,7 +555,7 @@ TEST_F(MeshIo, StreamReadsWhatTheFileReads) {
     EXPECT_EQ(geometry(from_stream), geometry(s));
   }
   const std::vector<std::pair<std::string, std::string>> bad = {
-      {"quad.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n"},
+      {"bowtie.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 3 2\n"},
       {"range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"},
       {"p.ply", "ply\nformat ascii 1.0\nproperty float x\nelement vertex 1\nend_header\n"},
       {"list.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"

@@ -663,9 +663,12 @@ TEST_F(HostileMesh, ShuffledMeshesFromDebian) {
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.json()["notes"].dump().find("face order"), std::string::npos);
   }
+  // Quads: split into triangles on reading; the shuffled orientation is then what is refused.
   const std::string quads = real_mesh("cube4-shuffled.off");
-  EXPECT_THROW(read_mesh(quads), FileError);
-  expect_clear_error(quality_cli(quads, "0"), 2, "only triangle meshes");
+  const Mesh m = read_mesh(quads);
+  EXPECT_EQ(m.source_faces.size(), m.faces.size());
+  EXPECT_GT(mesh_topology(m).inconsistent_edges, 0u);
+  expect_clear_error(quality_cli(quads, "0"), 3, "inconsistently oriented");
 }
 
 }  // namespace

@@ -22,6 +22,9 @@ struct Mesh {
   std::vector<Vec3<double>> vertices;     ///< finite coordinates, one entry per vertex
   std::vector<std::array<int, 3>> faces;  ///< vertex indices, each in [0, vertices.size())
   std::vector<std::string> notes;         ///< repairs done, human readable, in order
+  /// For each face, the index of the file's face it comes from when the file had polygon faces
+  /// (split into triangles on reading); empty when every face of the file was a triangle.
+  std::vector<int> source_faces;
 
   std::size_t num_vertices() const { return vertices.size(); }
   std::size_t num_faces() const { return faces.size(); }

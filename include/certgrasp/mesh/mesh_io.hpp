@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Reading triangle meshes (OFF, OBJ, PLY, STL) and writing ASCII PLY (docs/design.md section 1).
+/// Reading meshes (OFF, OBJ, PLY, STL; polygon faces split into triangles) and writing ASCII PLY (docs/design.md section 1).
 
 #include <array>
 #include <iosfwd>
@@ -29,9 +29,13 @@ MeshFormat mesh_format_of(const std::string& path);
 /// Parsing is CGAL's. Text coordinates become the nearest double; binary floats are taken as
 /// stored (an ASCII PLY property declared `float` is rounded to float, as the file declares).
 /// STL corners are merged into vertices by exact coordinate equality (a note says how many).
+/// Polygon faces (more than 3 vertices) are split into triangles over their own vertices
+/// (docs/design.md section 1, "Polygon faces"); `Mesh::source_faces` maps each triangle to the
+/// file's face and a note says how many were split.
 /// Throws FileError(path, line, reason) (line 0 when unknown or binary) when the file is missing
-/// or unreadable, the extension is unknown, parsing fails, there is no face, a face is not a
-/// triangle (the message gives its index and vertex count), a vertex index is out of range, or a
+/// or unreadable, the extension is unknown, parsing fails, there is no face, a face has fewer than
+/// 3 vertices or is a polygon that no triangulation covers facing its way (the message gives its
+/// index and vertex count), an STL facet does not have 3, a vertex index is out of range, or a
 /// coordinate is NaN or infinite, a text file holds a NUL byte (the message gives its line and
 /// column), and beyond `limits` (file_bytes or stream_bytes, line_bytes, mesh_vertices, mesh_faces). A UTF-8
 /// byte order mark at the start of a text file is skipped. Vertices no face uses are kept.
