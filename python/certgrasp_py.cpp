@@ -770,17 +770,24 @@ struct CrossCheckResult {
 struct SynthGrasp {
   cg::SynthesizedGrasp grasp;
   int primitives_per_contact = 0;
-  Quality exact() const {
-    return make_quality(grasp.exact, grasp.contacts.size() * static_cast<std::size_t>(primitives_per_contact),
-                        grasp.mu_effective);
+  cg::Arithmetic arithmetic = cg::Arithmetic::filtered;
+  /// The grasp's answer in the search's arithmetic (certified, or float).
+  Quality quality() const {
+    const std::size_t wrenches = grasp.contacts.size() * static_cast<std::size_t>(primitives_per_contact);
+    return cg::is_certified(arithmetic) ? make_quality(grasp.exact, wrenches, grasp.mu_effective)
+                                        : make_quality(grasp.floating, wrenches, grasp.mu_effective);
+  }
+  std::optional<Quality> exact() const {
+    if (!cg::is_certified(arithmetic)) return std::nullopt;
+    return quality();
   }
 };
 
 /// The Python SynthesisResult: the library's SynthesisResult with the settings it does not hold
-/// (the certification engine and the primitives per contact).
+/// (the arithmetic and the primitives per contact).
 struct Synthesis {
   cg::SynthesisResult result;
-  cg::Arithmetic certification = cg::Arithmetic::filtered;
+  cg::Arithmetic arithmetic = cg::Arithmetic::filtered;
   int primitives_per_contact = 0;
 };
 
@@ -1649,7 +1656,10 @@ PYBIND11_MODULE(_certgrasp, m) {
       .def_property_readonly("contacts", [](const SynthGrasp& g) { return index_array(g.grasp.contacts); },
                              "point indices, ascending")
       .def_property_readonly("float_quality", [](const SynthGrasp& g) { return g.grasp.float_quality; })
-      .def_property_readonly("exact", &SynthGrasp::exact, "exact status and Q^2 (certified)")
+      .def_property_readonly("quality", &SynthGrasp::quality,
+                             "Quality: the grasp's answer in the search's arithmetic (certified unless 'float')")
+      .def_property_readonly("exact", &SynthGrasp::exact,
+                             "Optional[Quality]: exact status and Q^2 (certified); None in float arithmetic")
       .def_property_readonly("local_optimum_verified", [](const SynthGrasp& g) { return g.grasp.local_optimum_verified; })
       .def_property_readonly("mu_effective", [](const SynthGrasp& g) { return fraction(g.grasp.mu_effective); })
       .def_property_readonly("restart", [](const SynthGrasp& g) { return g.grasp.restart; })
@@ -1658,19 +1668,22 @@ PYBIND11_MODULE(_certgrasp, m) {
       .def_property_readonly("refinements", [](const SynthGrasp& g) { return g.grasp.refinements; })
       .def("__repr__", [](const SynthGrasp& g) {
         return "SynthesizedGrasp(contacts=" + py::repr(py::cast(g.grasp.contacts)).cast<std::string>() +
-               ", quality_squared=" + py::repr(fraction(g.grasp.exact.quality_squared)).cast<std::string>() + ")";
+               (cg::is_certified(g.arithmetic)
+                    ? ", quality_squared=" + py::repr(fraction(g.grasp.exact.quality_squared)).cast<std::string>()
+                    : ", float_quality=" + py::repr(py::float_(g.grasp.float_quality)).cast<std::string>()) +
+               ")";
       });
   py::class_<Synthesis>(m, "SynthesisResult", "Result of synthesize().")
       .def_property_readonly("grasps",
                              [](const Synthesis& s) {
                                py::list out;
                                for (const auto& g : s.result.grasps)
-                                 out.append(py::cast(SynthGrasp{g, s.primitives_per_contact}));
+                                 out.append(py::cast(SynthGrasp{g, s.primitives_per_contact, s.arithmetic}));
                                return out;
                              },
-                             "best first (by exact Q^2)")
-      .def_property_readonly("arithmetic", [](const Synthesis& s) { return cg::to_string(s.certification); },
-                             "str: the engine of the certification, 'filtered' or 'exact'")
+                             "best first (by exact Q^2; by float Q in float arithmetic)")
+      .def_property_readonly("arithmetic", [](const Synthesis& s) { return cg::to_string(s.arithmetic); },
+                             "str: the arithmetic of the returned grasps, 'filtered', 'exact' or 'float'")
       .def_property_readonly("filter", [](const Synthesis& s) { return s.result.filter; },
                              "FilterStats: the filter's counts (filtered certification)")
       .def_property_readonly("evaluations", [](const Synthesis& s) { return s.result.evaluations; })
@@ -1699,9 +1712,7 @@ PYBIND11_MODULE(_certgrasp, m) {
                                       .min_spacing = min_spacing,
                                       .initial = initial.value_or(std::vector<int>{}),
                                       .verify_local_optimum = verify_local_optimum,
-                                      .certification = cg::parse_arithmetic(arith)};
-        if (!cg::is_certified(s.certification))
-          throw cg::InputError("arith", arith, "synthesis certifies its result: 'filtered' (default) or 'exact'");
+                                      .arithmetic = cg::parse_arithmetic(arith)};
         // Called by the search on its worker thread: takes the GIL and forwards.
         cg::SynthesisProgress callback;
         if (!progress.is_none())
@@ -1711,7 +1722,7 @@ PYBIND11_MODULE(_certgrasp, m) {
           };
         return Synthesis{
             interruptible([&](const cg::RunControl& control) { return cg::synthesize(object, s, callback, control); }),
-            s.certification, model.primitives_per_contact()};
+            s.arithmetic, model.primitives_per_contact()};
       },
       py::arg("object"), py::arg("model"), py::arg("fingers"), py::kw_only(), py::arg("seed") = 1,
       py::arg("restarts") = 8, py::arg("max_iterations") = 200, py::arg("move_radius") = 0,
@@ -1719,6 +1730,7 @@ PYBIND11_MODULE(_certgrasp, m) {
       py::arg("min_spacing") = 0, py::arg("initial") = py::none(), py::arg("verify_local_optimum") = true,
       py::arg("arith") = "filtered", py::arg("progress") = py::none(),
       "Locally optimal force-closure grasps by hill climbing with random restarts (float search, exact "
-      "certification of the returned grasps, arith 'filtered' or 'exact'). progress(restart, iteration, best_q) is called during the search; "
+      "certification of the returned grasps with arith 'filtered' or 'exact'; 'float' keeps their float answers, "
+      "not certified). progress(restart, iteration, best_q) is called during the search; "
       "Ctrl-C interrupts it.");
 }

@@ -806,8 +806,28 @@ class SynthesisTest(unittest.TestCase):
         self.assertEqual(runs["exact"].filter.hulls, 0)  # the exact engine never filters
         self.assertEqual([list(g.contacts) for g in runs["filtered"].grasps],
                          [list(g.contacts) for g in runs["exact"].grasps])
+        for g in runs["exact"].grasps:
+            self.assertEqual(g.quality.quality_squared, g.exact.quality_squared)
         with self.assertRaises(certgrasp.InputError):
-            certgrasp.synthesize(Box.obj(), model, 4, restarts=1, arith="float")
+            certgrasp.synthesize(Box.obj(), model, 4, restarts=1, arith="single")
+
+    def test_float_arithmetic_returns_float_answers(self):
+        model = certgrasp.hard_finger(mu="1/2")
+        # Without the local-optimum check: the certified run would move on from an exactly
+        # improvable end point, the float run does not.
+        kw = dict(seed=3, restarts=1, max_iterations=10, verify_local_optimum=False)
+        fl = certgrasp.synthesize(Box.obj(), model, 4, arith="float", **kw)
+        ref = certgrasp.synthesize(Box.obj(), model, 4, arith="filtered", **kw)
+        self.assertEqual(fl.arithmetic, "float")
+        self.assertEqual(fl.exact_evaluations, 0)
+        self.assertEqual([list(g.contacts) for g in fl.grasps], [list(g.contacts) for g in ref.grasps])
+        for g in fl.grasps:
+            self.assertIsNone(g.exact)
+            self.assertEqual(g.quality.arithmetic, "float")
+            # The same float answer as an independent float evaluation of the grasp.
+            alone = certgrasp.grasp_quality(Box.obj(), list(g.contacts), model, arith="float")
+            self.assertEqual(g.quality.quality, alone.quality)
+            self.assertEqual(g.float_quality, alone.quality)
 
 
 class InterruptTest(unittest.TestCase):

@@ -1,5 +1,6 @@
 // certgrasp grasp: synthesis of locally optimal force-closure grasps on a mesh (hill climbing
-// over mesh neighbours with restarts, float search, exact certification of the result).
+// over mesh neighbours with restarts, float search, exact certification of the result unless
+// --arith float).
 #include <charconv>
 #include <chrono>
 #include <iostream>
@@ -42,9 +43,9 @@ std::uint64_t parse_seed(const std::string& text) {
   return v;
 }
 
-std::string status_word(const SynthesizedGrasp& g) {
-  return g.local_optimum_verified ? "local optimum (verified exactly)"
-                                  : "NOT verified as a local optimum";
+std::string status_word(const SynthesizedGrasp& g, bool certified) {
+  if (!g.local_optimum_verified) return "NOT verified as a local optimum";
+  return certified ? "local optimum (verified exactly)" : "local optimum of the float score (not certified)";
 }
 
 int run(const GraspOptions& o) {
@@ -67,9 +68,8 @@ int run(const GraspOptions& o) {
   s.min_spacing = parse_int(o.min_spacing, "min-spacing", 0, 1000000);
   if (!o.initial.empty()) s.initial = parse_index_list(o.initial, "initial");
   s.verify_local_optimum = !o.no_verify;
-  s.certification = parse_arithmetic(o.arith);
-  if (!is_certified(s.certification))
-    throw InputError("arith", o.arith, "grasp certifies its result: 'filtered' (default) or 'exact'");
+  s.arithmetic = parse_arithmetic(o.arith);
+  const bool certified = is_certified(s.arithmetic);
 
   // Progress on stderr: one line per restart, and at most one per second within a climb.
   SynthesisProgress progress;
@@ -109,18 +109,22 @@ int run(const GraspOptions& o) {
               << (object.point_kind() == PointKind::cloud ? " points" : "") << "), model " << o.model.model
               << ", mu " << o.model.mu << ", seed " << s.seed << "\n";
     std::cout << "  search: " << r.restarts_done << " restart(s), " << r.evaluations
-              << " float evaluations (" << r.hull_failures << " hull failures), "
-              << r.exact_evaluations << " exact, " << format_double(seconds) << " s\n";
+              << " float evaluations (" << r.hull_failures << " hull failures), ";
+    if (certified) std::cout << r.exact_evaluations << " exact, ";
+    std::cout << format_double(seconds) << " s\n";
     for (std::size_t k = 0; k < r.grasps.size(); ++k) {
       const auto& g = r.grasps[k];
       std::cout << "  grasp " << k + 1 << ": contacts ";
       for (std::size_t i = 0; i < g.contacts.size(); ++i)
         std::cout << (i ? "," : "") << g.contacts[i];
-      std::cout << "\n    status: " << to_string(g.exact.status) << " (exact), "
-                << (s.verify_local_optimum ? status_word(g) : "local optimum not checked (--no-verify)")
-                << "\n    quality Q = " << format_double(g.exact.quality)
-                << "   (Q^2 = " << to_string(g.exact.quality_squared) << ", exact; float Q "
-                << format_double(g.float_quality) << ")\n";
+      std::cout << "\n    status: "
+                << (certified ? to_string(g.exact.status) + " (exact), " : to_string(g.floating.status) + " (float, not certified), ")
+                << (s.verify_local_optimum ? status_word(g, certified) : "local optimum not checked (--no-verify)");
+      if (certified)
+        std::cout << "\n    quality Q = " << format_double(g.exact.quality) << "   (Q^2 = " << to_string(g.exact.quality_squared)
+                  << ", exact; float Q " << format_double(g.float_quality) << ")\n";
+      else
+        std::cout << "\n    quality Q = " << format_double(g.float_quality) << "   (float, not certified)\n";
     }
     if (!r.message.empty()) std::cout << "  note: " << r.message << "\n";
     for (const auto& n : object.notes()) std::cout << "  note: " << n << "\n";
@@ -141,7 +145,8 @@ void register_grasp(CLI::App& app, int& result) {
   sub->footer(
       "Hill climbing over point neighbours from random (or --initial) starts with restarts; the\n"
       "search uses the float quality, the returned grasps are certified in exact arithmetic and\n"
-      "checked exactly to be local optima (no single neighbour move improves Q^2).\n"
+      "checked exactly to be local optima (no single neighbour move improves Q^2); with --arith float\n"
+      "they keep their float answers and are checked in float, nothing certified.\n"
       "Progress goes to stderr (silence with --quiet). Exit code 3: no force-closure grasp found.\n"
       "Examples:\n"
       "  certgrasp grasp --mesh data/box.off --fingers 4 --model hard --mu 1/2 --json\n"
@@ -165,8 +170,8 @@ void register_grasp(CLI::App& app, int& result) {
                   "minimum Hausdorff distance in neighbour hops between returned grasps")
       ->capture_default_str();
   sub->add_option("--initial", opts->initial, "start the first climb from these point indices i,j,k,...");
-  sub->add_option("--arith", opts->arith, "engine of the certification: filtered (exact answers, double filter "
-                                         "in front) or exact")
+  sub->add_option("--arith", opts->arith, "arithmetic of the returned grasps: filtered (exact answers, double filter "
+                                         "in front), exact, or float (not certified)")
       ->capture_default_str();
   sub->add_flag("--no-verify", opts->no_verify, "skip the exact local-optimum check of the result");
   add_result_options(*sub, opts->result, "the grasps found");

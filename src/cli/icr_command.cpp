@@ -56,7 +56,7 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
   if (auto_contacts) {
     // Step 1 of Algorithm 1: find a starting force-closure grasp (local optimum of the quality).
     SynthesisSettings ss{.model = model, .fingers = parse_int(o.fingers, "fingers", 2, 64)};
-    if (is_certified(arith)) ss.certification = arith;
+    ss.arithmetic = arith;  // float regions start from a float (uncertified) grasp
     ss.seed = static_cast<std::uint64_t>(parse_int(o.seed, "seed", 0, 2000000000));
     ss.restarts = parse_int(o.restarts, "restarts", 1, 100000);
     ss.time_budget_seconds = parse_seconds(o.time_budget);

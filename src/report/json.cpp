@@ -317,18 +317,15 @@ Json synthesis_settings_json(const SynthesisSettings& s) {
   return out;
 }
 
-Json synthesized_grasp_json(const SynthesizedGrasp& g, bool verified) {
+Json synthesized_grasp_json(const SynthesizedGrasp& g, Arithmetic arithmetic, bool checked) {
+  const bool certified = is_certified(arithmetic);
   Json j;
   j["contacts"] = g.contacts;
-  j["status"] = to_string(g.exact.status);
-  j["force_closure"] = g.exact.force_closure();
-  j["quality_squared"] = to_string(g.exact.quality_squared);
-  j["quality"] = g.exact.quality;
+  j.update(certified ? closure_json(g.exact) : closure_json(g.floating));
+  j["certified"] = certified;
   j["float_quality"] = g.float_quality;
-  j["rank"] = g.exact.rank;
-  j["facets"] = g.exact.num_facets;
   j["local_optimum_verified"] = g.local_optimum_verified;
-  j["verification"] = verified ? "exact" : "skipped";
+  j["verification"] = !checked ? "skipped" : certified ? "exact" : "float";
   j["neighbour_moves_checked"] = g.neighbour_moves_checked;
   j["refinements"] = g.refinements;
   j["restart"] = g.restart;
@@ -345,14 +342,14 @@ Json synthesis_result_json(const GraspObject& object, const SynthesisSettings& s
   out["rho"] = to_string(object.rho());
   out["primitives_per_contact"] = s.model.primitives_per_contact();
   Json grasps = Json::array();
-  for (const auto& g : r.grasps) grasps.push_back(synthesized_grasp_json(g, s.verify_local_optimum));
+  for (const auto& g : r.grasps) grasps.push_back(synthesized_grasp_json(g, s.arithmetic, s.verify_local_optimum));
   out["grasps"] = grasps;
   out["found"] = !r.grasps.empty();
   out["evaluations"] = r.evaluations;
   out["moves"] = r.moves;
   out["exact_evaluations"] = r.exact_evaluations;
-  out["arithmetic"] = to_string(s.certification);
-  if (s.certification == Arithmetic::filtered) {
+  out["arithmetic"] = to_string(s.arithmetic);
+  if (s.arithmetic == Arithmetic::filtered) {
     out["exact_fallbacks"] = r.filter.exact_fallbacks;
     out["filter"] = filter_json(r.filter);
   }

@@ -52,7 +52,7 @@ std::vector<int> sorted(std::vector<int> v) {
 
 struct Counters {
   std::size_t evaluations = 0, hull_failures = 0, exact_evaluations = 0;
-  Arithmetic certification = Arithmetic::filtered;
+  Arithmetic arithmetic = Arithmetic::filtered;
   FilterStats filter;
   std::size_t degenerate = 0, outside = 0, boundary = 0, interior = 0;
 };
@@ -103,6 +103,16 @@ public:
     return s;
   }
 
+  /// Float closure of a grasp whose float score was finite (its hull did not fail).
+  ClosureResult<Float> floating(const std::vector<int>& grasp) {
+    std::vector<Wrench<Float>> w;
+    for (int p : sorted(grasp)) {
+      const auto& pw = float_w_.wrenches(p);
+      w.insert(w.end(), pw.begin(), pw.end());
+    }
+    return evaluate_closure(convex_hull<Float>(w));
+  }
+
   /// Exact closure of a grasp.
   ClosureResult<Exact> exact(const std::vector<int>& grasp) {
     std::vector<int> key = sorted(grasp);
@@ -113,7 +123,7 @@ public:
     for (std::size_t c = 0; c < key.size(); ++c)
       for (const auto& x : exact_w_.wrenches(key[c])) w.add(x, static_cast<int>(c));
     ++counters_.exact_evaluations;
-    ClosureResult<Exact> r = certified_closure(w, counters_.certification, &counters_.filter, control_);
+    ClosureResult<Exact> r = certified_closure(w, counters_.arithmetic, &counters_.filter, control_);
     exact_memo_.emplace(std::move(key), r);
     return r;
   }
@@ -151,9 +161,7 @@ public:
       : object_(object), settings_(s), progress_(progress), control_(control),
         eval_(object, s.model, counters_, control),
         rng_(s.seed), start_time_(Clock::now()) {
-    if (!is_certified(s.certification))
-      throw InputError("certification", to_string(s.certification), "grasps are certified in 'filtered' or 'exact'");
-    counters_.certification = s.certification;
+    counters_.arithmetic = s.arithmetic;
     const auto& fp = object.float_points();
     usable_.assign(object.num_points(), false);
     for (std::size_t i = 0; i < object.num_points(); ++i) {
@@ -413,6 +421,26 @@ SynthesisResult Search::run() {
     sg.restart = c.restart;
     std::vector<int> g = c.grasp;
     double fscore = c.score;
+    if (!is_certified(s.arithmetic)) {
+      // Float arithmetic: the float answers; the check compares float scores, as the climb does.
+      bool improvable = false;
+      std::set<int> in_grasp(g.begin(), g.end());
+      for (std::size_t i = 0; i < g.size() && s.verify_local_optimum; ++i)
+        for (int nb : object_.neighbours(g[i])) {
+          if (!usable_[nb] || in_grasp.count(nb)) continue;
+          std::vector<int> cand = g;
+          cand[i] = nb;
+          improvable |= improves(eval_.score(cand), fscore);
+          ++sg.neighbour_moves_checked;
+        }
+      sg.contacts = sorted(g);
+      sg.float_quality = fscore;
+      sg.floating = eval_.floating(g);
+      sg.local_optimum_verified = s.verify_local_optimum && !improvable;
+      sg.mu_effective = eval_.mu_effective(g);
+      result.grasps.push_back(std::move(sg));
+      continue;
+    }
     ClosureResult<Exact> ex = eval_.exact(sorted(g));
     if (!ex.force_closure()) {
       ++dropped_not_fc;
@@ -481,8 +509,9 @@ SynthesisResult Search::run() {
     result.grasps.push_back(std::move(sg));
   }
   std::stable_sort(result.grasps.begin(), result.grasps.end(),
-                   [](const SynthesizedGrasp& a, const SynthesizedGrasp& b) {
-                     return a.exact.quality_squared > b.exact.quality_squared;
+                   [certified = is_certified(s.arithmetic)](const SynthesizedGrasp& a, const SynthesizedGrasp& b) {
+                     return certified ? a.exact.quality_squared > b.exact.quality_squared
+                                      : a.float_quality > b.float_quality;
                    });
 
   // ---- counters and message

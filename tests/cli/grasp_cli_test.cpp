@@ -59,6 +59,31 @@ TEST_F(GraspCli, JsonOnStdoutProgressOnStderrAgreesWithLibrary) {
   }
 }
 
+TEST_F(GraspCli, FloatArithmeticSaysNothingIsCertified) {
+  const std::string args = "grasp --mesh '" + cube() + "' --fingers 3 --mu 1/2 -m 4 --seed 7 --restarts 4 --quiet";
+  const test_support::CliRun f = run_cli(args + " --arith float --json");
+  const test_support::CliRun c = run_cli(args + " --json");
+  ASSERT_EQ(f.code, 0) << f.err;
+  ASSERT_EQ(c.code, 0) << c.err;
+  const nlohmann::json jf = nlohmann::json::parse(f.out), jc = nlohmann::json::parse(c.out);
+  EXPECT_EQ(jf["arithmetic"], "float");
+  EXPECT_EQ(jf["exact_evaluations"], 0);
+  ASSERT_EQ(jf["grasps"].size(), jc["grasps"].size());
+  for (std::size_t k = 0; k < jf["grasps"].size(); ++k) {
+    const auto& g = jf["grasps"][k];
+    EXPECT_EQ(g["contacts"], jc["grasps"][k]["contacts"]);
+    EXPECT_FALSE(g["certified"].get<bool>());
+    EXPECT_TRUE(jc["grasps"][k]["certified"].get<bool>());
+    EXPECT_EQ(g["verification"], "float");
+    EXPECT_FALSE(g.contains("quality_squared")) << "float mode has no exact Q^2";
+    EXPECT_EQ(g["quality"], jc["grasps"][k]["float_quality"]);
+  }
+  const test_support::CliRun human = run_cli(args + " --arith float");
+  ASSERT_EQ(human.code, 0) << human.err;
+  EXPECT_NE(human.out.find("(float, not certified)"), std::string::npos) << human.out;
+  EXPECT_EQ(human.out.find("exact"), std::string::npos) << human.out;
+}
+
 TEST_F(GraspCli, QuietSilencesProgressAndHumanOutputIsReadable) {
   const test_support::CliRun q = run_cli("grasp --mesh '" + cube() + "' --fingers 3 --mu 1/2 -m 4 --restarts 2 --quiet");
   ASSERT_EQ(q.code, 0) << q.err;

@@ -426,6 +426,47 @@ TEST(Synthesis, SameSeedSameResultDifferentSeedsValid) {
   EXPECT_GT(distinct.size(), 1u);
 }
 
+// Float arithmetic: the same search, no exact hull; the kept grasps carry their float answers,
+// which agree with an independent float evaluation, and the float check holds for every single
+// neighbour move (none improves the float quality by more than the climb's tolerance). The
+// exact status of the returned grasps is computed here, apart: on this sphere they are force
+// closure too, but the result does not claim it.
+TEST(Synthesis, FloatArithmeticKeepsFloatAnswersWithoutExactHulls) {
+  const GraspObject sphere = object_of(icosphere(1), "synth_icosphere1_float.off");
+  const ContactModel model = hard(1, 2, 4);
+  SynthesisSettings s{.model = model, .fingers = 3};
+  s.restarts = 3;
+  s.seed = 5;
+  s.best = 2;
+  const SynthesisResult certified = synthesize(sphere, s);
+  s.arithmetic = Arithmetic::floating;
+  const SynthesisResult fl = synthesize(sphere, s);
+  ASSERT_FALSE(fl.grasps.empty()) << fl.message;
+  EXPECT_EQ(fl.exact_evaluations, 0u);
+  EXPECT_GT(certified.exact_evaluations, 0u);
+  EXPECT_EQ(fl.evaluations, certified.evaluations) << "the float search itself is the same";
+  ASSERT_EQ(fl.grasps.size(), certified.grasps.size());
+  for (std::size_t k = 0; k < fl.grasps.size(); ++k) {
+    const SynthesizedGrasp& g = fl.grasps[k];
+    EXPECT_EQ(g.contacts, certified.grasps[k].contacts);
+    EXPECT_EQ(g.floating.status, ClosureStatus::interior);
+    EXPECT_EQ(g.floating.quality, float_quality(sphere, model, g.contacts));
+    EXPECT_EQ(g.float_quality, g.floating.quality);
+    EXPECT_TRUE(g.local_optimum_verified);
+    EXPECT_GT(g.neighbour_moves_checked, 0u);
+    for (std::size_t i = 0; i < g.contacts.size(); ++i)
+      for (int nb : sphere.neighbours(g.contacts[i])) {
+        if (std::find(g.contacts.begin(), g.contacts.end(), nb) != g.contacts.end()) continue;
+        std::vector<int> moved = g.contacts;
+        moved[i] = nb;
+        EXPECT_LE(float_quality(sphere, model, moved), g.float_quality * (1 + 1e-9));
+      }
+    EXPECT_TRUE(exact_closure(sphere, model, g.contacts).force_closure());
+  }
+  for (std::size_t k = 1; k < fl.grasps.size(); ++k)
+    EXPECT_GE(fl.grasps[k - 1].float_quality, fl.grasps[k].float_quality);
+}
+
 /// The force-closure triple of lowest float quality among 200 random triples (empty if none).
 std::vector<int> poor_start(const GraspObject& object, const ContactModel& model, unsigned seed) {
   std::vector<int> start;

@@ -90,8 +90,9 @@ Json icr_result_json(const GraspObject& object, const IcrSettings& s, const IcrR
 /// The settings of a synthesis that are not the contact model (fingers ... initial).
 Json synthesis_settings_json(const SynthesisSettings& s);
 
-/// One synthesized grasp with its exact certificate; `verified`: the local-optimum check ran.
-Json synthesized_grasp_json(const SynthesizedGrasp& g, bool verified);
+/// One synthesized grasp: its exact certificate in certified arithmetic, its float answer
+/// (`certified`: false) in float arithmetic; `checked`: the local-optimum check ran.
+Json synthesized_grasp_json(const SynthesizedGrasp& g, Arithmetic arithmetic, bool checked);
 
 /// The result of synthesize on `object`: object size, reference point, primitives per contact,
 /// the grasps and the search counters.

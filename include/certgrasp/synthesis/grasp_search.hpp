@@ -6,7 +6,8 @@
 ///
 /// The search evaluates candidates with the fast float quality (qhull); only the returned grasps
 /// are certified in exact arithmetic (docs/design.md section 3): their exact status and Q^2, and an
-/// exact check that no single neighbour move improves Q^2.
+/// exact check that no single neighbour move improves Q^2. In float arithmetic nothing is
+/// certified: the returned grasps carry their float answers and the check is done in float.
 ///
 /// Search, precisely:
 /// - Points. A point is usable when its exact normal and its double normal are both non-zero
@@ -85,16 +86,23 @@ struct SynthesisSettings {
   int min_spacing = 0;                ///< Hausdorff hop distance between kept grasps (see above)
   std::vector<int> initial = {};      ///< optional start: `fingers` distinct point indices
   bool verify_local_optimum = true;   ///< exact check of all single neighbour moves
-  /// Engine of the certification: Arithmetic::filtered (default) or ::exact, the same answers.
-  Arithmetic certification = Arithmetic::filtered;
+  /// Arithmetic of the returned grasps: Arithmetic::filtered (default) or ::exact certify them
+  /// (the same answers); ::floating returns their float answers, uncertified, with the
+  /// local-optimum check done on float scores and no exact hull at all.
+  Arithmetic arithmetic = Arithmetic::filtered;
 };
 
 /// One returned grasp with its exact certificate (Ferrari-Canny Q^2, docs/design.md section 3).
 struct SynthesizedGrasp {
   std::vector<int> contacts;          ///< point indices, ascending
   double float_quality = 0;           ///< float Q of the grasp (qhull)
-  ClosureResult<Exact> exact;         ///< exact status and Q^2 (always interior for a kept grasp)
-  bool local_optimum_verified = false;  ///< no single neighbour move has a larger exact Q^2
+  /// Exact status and Q^2 (always interior for a kept grasp); certified arithmetic only.
+  ClosureResult<Exact> exact;
+  /// Float status and Q from qhull (interior for a kept grasp); float arithmetic only.
+  ClosureResult<Float> floating;
+  /// No single neighbour move has a larger Q^2: exact Q^2 in certified arithmetic, the float
+  /// score by more than the climb's relative tolerance in float arithmetic.
+  bool local_optimum_verified = false;
   Exact mu_effective;                 ///< mu times the certified generator's worst scale
   int restart = -1;                   ///< the climb that found it (0-based)
   std::size_t neighbour_moves_checked = 0;  ///< exact hulls of the verification (last round)
@@ -103,7 +111,7 @@ struct SynthesizedGrasp {
 
 /// All returned grasps and the counters of the search.
 struct SynthesisResult {
-  std::vector<SynthesizedGrasp> grasps;  ///< best first (by exact Q^2); empty if none was found
+  std::vector<SynthesizedGrasp> grasps;  ///< best first (by exact Q^2, float Q in float); empty if none
   std::size_t evaluations = 0;        ///< float hulls computed (distinct grasps; cached)
   std::size_t moves = 0;              ///< accepted moves of all climbs (refinements included)
   std::size_t hull_failures = 0;      ///< float hulls that threw HullError (scored -infinity)
