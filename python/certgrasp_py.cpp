@@ -411,6 +411,7 @@ class Quality {
   struct Closure {
     cg::ClosureResult<T> result;
     std::size_t wrenches = 0;
+    cg::Arithmetic arithmetic = cg::Arithmetic::floating;  ///< the mode that computed it
     std::optional<Exact> mu_effective;
   };
   /// A grasp's quality with whether it was computed under uncertainty (the settings' flag).
@@ -443,7 +444,8 @@ class Quality {
   std::string arithmetic() const {
     if (const auto* g = std::get_if<Grasp>(&source_)) return cg::to_string(g->result.arithmetic);
     if (const auto* w = std::get_if<cg::WrenchSetQuality>(&source_)) return cg::to_string(w->arithmetic);
-    return std::holds_alternative<Closure<Exact>>(source_) ? "exact" : "float";
+    if (const auto* c = std::get_if<Closure<Exact>>(&source_)) return cg::to_string(c->arithmetic);
+    return "float";
   }
   std::string status() const { return with_closure([](const auto& r) { return cg::to_string(r.status); }); }
   /// True only when proven: a grasp follows the CLI's force_closure field (the library's report
@@ -543,9 +545,9 @@ class Quality {
 };
 
 template <class T>
-Quality make_quality(const cg::ClosureResult<T>& r, std::size_t wrenches,
+Quality make_quality(const cg::ClosureResult<T>& r, std::size_t wrenches, cg::Arithmetic arithmetic,
                      std::optional<Exact> mu_effective = std::nullopt) {
-  return Quality(Quality::Closure<T>{r, wrenches, std::move(mu_effective)});
+  return Quality(Quality::Closure<T>{r, wrenches, arithmetic, std::move(mu_effective)});
 }
 
 Quality wrench_set_quality(const Wrenches& w, const py::object& progress = py::none()) {
@@ -699,6 +701,7 @@ Wrenches grasp_wrench_set(const cg::GraspObject& object, const std::vector<int>&
 struct RegionFamily {
   std::variant<cg::RegionSet<Exact>, cg::RegionSet<Float>> set;
   std::size_t start_wrenches = 0;
+  cg::Arithmetic arithmetic = cg::Arithmetic::filtered;
   template <class F>
   auto visit(F&& f) const {
     return std::visit(std::forward<F>(f), set);
@@ -748,14 +751,23 @@ struct Icr {
   int threads = 0;
   std::vector<int> contacts;
   std::size_t start_wrenches = 0;
+  cg::Arithmetic arithmetic = cg::Arithmetic::filtered;
   template <class F>
   auto visit(F&& f) const {
     return std::visit(std::forward<F>(f), result);
   }
+  /// Q_s^2 (start) or Q_r^2: a Fraction in certified modes, a float in float mode (as the JSON).
+  py::object squared(bool start) const {
+    return visit([&](const auto& x) -> py::object {
+      const Exact& q2 = start ? x.qs_squared : x.qr_squared;
+      if (cg::is_certified(arithmetic)) return fraction(q2);
+      return py::float_(cg::to_double(q2));
+    });
+  }
   template <class T>
-  static py::object family(const std::optional<cg::RegionSet<T>>& rs, std::size_t start_wrenches) {
+  py::object family(const std::optional<cg::RegionSet<T>>& rs) const {
     if (!rs) return py::none();
-    return py::cast(RegionFamily{*rs, start_wrenches});
+    return py::cast(RegionFamily{*rs, start_wrenches, arithmetic});
   }
 };
 
@@ -774,8 +786,8 @@ struct SynthGrasp {
   /// The grasp's answer in the search's arithmetic (certified, or float).
   Quality quality() const {
     const std::size_t wrenches = grasp.contacts.size() * static_cast<std::size_t>(primitives_per_contact);
-    return cg::is_certified(arithmetic) ? make_quality(grasp.exact, wrenches, grasp.mu_effective)
-                                        : make_quality(grasp.floating, wrenches, grasp.mu_effective);
+    return cg::is_certified(arithmetic) ? make_quality(grasp.exact, wrenches, arithmetic, grasp.mu_effective)
+                                        : make_quality(grasp.floating, wrenches, arithmetic, grasp.mu_effective);
   }
   std::optional<Quality> exact() const {
     if (!cg::is_certified(arithmetic)) return std::nullopt;
@@ -1478,11 +1490,11 @@ PYBIND11_MODULE(_certgrasp, m) {
       "`threads` threads without the GIL: a QualityBatch.");
 
   py::class_<CrossCheckResult>(m, "CrossCheck", "Exact vs float on the same wrenches.")
-      .def_property_readonly("exact", [](const CrossCheckResult& r) { return make_quality(r.check.exact, r.wrenches); })
+      .def_property_readonly("exact", [](const CrossCheckResult& r) { return make_quality(r.check.exact, r.wrenches, cg::Arithmetic::exact); })
       .def_property_readonly("float",
                              [](const CrossCheckResult& r) -> py::object {
                                if (r.check.float_failed) return py::none();
-                               return py::cast(make_quality(r.check.floating, r.wrenches));
+                               return py::cast(make_quality(r.check.floating, r.wrenches, cg::Arithmetic::floating));
                              },
                              "Quality, or None when the float engine failed")
       .def_property_readonly("float_failed", [](const CrossCheckResult& r) { return r.check.float_failed; })
@@ -1522,12 +1534,20 @@ PYBIND11_MODULE(_certgrasp, m) {
       .def_property_readonly(
           "start",
           [](const RegionFamily& f) {
-            return f.visit([&](const auto& r) { return make_quality(r.start, f.start_wrenches); });
+            return f.visit([&](const auto& r) { return make_quality(r.start, f.start_wrenches, f.arithmetic); });
           },
           "the starting grasp under this mu")
       .def_property_readonly(
           "regions", [](const RegionFamily& f) { return f.visit([](const auto& r) { return index_arrays(r.regions); }); },
           "one int64 array of point indices per contact, start first")
+      .def_property_readonly("region_sizes",
+                             [](const RegionFamily& f) {
+                               return f.visit([](const auto& r) {
+                                 std::vector<std::size_t> n;
+                                 for (const auto& region : r.regions) n.push_back(region.size());
+                                 return n;
+                               });
+                             })
       .def_property_readonly("empty_reasons",
                              [](const RegionFamily& f) { return f.visit([](const auto& r) { return r.empty_reasons; }); })
       .def_property_readonly("empty", [](const RegionFamily& f) { return f.visit([](const auto& r) { return r.empty(); }); })
@@ -1552,22 +1572,23 @@ PYBIND11_MODULE(_certgrasp, m) {
         });
       });
   py::class_<Icr>(m, "IcrResult", "Independent contact regions (Algorithm 1).")
-      .def_property_readonly("arithmetic",
-                             [](const Icr& r) { return std::string(r.result.index() == 0 ? "exact" : "float"); })
+      .def_property_readonly("arithmetic", [](const Icr& r) { return cg::to_string(r.arithmetic); },
+                             "str: 'filtered', 'exact' or 'float'")
+      .def_property_readonly("certified", [](const Icr& r) { return r.visit([](const auto& x) { return x.certified().certified; }); },
+                             "bool: the regions in `regions` are certified")
       .def_readonly("threads", &Icr::threads, "threads growing the regions (0: all cores)")
       .def_property_readonly("filter", [](const Icr& r) { return r.visit([](const auto& x) { return x.filter; }); },
                              "FilterStats: the hulls' and the closures' filter counts (filtered mode)")
       .def_readonly("contacts", &Icr::contacts)
       .def_property_readonly(
-          "start", [](const Icr& r) { return r.visit([&](const auto& x) { return make_quality(x.start, r.start_wrenches); }); },
+          "start", [](const Icr& r) { return r.visit([&](const auto& x) { return make_quality(x.start, r.start_wrenches, r.arithmetic); }); },
           "the starting grasp (nominal)")
       .def_property_readonly("q_s", [](const Icr& r) { return r.visit([](const auto& x) { return x.qs; }); })
       .def_property_readonly("q_r", [](const Icr& r) { return r.visit([](const auto& x) { return x.qr; }); })
-      .def_property_readonly("q_s_squared",
-                             [](const Icr& r) { return r.visit([](const auto& x) { return fraction(x.qs_squared); }); },
-                             "Fraction (float mode: the rational of the double)")
-      .def_property_readonly("q_r_squared",
-                             [](const Icr& r) { return r.visit([](const auto& x) { return fraction(x.qr_squared); }); })
+      .def_property_readonly("q_s_squared", [](const Icr& r) { return r.squared(true); },
+                             "Fraction (float mode: float, as Quality.quality_squared)")
+      .def_property_readonly("q_r_squared", [](const Icr& r) { return r.squared(false); },
+                             "Fraction (float mode: float, as Quality.quality_squared)")
       .def_property_readonly("mu_min",
                              [](const Icr& r) { return r.visit([](const auto& x) { return optional_fraction(x.mu_min); }); },
                              "Fraction or None")
@@ -1575,13 +1596,13 @@ PYBIND11_MODULE(_certgrasp, m) {
                              [](const Icr& r) { return r.visit([](const auto& x) { return optional_fraction(x.mu_max); }); },
                              "Fraction or None")
       .def_property_readonly("nominal", [](const Icr& r) {
-        return r.visit([&](const auto& x) { return RegionFamily{x.nominal, r.start_wrenches}; });
+        return r.visit([&](const auto& x) { return RegionFamily{x.nominal, r.start_wrenches, r.arithmetic}; });
       })
       .def_property_readonly(
-          "minimal", [](const Icr& r) { return r.visit([&](const auto& x) { return Icr::family(x.minimal, r.start_wrenches); }); },
+          "minimal", [](const Icr& r) { return r.visit([&](const auto& x) { return r.family(x.minimal); }); },
           "RegionSet under uncertainty, else None")
       .def_property_readonly(
-          "maximal", [](const Icr& r) { return r.visit([&](const auto& x) { return Icr::family(x.maximal, r.start_wrenches); }); },
+          "maximal", [](const Icr& r) { return r.visit([&](const auto& x) { return r.family(x.maximal); }); },
           "RegionSet under normal uncertainty (not certified), else None")
       .def_property_readonly("regions_kind",
                              [](const Icr& r) { return r.visit([](const auto& x) { return x.certified().kind; }); })
@@ -1636,11 +1657,11 @@ PYBIND11_MODULE(_certgrasp, m) {
         if (cg::is_certified(s.arithmetic)) {
           return Icr{interruptible([&](const cg::RunControl& c) { return cg::independent_contact_regions<Exact>(object, s, c); },
                                    progress),
-                     s.threads, s.contacts, start_wrenches};
+                     s.threads, s.contacts, start_wrenches, s.arithmetic};
         }
         return Icr{interruptible([&](const cg::RunControl& c) { return cg::independent_contact_regions<Float>(object, s, c); },
                                  progress),
-                   s.threads, s.contacts, start_wrenches};
+                   s.threads, s.contacts, start_wrenches, s.arithmetic};
       },
       py::arg("object"), py::arg("contacts"), py::arg("model"), py::kw_only(), py::arg("alpha") = py::none(),
       py::arg("qr") = py::none(), py::arg("rule") = "primitive", py::arg("kappa") = 1, py::arg("theta") = 0,
@@ -1656,10 +1677,24 @@ PYBIND11_MODULE(_certgrasp, m) {
       .def_property_readonly("contacts", [](const SynthGrasp& g) { return index_array(g.grasp.contacts); },
                              "point indices, ascending")
       .def_property_readonly("float_quality", [](const SynthGrasp& g) { return g.grasp.float_quality; })
-      .def_property_readonly("quality", &SynthGrasp::quality,
+      .def_property_readonly("closure", &SynthGrasp::quality,
                              "Quality: the grasp's answer in the search's arithmetic (certified unless 'float')")
       .def_property_readonly("exact", &SynthGrasp::exact,
                              "Optional[Quality]: exact status and Q^2 (certified); None in float arithmetic")
+      .def_property_readonly("certified", [](const SynthGrasp& g) { return cg::is_certified(g.arithmetic); },
+                             "bool: status and quality are certified (not in float arithmetic)")
+      .def_property_readonly("status", [](const SynthGrasp& g) { return g.quality().status(); },
+                             "str: 'interior' for a returned grasp")
+      .def_property_readonly("quality", [](const SynthGrasp& g) { return g.quality().quality(); },
+                             "float: Ferrari-Canny Q (the double nearest the exact one when certified)")
+      .def_property_readonly("quality_squared",
+                             [](const SynthGrasp& g) -> py::object {
+                               if (!cg::is_certified(g.arithmetic)) return py::none();
+                               return fraction(g.grasp.exact.quality_squared);
+                             },
+                             "Optional[fractions.Fraction]: exact Q^2; None in float arithmetic")
+      .def_property_readonly("rank", [](const SynthGrasp& g) { return g.quality().rank(); })
+      .def_property_readonly("facets", [](const SynthGrasp& g) { return g.quality().facets(); })
       .def_property_readonly("local_optimum_verified", [](const SynthGrasp& g) { return g.grasp.local_optimum_verified; })
       .def_property_readonly("mu_effective", [](const SynthGrasp& g) { return fraction(g.grasp.mu_effective); })
       .def_property_readonly("restart", [](const SynthGrasp& g) { return g.grasp.restart; })

@@ -433,19 +433,35 @@ class ApiTest(unittest.TestCase):
 class CliJsonTest(unittest.TestCase):
     """Every field the quality JSON of the CLI and the Python Quality both have says the same."""
 
-    def assert_same_fields(self, j, q, where):
-        shared = [k for k in j if not k.startswith("_") and hasattr(q, k)]
-        self.assertGreaterEqual(len(shared), 6, where)
+    # Wall times differ between two runs; every other shared field must be equal.
+    TIMES = {"seconds", "seconds_hull", "seconds_growing"}
+
+    def assert_same_value(self, cli, py, where):
+        if isinstance(cli, dict) and not isinstance(py, dict):
+            self.assert_same_fields(cli, py, where, minimum=1)  # a nested result object
+        elif isinstance(py, Fraction):
+            self.assertEqual(Fraction(cli), py, where)
+        elif isinstance(py, float):
+            self.assertEqual(float(cli), py, where)
+        elif isinstance(py, np.ndarray):
+            self.assertEqual(cli, py.tolist(), where)
+        elif isinstance(py, (list, tuple)) and py and isinstance(py[0], np.ndarray):
+            self.assertEqual(cli, [a.tolist() for a in py], where)
+        elif isinstance(py, (list, tuple)) and isinstance(cli, list) and len(cli) == len(py) and cli and \
+                isinstance(cli[0], dict):
+            for k, (c, p) in enumerate(zip(cli, py)):
+                self.assert_same_value(c, p, f"{where}[{k}]")
+        else:
+            self.assertEqual(cli, py, where)
+
+    def assert_same_fields(self, j, q, where, minimum=6, rename=None):
+        """Every key of the JSON j that q has as an attribute (or under rename[key]) is equal."""
+        rename = rename or {}
+        shared = [k for k in j if k not in self.TIMES and hasattr(q, rename.get(k, k))]
+        self.assertGreaterEqual(len(shared), minimum, f"{where}: shared {shared}")
         for k in shared:
-            py = getattr(q, k)
-            cli = j[k]
             with self.subTest(where=where, field=k):
-                if isinstance(py, Fraction):
-                    self.assertEqual(Fraction(cli), py)
-                elif isinstance(py, float):
-                    self.assertEqual(float(cli), py)
-                else:
-                    self.assertEqual(cli, py)
+                self.assert_same_value(j[k], getattr(q, rename.get(k, k)), f"{where}.{k}")
 
     def test_quality_fields_agree(self):
         model = certgrasp.hard_finger(mu="1/2", edges=8)
@@ -465,6 +481,42 @@ class CliJsonTest(unittest.TestCase):
                 j = json.loads(run_cli("quality", "--wrenches", path, "--arith", arith, "--json"))
                 q = certgrasp.wrench_quality(cross_polytope(), arith)
                 self.assert_same_fields(j, q, f"wrenches {arith}")
+
+    def test_icr_fields_agree(self):
+        model = certgrasp.hard_finger(mu="1/2", edges=8)
+        region_set_names = {"position_uncertainty": "dp"}
+        for arith, extra in (("filtered", {}), ("exact", {}), ("float", {}), ("filtered", {"kappa": "2"}),
+                             ("filtered", {"theta": "5"})):
+            where = f"icr {arith} {extra}"
+            args = ["--arith", arith, "--alpha", "1/2", "--mu", "1/2"]
+            args += [a for k, v in extra.items() for a in ({"kappa": "--kappa", "theta": "--normal-uncertainty"}[k], v)]
+            j = cli_icr(*args)
+            icr = certgrasp.independent_contact_regions(Box.obj(), GRASP, model, alpha="1/2", arith=arith, **extra)
+            self.assertEqual(j["arithmetic"], arith)
+            self.assert_same_fields(j, icr, where, minimum=10)
+            self.assertEqual(j["start_status"], icr.start.status)
+            self.assertEqual(j["start_facets"], icr.start.facets)
+            families = [f for f in (icr.nominal, icr.minimal, icr.maximal) if f is not None]
+            self.assertEqual([rs["kind"] for rs in j["region_sets"]], [f.kind for f in families])
+            for rs, f in zip(j["region_sets"], families):
+                self.assert_same_fields(rs, f, f"{where} {f.kind}", rename=region_set_names)
+                self.assertEqual(rs["start_status"], f.start.status)
+                self.assertEqual(rs["start_quality"], f.start.quality)
+                self.assertEqual(rs["region_sizes"], [len(r) for r in f.regions])
+
+    def test_grasp_fields_agree(self):
+        model = certgrasp.hard_finger(mu="1/2", edges=8)
+        for arith in ("filtered", "float"):
+            j = json.loads(run_cli("grasp", "--mesh", BOX, "--fingers", "4", "--mu", "1/2", "--seed", "3", "--restarts",
+                                   "2", "--arith", arith, "--quiet", "--json"))
+            r = certgrasp.synthesize(Box.obj(), model, 4, seed=3, restarts=2, arith=arith)
+            self.assert_same_fields(j, r, f"grasp {arith}", minimum=10)
+            if arith == "filtered":
+                self.assertEqual(j["exact_fallbacks"], r.filter.exact_fallbacks)
+            self.assertEqual(len(j["grasps"]), len(r.grasps))
+            for k, (jg, g) in enumerate(zip(j["grasps"], r.grasps)):
+                self.assert_same_fields(jg, g, f"grasp {arith} [{k}]")
+                self.assert_same_fields(jg, g.closure, f"grasp {arith} [{k}] closure", minimum=5)
 
 
 class BatchTest(unittest.TestCase):
@@ -807,7 +859,8 @@ class SynthesisTest(unittest.TestCase):
         self.assertEqual([list(g.contacts) for g in runs["filtered"].grasps],
                          [list(g.contacts) for g in runs["exact"].grasps])
         for g in runs["exact"].grasps:
-            self.assertEqual(g.quality.quality_squared, g.exact.quality_squared)
+            self.assertEqual(g.quality_squared, g.exact.quality_squared)
+            self.assertEqual(g.closure.arithmetic, "exact")
         with self.assertRaises(certgrasp.InputError):
             certgrasp.synthesize(Box.obj(), model, 4, restarts=1, arith="single")
 
@@ -823,10 +876,12 @@ class SynthesisTest(unittest.TestCase):
         self.assertEqual([list(g.contacts) for g in fl.grasps], [list(g.contacts) for g in ref.grasps])
         for g in fl.grasps:
             self.assertIsNone(g.exact)
-            self.assertEqual(g.quality.arithmetic, "float")
+            self.assertEqual(g.closure.arithmetic, "float")
+            self.assertFalse(g.certified)
+            self.assertIsNone(g.quality_squared)
             # The same float answer as an independent float evaluation of the grasp.
             alone = certgrasp.grasp_quality(Box.obj(), list(g.contacts), model, arith="float")
-            self.assertEqual(g.quality.quality, alone.quality)
+            self.assertEqual(g.quality, alone.quality)
             self.assertEqual(g.float_quality, alone.quality)
 
 

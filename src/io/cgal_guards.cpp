@@ -79,7 +79,8 @@ void check_binary_off(const std::string& name, std::string_view text) {
     long long k = 0;
     if (!i32(k))
       throw FileError(name, 0, "the file ends after " + std::to_string(j) + " of " + std::to_string(nf) + " faces");
-    if (k < 3) throw FileError(name, 0, face_size_error(static_cast<std::size_t>(j), static_cast<std::size_t>(std::max(k, 0LL))));
+    if (!valid_face_size(k))
+      throw FileError(name, 0, face_size_error(static_cast<std::size_t>(j), static_cast<std::size_t>(std::max(k, 0LL))));
     if (static_cast<unsigned long long>(k) * 4 > text.size() - pos)
       throw FileError(name, 0, "the file ends after " + std::to_string(j) + " of " + std::to_string(nf) + " faces");
     pos += static_cast<std::size_t>(k) * 4;

@@ -15,8 +15,8 @@ void MeshScan::fail(int line, std::string why) {
 }
 
 std::string face_size_error(std::size_t face, std::size_t count) {
-  return "face " + std::to_string(face) + " has " + std::to_string(count) +
-         " vertices; a face needs at least 3";
+  return "face " + std::to_string(face) + " has " + std::to_string(count) + " vertices; " +
+         (count < 3 ? "a face needs at least 3" : "a polygon face may have at most " + std::to_string(kMaxPolygonVertices));
 }
 
 std::string index_error(std::size_t face, long long index, std::size_t nv, bool one_based) {

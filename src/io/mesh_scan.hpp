@@ -22,7 +22,12 @@ struct MeshScan {
   void fail(int line, std::string why);
 };
 
-/// "face j has n vertices; a face needs at least 3".
+/// The most vertices of a polygon face: its split into triangles (CGAL's hole filling) takes
+/// time cubic and memory quadratic in them.
+inline constexpr std::size_t kMaxPolygonVertices = 1000;
+/// True for a vertex count a face may have: 3 to kMaxPolygonVertices.
+inline bool valid_face_size(long long count) { return count >= 3 && count <= static_cast<long long>(kMaxPolygonVertices); }
+/// "face j has n vertices; a face needs at least 3" (or "... at most kMaxPolygonVertices").
 std::string face_size_error(std::size_t face, std::size_t count);
 /// "face j uses vertex index i, out of range (...)".
 std::string index_error(std::size_t face, long long index, std::size_t nv, bool one_based);

@@ -50,7 +50,7 @@ MeshScan scan_obj(std::string_view text) {
     } else if (kw == "f") {
       const std::size_t j = s.face_lines.size();
       s.face_lines.push_back(l.number);
-      if (l.tokens.size() < 4) s.fail(l.number, face_size_error(j, l.tokens.size() - 1));
+      if (!valid_face_size(static_cast<long long>(l.tokens.size()) - 1)) s.fail(l.number, face_size_error(j, l.tokens.size() - 1));
       for (std::size_t k = 1; k < l.tokens.size(); ++k) {
         auto idx = obj_corner(l.tokens[k]);
         if (!idx || *idx == 0) {

@@ -115,7 +115,10 @@ MeshScan scan_off(std::string_view text) {
       s.fail(number, "face " + std::to_string(j) + ": expected a vertex count, got " + quote(tokens[0]));
       continue;
     }
-    if (*k < 3) s.fail(number, face_size_error(j, static_cast<std::size_t>(*k)));
+    if (!valid_face_size(*k)) {
+      s.fail(number, face_size_error(j, static_cast<std::size_t>(*k)));
+      continue;
+    }
     if (tokens.size() < static_cast<std::size_t>(*k) + 1) {
       s.fail(number, "face " + std::to_string(j) + " lists fewer than " + std::to_string(*k) +
                          " vertex indices");

@@ -224,6 +224,7 @@ template <class T>
 Json icr_result_json(const GraspObject& object, const IcrSettings& s, const IcrResult<T>& r, const IcrTimes& times) {
   const bool certified_mode = is_exact_v<T>;
   Json j;
+  j["arithmetic"] = to_string(s.arithmetic);
   j["num_points"] = object.num_points();
   j["center"] = vec3_json(object.center());
   j["rho"] = to_string(object.rho());
@@ -236,8 +237,8 @@ Json icr_result_json(const GraspObject& object, const IcrSettings& s, const IcrR
     j["q_r_squared"] = to_string(r.qr_squared);
   } else {
     // Float mode: the squares of the doubles, printed as decimals (not exact values).
-    j["q_s_squared"] = format_double(r.qs * r.qs);
-    j["q_r_squared"] = format_double(r.qr * r.qr);
+    j["q_s_squared"] = format_double(to_double(r.qs_squared));
+    j["q_r_squared"] = format_double(to_double(r.qr_squared));
   }
   if (r.mu_min) {
     j["mu_min"] = to_string(*r.mu_min);

@@ -433,6 +433,9 @@ TEST_F(MeshIo, FacesThatCannotBeTrianglesAreRefused) {
   refused("repeat.off", v5 + "4 0 1 2 1\n", 9, "face 1 (a polygon of 4 vertices) cannot be split into triangles: it lists a vertex twice");
   refused("line.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 0\n4 0 1 2 3\n", 7, "cannot be split into triangles");
   refused("bowtie.off", v5 + "4 0 1 3 2\n", 9, "cannot be split into triangles");
+  std::string big = v5 + "1001";
+  for (int i = 0; i < 1001; ++i) big += " " + std::to_string(i % 5);
+  refused("big.off", big + "\n", 9, "face 1 has 1001 vertices; a polygon face may have at most 1000");
   refused("two.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2\n", 4, "face 0 has 2 vertices");
   refused("two.ply",
           "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
