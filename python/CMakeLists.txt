@@ -94,6 +94,16 @@ elseif(CERTGRASP_BUILD_TESTS)
   add_test(NAME python_bindings
            COMMAND "${Python_EXECUTABLE}" -m unittest -v test_certgrasp
            WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/tests")
+  # A notebook cell returning render_regions(...) shows the picture (a real IPython kernel);
+  # skipped (77) without Debian's python3-nbclient and python3-ipykernel.
+  add_test(NAME notebook_display
+           COMMAND "${Python_EXECUTABLE}" test_notebook.py
+           WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/tests")
+  set_tests_properties(notebook_display PROPERTIES
+    TIMEOUT 600
+    SKIP_RETURN_CODE 77
+    LABELS python
+    ENVIRONMENT "CERTGRASP_PYTHON_DIR=${CMAKE_CURRENT_BINARY_DIR};CERTGRASP_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
   # The command-line and Python snippets of docs/tutorial.md, run as written.
   add_test(NAME tutorial
            COMMAND "${Python_EXECUTABLE}" test_tutorial.py

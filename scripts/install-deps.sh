@@ -11,6 +11,7 @@ packages=(
   pybind11-dev python3-dev python3-numpy                         # Python module (python/)
   python3-matplotlib                                             # certgrasp render (PNG pictures)
   python3-mypy                                                   # Python type stubs (stubgen) and their check
+  python3-nbclient python3-ipykernel                             # the notebook display test (a real kernel)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -30,6 +30,7 @@ then whole or absent). Errors are one line on stderr starting with ``certgrasp: 
 internal error`` for exit code 4).
 """
 
+import functools
 import io
 import json
 import math
@@ -372,7 +373,7 @@ def render_scene(scene, png_path=None, elev=None, azim=None, size=(800, 600), ti
         raise SceneError(f"title: at most {MAX_TITLE_CHARACTERS} characters fit a picture (got {len(str(text))})")
     dpi = 100
     # A Figure without pyplot: no global state, no backend switched in the caller's session.
-    fig = Figure(figsize=(width / dpi, height / dpi), dpi=dpi)
+    fig = _displayed_figure_class(Figure)(figsize=(width / dpi, height / dpi), dpi=dpi)
     if text is None and "result" in scene:
         text = default_title(scene["result"], scene["result"].get("region_set", "certified"))
     hidden = False
@@ -452,6 +453,21 @@ def scene_from_result(result, region_set=None, mesh_path=None, cloud_path=None):
     summary.update({k: v for k, v in r.to_json().items()
                     if k in ("mesh", "cloud", "q_s", "q_r", "regions_kind", "certified", "grasps")})
     return scene_from_object(obj, r.contacts, regions, default_title(summary, region_set))
+
+
+@functools.lru_cache(maxsize=None)
+def _displayed_figure_class(figure_class):
+    """matplotlib's Figure with a PNG representation, so that IPython and Jupyter show it when a
+    cell returns it: a Figure made without pyplot is otherwise shown only after `%matplotlib
+    inline` (which registers a display for every Figure and then takes precedence)."""
+
+    class DisplayedFigure(figure_class):
+        def _repr_png_(self):
+            buffer = io.BytesIO()
+            self.savefig(buffer, format="png")
+            return buffer.getvalue()
+
+    return DisplayedFigure
 
 
 def default_title(result, region_set="certified"):

@@ -258,7 +258,7 @@ int run(const RenderOptions& o) {
 void register_render(CLI::App& app, int& result) {
   auto opts = std::make_shared<RenderOptions>();
   CLI::App* sub = app.add_subcommand(
-      "render", "draw a RESULT.json (regions in colour, starting contacts marked) into a PNG with matplotlib");
+      "render", "draw a RESULT.json (regions in colour, starting contacts marked) into a PNG, PDF or SVG with matplotlib");
   sub->footer(
       "Draws the object of RESULT.json (its `mesh` or `cloud`) with each finger's region in its own\n"
       "colour (the colours of `icr --ply`), the starting contacts as black dots with the finger's\n"
@@ -266,7 +266,7 @@ void register_render(CLI::App& app, int& result) {
       "default view is the one from which the largest share of every region faces the camera; when\n"
       "it shows some region poorly, a second view of the other side is drawn beside it (--views).\n"
       "Runs Debian's python3 with matplotlib (package python3-matplotlib): python3 -m certgrasp.render;\n"
-      "exit code 5 when python3, matplotlib or the Python package is missing. The PNG is written\n"
+      "exit code 5 when python3, matplotlib or the Python package is missing. The picture is written\n"
       "whole or not at all.\n"
       "Examples:\n"
       "  certgrasp icr --mesh data/box.off --contacts 2140,2212,2408,2646 --mu 1/2 --alpha 1/2 --out result.json\n"
