@@ -1194,21 +1194,23 @@ PYBIND11_MODULE(_certgrasp, m) {
         return cg::ContactModel::hard(to_exact(mu, "mu"), edges, linearisation(lin));
       },
       py::arg("mu"), py::arg("edges") = 8, py::arg("linearisation") = "inner",
-      "Hard finger: friction mu > 0, m >= 3 cone edges, 'inner' or 'outer' linearisation.");
+      "Hard finger (paper eq. 1): friction mu > 0, m >= 3 cone edges, 'inner' or 'outer' linearisation.");
   m.def(
       "soft_finger_linear",
       [](py::object mu, py::object mu_torsion, int edges, const std::string& lin) {
         return cg::ContactModel::sfl(to_exact(mu, "mu"), to_exact(mu_torsion, "mu_torsion"), edges, linearisation(lin));
       },
       py::arg("mu"), py::arg("mu_torsion"), py::arg("edges") = 8, py::arg("linearisation") = "inner",
-      "Soft finger, linear model (SFL): mu, torsional coefficient mu_l, m edges (m + 2 primitives).");
+      "Soft finger, linear model (SFL, paper eq. 4, primitives eq. 7): mu, torsional coefficient mu_l, m edges "
+        "(m + 2 primitives).");
   m.def(
       "soft_finger_elliptic",
       [](py::object mu, py::object mu_torsion, int J, int K, const std::string& lin) {
         return cg::ContactModel::sfe(to_exact(mu, "mu"), to_exact(mu_torsion, "mu_torsion"), J, K, linearisation(lin));
       },
       py::arg("mu"), py::arg("mu_torsion"), py::arg("J") = 8, py::arg("K") = 3, py::arg("linearisation") = "inner",
-      "Soft finger, elliptic model (SFE): mu, mu_e, J points per latitude, K latitudes ((2K-1)J + 2 primitives).");
+      "Soft finger, elliptic model (SFE, paper eq. 5, primitives eq. 6): mu, mu_e, J points per latitude, K "
+        "latitudes ((2K-1)J + 2 primitives).");
   m.def(
       "contact_model",
       [](const std::string& type, py::object mu, std::optional<int> edges, py::object mu_torsion,
@@ -1347,8 +1349,9 @@ PYBIND11_MODULE(_certgrasp, m) {
       py::arg("object"), py::arg("contacts"), py::arg("model"), py::arg("arith") = "filtered",
       py::arg("linearisation") = "", py::arg("kappa") = 1, py::arg("normal_uncertainty") = 0,
       py::arg("progress") = py::none(),
-      "Status and quality of the grasp with contacts at point indices `contacts` ('filtered', 'exact' or "
-      "'float'). linearisation: '' (the model's), 'inner', 'outer' or 'sandwich'; kappa and normal_uncertainty "
+      "Status and Ferrari-Canny quality of the grasp with contacts at point indices `contacts` ('filtered', "
+      "'exact' or 'float'): wrenches of paper eq. 2, Q the distance (eq. 10) from the origin to the nearest "
+      "facet of their hull, Q^2 exact. linearisation: '' (the model's), 'inner', 'outer' or 'sandwich'; kappa and normal_uncertainty "
       "(degrees) use the certified minimal model. `certifies` says what is proven about the true grasp. "
       "progress(stage, done, total) is called during long hulls; Ctrl-C interrupts the call.");
   m.def(
@@ -1470,7 +1473,7 @@ PYBIND11_MODULE(_certgrasp, m) {
       "grasp_quality for every row of `contacts`, a (grasps, fingers) integer array of point indices, on "
       "`threads` threads (0: all cores) without the GIL: a QualityBatch of numpy arrays (status codes, "
       "force_closure, quality, certifies; the exact Q^2 with exact_values=True). Ferrari-Canny Q = min_k b_k / "
-      "|a_k| over the facets of CH(W) (paper eq. 5). Every row is checked first (InputError names it).");
+      "|a_k| over the facets of CH(W) (the hyperplane distance of paper eq. 10). Every row is checked first (InputError names it).");
   m.def(
       "wrench_quality_batch",
       [](py::list sets, const std::string& arith, int threads, bool exact_values, py::object progress) {
@@ -1666,9 +1669,10 @@ PYBIND11_MODULE(_certgrasp, m) {
       py::arg("object"), py::arg("contacts"), py::arg("model"), py::kw_only(), py::arg("alpha") = py::none(),
       py::arg("qr") = py::none(), py::arg("rule") = "primitive", py::arg("kappa") = 1, py::arg("theta") = 0,
       py::arg("dp") = 0, py::arg("arith") = "filtered", py::arg("threads") = 0, py::arg("progress") = py::none(),
-      "ICRs around the starting grasp `contacts` (as `certgrasp icr`): exactly one of alpha (Q_r = alpha Q_s, "
-      "0 < alpha <= 1) or qr (absolute Q_r); rule 'primitive' or 'paper'; friction uncertainty kappa >= 1; "
-      "normal uncertainty theta (degrees); position uncertainty dp (mesh units); arith 'filtered' (default), 'exact' or 'float'; threads growing the "
+      "ICRs around the starting grasp `contacts` (paper Algorithm 1, as `certgrasp icr`): exactly one of alpha "
+      "(Q_r = alpha Q_s, 0 < alpha <= 1) or qr (absolute Q_r); rule 'primitive' or 'paper'; friction "
+      "uncertainty kappa >= 1 (mu_min = mu / kappa, eq. 3); normal uncertainty theta (degrees); position "
+      "uncertainty dp (mesh units, eqs. 8-9); arith 'filtered' (default), 'exact' or 'float'; threads growing the "
       "regions side by side (0: all cores, 1: serial; the same regions). progress(stage, done, total) is called "
       "during the computation (stages 'nominal region 1', ...); Ctrl-C interrupts it.");
 
