@@ -594,7 +594,9 @@ def main(argv=None):
                                             "into a PNG with matplotlib")
     p.add_argument("result", help="RESULT.json of `certgrasp icr` (or the JSON of `certgrasp grasp --json`)")
     output = p.add_mutually_exclusive_group(required=True)
-    output.add_argument("--png", help="output PNG")
+    output.add_argument("--png", help="output PNG (whatever the file name)")
+    output.add_argument("--pdf", help="output PDF, vector (whatever the file name)")
+    output.add_argument("--svg", help="output SVG, vector (whatever the file name)")
     output.add_argument("--out", help="output picture: PNG, PDF or SVG by the file name's extension")
     p.add_argument("--elev", type=float, help="camera elevation of the first view, degrees")
     p.add_argument("--azim", type=float, help="camera azimuth of the first view, degrees")
@@ -609,7 +611,8 @@ def main(argv=None):
     p.add_argument("--no-legend", action="store_true", help="no legend")
     p.add_argument("--quiet", "-q", action="store_true", help="no summary on stderr")
     args = p.parse_args(argv)
-    target = args.png if args.png is not None else args.out
+    chosen = [(f, getattr(args, f)) for f in ("png", "pdf", "svg") if getattr(args, f) is not None]
+    out_format, target = chosen[0] if chosen else (None, args.out)
     try:
         # `certgrasp render` execs this program with these signals blocked: delivered from here on.
         signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM, signal.SIGHUP})
@@ -628,7 +631,7 @@ def main(argv=None):
             scene = scene_from_result(result, args.regions, args.mesh, args.cloud)
             views = None if args.views == "auto" else int(args.views)
             angles = render_scene(scene, target, args.elev, args.azim, _parse_size(args.size), args.title,
-                                  not args.no_legend, views, format="png" if args.png is not None else None)
+                                  not args.no_legend, views, format=out_format)
         except certgrasp.InternalError as e:
             return _internal_error(e)
         except (certgrasp.Error, SceneError, OSError) as e:

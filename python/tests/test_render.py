@@ -241,6 +241,18 @@ class RenderTest(unittest.TestCase):
         self.assertEqual(p.returncode, 1, p.stderr)
         self.assertFalse(os.path.exists(self.path("a.png")) or os.path.exists(self.path("b.svg")))
 
+    def test_format_options_choose_the_format_whatever_the_name(self):
+        # --png / --pdf / --svg write that format under any file name; two of them are a usage error.
+        for option, head in (("--pdf", b"%PDF"), ("--svg", b"<?xml"), ("--png", b"\x89PNG")):
+            name = self.path("picture" + option.replace("-", "_") + ".img")
+            p = run("render", self.result, option, name, "--views", "1", "--size", "200x150", "--quiet")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with open(name, "rb") as f:
+                self.assertEqual(f.read(len(head)), head, option)
+        p = run("render", self.result, "--pdf", self.path("a.pdf"), "--svg", self.path("b.svg"))
+        self.assertEqual(p.returncode, 1, p.stderr)
+        self.assertFalse(os.path.exists(self.path("a.pdf")) or os.path.exists(self.path("b.svg")))
+
     def test_python_entry_point(self):
         # `python3 -m certgrasp.render` is the program behind `certgrasp render`: same exit codes.
         env = dict(os.environ, PYTHONPATH=PYTHON_DIR)

@@ -51,7 +51,7 @@ constexpr int kHelperCheckSeconds = 60;
 
 struct RenderOptions {
   std::string result;
-  std::string png, out;
+  std::string png, pdf, svg, out;
   std::string elev, azim;
   std::string size = "800x600";
   std::string regions = "certified";
@@ -213,9 +213,13 @@ int run(const RenderOptions& o) {
   if (o.regions != "certified" && o.regions != "nominal" && o.regions != "maximal")
     throw InputError("regions", o.regions, "must be certified, nominal or maximal");
   // The object named inside RESULT.json is checked by the renderer, which reads it.
-  check_output_paths({o.result, o.mesh, o.cloud}, {o.png, o.out});
+  check_output_paths({o.result, o.mesh, o.cloud}, {o.png, o.pdf, o.svg, o.out});
   // Values as --option=VALUE and the result after "--": any text (a leading '-' included) is data.
-  std::vector<std::string> args{o.python, "-m", "certgrasp.render", o.out.empty() ? "--png=" + o.png : "--out=" + o.out,
+  const std::string output = !o.png.empty() ? "--png=" + o.png
+                             : !o.pdf.empty() ? "--pdf=" + o.pdf
+                             : !o.svg.empty() ? "--svg=" + o.svg
+                                              : "--out=" + o.out;
+  std::vector<std::string> args{o.python, "-m", "certgrasp.render", output,
                                 "--size=" + std::to_string(width) + "x" + std::to_string(height),
                                 "--views=" + o.views};
   // Only when given: the renderer refuses it for a result that has no regions (grasp).
@@ -275,9 +279,11 @@ void register_render(CLI::App& app, int& result) {
       "  certgrasp render result.json --regions maximal --png maximal.png --quiet");
   sub->add_option("result", opts->result, "RESULT.json of `certgrasp icr` (or the JSON of `certgrasp grasp --json`)")
       ->required();
-  // Exactly one of --png / --out (a usage error otherwise, exit 1).
+  // Exactly one of --png / --pdf / --svg / --out (a usage error otherwise, exit 1).
   CLI::Option_group* output = sub->add_option_group("output", "the picture (one of them)");
-  output->add_option("--png", opts->png, "output PNG file");
+  output->add_option("--png", opts->png, "output PNG file (whatever its name)");
+  output->add_option("--pdf", opts->pdf, "output PDF file, vector (whatever its name)");
+  output->add_option("--svg", opts->svg, "output SVG file, vector (whatever its name)");
   output->add_option("--out", opts->out, "output picture: PNG, PDF or SVG by the file name's extension");
   output->require_option(1);
   sub->add_option("--elev", opts->elev, "camera elevation of the first view in degrees, -90..90 (default: chosen from the regions)");
