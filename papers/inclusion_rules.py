@@ -40,6 +40,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SEEDS = (1, 2, 3)
 sys.path.insert(0, os.environ.get("CERTGRASP_PYTHON_DIR", os.path.join(HERE, "..", "build", "python")))
 import certgrasp  # noqa: E402
+from binomial import clopper_pearson  # noqa: E402
 
 
 def exact_solve(columns, rhs):
@@ -249,17 +250,6 @@ def main():
     with open(os.path.join(HERE, "inclusion_rules", "emptiness_certificates.json"), "w") as f:
         json.dump(certs, f, indent=1, sort_keys=True)
     write_md(args.out_md, rows, rechecked, args.samples, time.time() - t0)
-
-
-def clopper_pearson(k, n, level=0.95):
-    """The exact (Clopper-Pearson) binomial interval for k successes in n trials."""
-    from scipy.stats import beta
-    if n == 0:
-        return 0.0, 1.0
-    a = (1 - level) / 2
-    lo = 0.0 if k == 0 else beta.ppf(a, k, n - k + 1)
-    hi = 1.0 if k == n else beta.ppf(1 - a, k + 1, n - k)
-    return float(lo), float(hi)
 
 
 def write_md(path, rows, rechecked, samples, seconds):

@@ -393,13 +393,19 @@ TEST(Synthesis, CylinderSoftFingerLocalOptimum) {
 
 // ---- determinism
 
+/// Three fingers on icosphere(1), mu = 1/2, m = 4: 3 restarts, the best 2 grasps.
+SynthesisSettings three_on_sphere(std::uint64_t seed) {
+  SynthesisSettings s{.model = hard(1, 2, 4), .fingers = 3};
+  s.restarts = 3;
+  s.seed = seed;
+  s.best = 2;
+  return s;
+}
+
 TEST(Synthesis, SameSeedSameResultDifferentSeedsValid) {
   const GraspObject sphere = object_of(icosphere(1), "synth_icosphere1_det.off");
-  const ContactModel model = hard(1, 2, 4);
-  SynthesisSettings s{.model = model, .fingers = 3};
-  s.restarts = 3;
-  s.seed = 42;
-  s.best = 2;
+  const SynthesisSettings s = three_on_sphere(42);
+  const ContactModel& model = s.model;
   const SynthesisResult a = synthesize(sphere, s);
   const SynthesisResult b = synthesize(sphere, s);
   ASSERT_FALSE(a.grasps.empty()) << a.message;
@@ -433,11 +439,8 @@ TEST(Synthesis, SameSeedSameResultDifferentSeedsValid) {
 // closure too, but the result does not claim it.
 TEST(Synthesis, FloatArithmeticKeepsFloatAnswersWithoutExactHulls) {
   const GraspObject sphere = object_of(icosphere(1), "synth_icosphere1_float.off");
-  const ContactModel model = hard(1, 2, 4);
-  SynthesisSettings s{.model = model, .fingers = 3};
-  s.restarts = 3;
-  s.seed = 5;
-  s.best = 2;
+  SynthesisSettings s = three_on_sphere(5);
+  const ContactModel model = s.model;
   const SynthesisResult certified = synthesize(sphere, s);
   s.arithmetic = Arithmetic::floating;
   const SynthesisResult fl = synthesize(sphere, s);
