@@ -15,7 +15,7 @@ endif()
 set(CERTGRASP_PYTHON_INSTALL_DIR "${_certgrasp_python_dir}"
     CACHE STRING "Where `cmake --install` puts the Python package certgrasp (relative to the prefix)")
 
-set(CERTGRASP_PYTHON_SOURCES certgrasp/__init__.py certgrasp/render.py)
+set(CERTGRASP_PYTHON_SOURCES certgrasp/__init__.py certgrasp/render.py certgrasp/dataset.py)
 foreach(f IN LISTS CERTGRASP_PYTHON_SOURCES)
   configure_file(${f} "${CMAKE_CURRENT_BINARY_DIR}/${f}" COPYONLY)
 endforeach()
@@ -69,13 +69,13 @@ execute_process(COMMAND "${Python_EXECUTABLE}" -c "import mypy.stubgen"
 if(_certgrasp_no_stubgen EQUAL 0)
   set(_stub_dir "${CMAKE_CURRENT_BINARY_DIR}/stubs")
   set(_package "${CMAKE_CURRENT_BINARY_DIR}/certgrasp")
-  set(_stubs "${_package}/_certgrasp.pyi" "${_package}/__init__.pyi" "${_package}/render.pyi")
+  set(_stubs "${_package}/_certgrasp.pyi" "${_package}/__init__.pyi" "${_package}/render.pyi" "${_package}/dataset.pyi")
   add_custom_command(
     OUTPUT ${_stubs} "${_package}/py.typed"
     COMMAND "${CMAKE_COMMAND}" -E env PYTHONDONTWRITEBYTECODE=1
             "${Python_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/make_stubs.py" "${CMAKE_CURRENT_BINARY_DIR}" "${_stub_dir}"
     COMMAND "${CMAKE_COMMAND}" -E copy "${_stub_dir}/certgrasp/_certgrasp.pyi" "${_stub_dir}/certgrasp/__init__.pyi"
-            "${_stub_dir}/certgrasp/render.pyi" "${_package}/"
+            "${_stub_dir}/certgrasp/render.pyi" "${_stub_dir}/certgrasp/dataset.pyi" "${_package}/"
     COMMAND "${CMAKE_COMMAND}" -E touch "${_package}/py.typed"
     DEPENDS certgrasp_python ${CERTGRASP_PYTHON_SOURCES} "${CMAKE_CURRENT_SOURCE_DIR}/make_stubs.py"
     COMMENT "Python type stubs (mypy stubgen)"
@@ -104,6 +104,16 @@ elseif(CERTGRASP_BUILD_TESTS)
     SKIP_RETURN_CODE 77
     LABELS python
     ENVIRONMENT "CERTGRASP_PYTHON_DIR=${CMAKE_CURRENT_BINARY_DIR};CERTGRASP_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+  # certgrasp.dataset on a LocalCluster of 2 worker processes (a killed worker, a resume);
+  # skipped (77) without Debian's python3-distributed.
+  add_test(NAME dataset_dask
+           COMMAND "${Python_EXECUTABLE}" test_dataset.py
+           WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/tests")
+  set_tests_properties(dataset_dask PROPERTIES
+    TIMEOUT 600
+    SKIP_RETURN_CODE 77
+    LABELS python
+    ENVIRONMENT "CERTGRASP_PYTHON_DIR=${CMAKE_CURRENT_BINARY_DIR};CERTGRASP_SOURCE_DIR=${PROJECT_SOURCE_DIR};CERTGRASP_TEST_DATA_DIR=${PROJECT_BINARY_DIR}/test-data;PYTHONDONTWRITEBYTECODE=1")
   # The command-line and Python snippets of docs/tutorial.md, run as written.
   add_test(NAME tutorial
            COMMAND "${Python_EXECUTABLE}" test_tutorial.py

@@ -75,24 +75,34 @@ def main():
             if stub:
                 lines[i] = stub
                 written.append(stub)
-    text = fix_annotations("\n".join(lines))
+    with open(path, "w") as f:
+        f.write(with_imports(fix_annotations("\n".join(lines))))
+    # The pure-Python modules' stubs: stubgen writes Union and Optional without importing them.
+    for name in sorted(os.listdir(os.path.join(scratch, "certgrasp"))):
+        other = os.path.join(scratch, "certgrasp", name)
+        if name.endswith(".pyi") and name != "_certgrasp.pyi":
+            with open(other) as f:
+                text = f.read()
+            with open(other, "w") as f:
+                f.write(with_imports(text))
+
+
+def with_imports(text):
+    """`text` with the typing names and modules it uses imported at the top."""
     bare, modules = names_used(text)
-    lines = text.split("\n")
-    header = []
     have_typing = set()
-    for line in lines:
+    for line in text.split("\n"):
         m = re.match(r"from typing import (.*)$", line)
         if m:
             have_typing |= {x.strip() for x in m.group(1).split(",")}
+    header = []
     missing_typing = sorted((bare & TYPING) - have_typing)
     if missing_typing:
         header.append("from typing import " + ", ".join(missing_typing))
     for mod in sorted(modules | ({"numpy.typing"} if "numpy.typing." in text else set())):
         if not re.search(rf"^import {re.escape(mod)}$", text, re.M):
             header.append(f"import {mod}")
-    with open(path, "w") as f:
-        f.write("\n".join(header + [text]) if header else text)
-
+    return "\n".join(header + [text]) if header else text
 
 if __name__ == "__main__":
     main()

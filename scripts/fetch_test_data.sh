@@ -2,6 +2,7 @@
 # Extracts real meshes (made by others, shipped with CGAL's demos) for the test suite:
 #   elephant.off fandisk.off bunny00.off cube-shuffled.off elephant-with-holes.off
 #   tet-shuffled.off cube4-shuffled.off oblong-shuffled.off blobby-shuffled.off
+#   anchor.off couplingdown.off joint.off spool.off mushroom.off (open) cube_quad.off torus_quad.off
 # from Debian's libcgal-demo package into the directory $1 (default: build/test-data).
 #
 # Source: /usr/share/doc/libcgal-demo/data.tar.gz (members data/meshes/NAME). When that file is
@@ -16,7 +17,8 @@ set -eu
 
 dest=${1:-build/test-data}
 names="elephant.off fandisk.off bunny00.off cube-shuffled.off elephant-with-holes.off
-  tet-shuffled.off cube4-shuffled.off oblong-shuffled.off blobby-shuffled.off"
+  tet-shuffled.off cube4-shuffled.off oblong-shuffled.off blobby-shuffled.off
+  anchor.off couplingdown.off joint.off spool.off mushroom.off cube_quad.off torus_quad.off"
 member_dir=data/meshes
 doc_tarball=${CGAL_DEMO_DATA_TARBALL:-/usr/share/doc/libcgal-demo/data.tar.gz}  # override for testing
 

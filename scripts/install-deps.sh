@@ -12,6 +12,7 @@ packages=(
   python3-matplotlib                                             # certgrasp render (PNG pictures)
   python3-mypy                                                   # Python type stubs (stubgen) and their check
   python3-nbclient python3-ipykernel                             # the notebook display test (a real kernel)
+  python3-distributed python3-dask                               # certgrasp.dataset (Dask distributed)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -416,7 +416,8 @@ class ApiTest(unittest.TestCase):
         from mypy import api
 
         out, err, code = api.run(["--no-incremental", "--cache-dir=" + os.devnull, os.path.join(package, "_certgrasp.pyi"),
-                                  os.path.join(package, "__init__.pyi"), os.path.join(package, "render.pyi")])
+                                  os.path.join(package, "__init__.pyi"), os.path.join(package, "render.pyi"),
+                                  os.path.join(package, "dataset.pyi")])
         self.assertEqual(code, 0, out + err)
 
     def test_docstrings_name_python_types_only(self):
