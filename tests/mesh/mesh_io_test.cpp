@@ -375,6 +375,43 @@ TEST_F(MeshIo, PolygonFacesAreSplitIntoTriangles) {
   EXPECT_EQ(m.source_faces, (std::vector<int>{0, 1, 1, 2}));
 }
 
+// Real quad meshes of CGAL's demo data: every quad split into two triangles of its own corners,
+// facing its way; the results are closed solids (cube_quad: the closed form, volume 8 centred at 0).
+TEST_F(MeshIo, RealQuadMeshesAreSplitIntoClosedTriangleMeshes) {
+  for (const char* name : {"cube_quad.off", "torus_quad.off"}) {
+    SCOPED_TRACE(name);
+    const std::string file = real_mesh(name);
+    std::ifstream in(file);
+    std::string keyword;
+    std::size_t nv = 0, nf = 0, ne = 0;
+    in >> keyword >> nv >> nf >> ne;
+    for (std::size_t i = 0; i < nv; ++i) {
+      double x, y, z;
+      in >> x >> y >> z;
+    }
+    std::vector<std::vector<int>> polygons(nf);
+    for (auto& poly : polygons) {
+      std::size_t k = 0;
+      in >> k;
+      poly.resize(k);
+      for (int& v : poly) in >> v;
+    }
+    ASSERT_TRUE(in) << "could not parse " << file;
+    const Mesh m = read_mesh(file);
+    EXPECT_EQ(m.faces.size(), 2 * nf);
+    expect_triangles_of_polygons(m, polygons);
+    const MeshTopology t = mesh_topology(m);
+    EXPECT_TRUE(t.closed());
+    EXPECT_TRUE(t.consistently_oriented());
+    const SolidProperties solid = solid_properties(m);
+    EXPECT_GT(solid.volume, 0);
+    if (std::string(name) == "cube_quad.off") {
+      EXPECT_EQ(solid.volume, Exact(8));
+      EXPECT_EQ(solid.centroid, (Vec3<Exact>{Exact(0), Exact(0), Exact(0)}));
+    }
+  }
+}
+
 TEST_F(MeshIo, NonConvexPolygonTilesItsArea) {
   // A planar L (area 3) and a planar comb of 12 corners (area 11 by the shoelace formula, in
   // z = 0); every triangle must face +z and the areas add up: the polygon is tiled, no fold.
