@@ -276,10 +276,20 @@ def main(argv: "list[str] | None" = None) -> int:
                                     seed=args.seed, icr_best=args.icr_best)
         t0 = time.time()
 
+        tty = sys.stderr.isatty()
+
         def report(done, total, stem, state):
-            if not args.quiet:
-                print(f"certgrasp dataset: {done}/{total} objects, {stem}: {state}, {time.time() - t0:.1f} s",
+            # A bar redrawn in place on a terminal, one line per object otherwise (logs).
+            if args.quiet:
+                return
+            text = f"{done}/{total} objects, {stem}: {state}, {time.time() - t0:.1f} s"
+            if tty:
+                filled = 30 * done // total
+                end = "\n" if done == total else ""
+                print(f"\rcertgrasp dataset: [{'#' * filled}{'.' * (30 - filled)}] {text}\033[K", end=end,
                       file=sys.stderr, flush=True)
+            else:
+                print(f"certgrasp dataset: {text}", file=sys.stderr, flush=True)
 
         manifest = label_dataset(args.meshes, args.out, settings, args.workers, args.scheduler, report)
     except DatasetError as e:
