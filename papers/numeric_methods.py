@@ -307,8 +307,8 @@ def write_md(path, objects, r1, r2, r3, grasps, times):
              "are, by their exact status: " + (", ".join(f"{st} {c}" for st, c in sorted(false_by.items())) or
                                                "none") +
              ". qhull stops with an error on the sets of rank < 6 (certgrasp reports them `degenerate` with "
-             "their exact rank). Joggling (`QJ`) perturbs the input by about 1e-11 relative, so its Q is "
-             "that far off and near-zero qualities come out with a wrong sign or magnitude (the large maximum "
+             "their exact rank). Joggling (`QJ`) decides randomly perturbed input (qhull's default joggle), "
+             "so its Q is that of a slightly different set and near-zero qualities come out with a wrong sign or magnitude (the large maximum "
              "relative errors); the slack accepts grasps whose origin is on or just outside the hull.\n")
     L.append("## 2. True friction cones: an SOCP against the certified sandwich\n")
     L.append("The true cones `|f_t| <= mu f_n` are decided by a second-order cone program (cvxopt's "
