@@ -71,11 +71,7 @@ public:
     auto it = memo_.find(key);
     if (it != memo_.end()) return it->second;
     control_.check();
-    std::vector<Wrench<Float>> w;
-    for (int p : key) {
-      const auto& pw = float_w_.wrenches(p);
-      w.insert(w.end(), pw.begin(), pw.end());
-    }
+    const std::vector<Wrench<Float>> w = float_wrenches(key);
     double s = kNegInf;
     ++counters_.evaluations;
     try {
@@ -105,12 +101,7 @@ public:
 
   /// Float closure of a grasp whose float score was finite (its hull did not fail).
   ClosureResult<Float> floating(const std::vector<int>& grasp) {
-    std::vector<Wrench<Float>> w;
-    for (int p : sorted(grasp)) {
-      const auto& pw = float_w_.wrenches(p);
-      w.insert(w.end(), pw.begin(), pw.end());
-    }
-    return evaluate_closure(convex_hull<Float>(w));
+    return evaluate_closure(convex_hull<Float>(float_wrenches(sorted(grasp))));
   }
 
   /// Exact closure of a grasp.
@@ -142,6 +133,16 @@ public:
   }
 
 private:
+  /// The float primitive wrenches of the points `key`, in that order.
+  std::vector<Wrench<Float>> float_wrenches(const std::vector<int>& key) {
+    std::vector<Wrench<Float>> w;
+    for (int p : key) {
+      const auto& pw = float_w_.wrenches(p);
+      w.insert(w.end(), pw.begin(), pw.end());
+    }
+    return w;
+  }
+
   const ContactModel& model_;
   Counters& counters_;
   RunControl control_;
@@ -192,6 +193,20 @@ private:
     double score;
     int restart;
   };
+
+  /// Calls f(moved) for every single neighbour move of `grasp`: contact i moved to a usable
+  /// neighbour of it that is not in the grasp (grasp order kept).
+  template <class F>
+  void for_each_neighbour_move(const std::vector<int>& grasp, F&& f) const {
+    const std::set<int> in_grasp(grasp.begin(), grasp.end());
+    for (std::size_t i = 0; i < grasp.size(); ++i)
+      for (int nb : object_.neighbours(grasp[i])) {
+        if (!usable_[nb] || in_grasp.count(nb)) continue;
+        std::vector<int> moved = grasp;
+        moved[i] = nb;
+        f(moved);
+      }
+  }
 
   void check_time() {
     if (deadline_ && Clock::now() >= *deadline_) throw OutOfTime{};
@@ -424,15 +439,11 @@ SynthesisResult Search::run() {
     if (!is_certified(s.arithmetic)) {
       // Float arithmetic: the float answers; the check compares float scores, as the climb does.
       bool improvable = false;
-      std::set<int> in_grasp(g.begin(), g.end());
-      for (std::size_t i = 0; i < g.size() && s.verify_local_optimum; ++i)
-        for (int nb : object_.neighbours(g[i])) {
-          if (!usable_[nb] || in_grasp.count(nb)) continue;
-          std::vector<int> cand = g;
-          cand[i] = nb;
+      if (s.verify_local_optimum)
+        for_each_neighbour_move(g, [&](const std::vector<int>& cand) {
           improvable |= improves(eval_.score(cand), fscore);
           ++sg.neighbour_moves_checked;
-        }
+        });
       sg.contacts = sorted(g);
       sg.float_quality = fscore;
       sg.floating = eval_.floating(g);
@@ -449,23 +460,17 @@ SynthesisResult Search::run() {
     bool verified = false;
     for (int round = 0; round < kMaxVerificationRounds && s.verify_local_optimum; ++round) {
       // Exact Q^2 of every single neighbour move.
-      std::set<int> in_grasp(g.begin(), g.end());
       std::optional<std::vector<int>> better;
       Exact better_q2 = ex.quality_squared;
       std::size_t checked = 0;
-      for (std::size_t i = 0; i < g.size(); ++i) {
-        for (int nb : object_.neighbours(g[i])) {
-          if (!usable_[nb] || in_grasp.count(nb)) continue;
-          std::vector<int> cand = g;
-          cand[i] = nb;
-          const ClosureResult<Exact> r = eval_.exact(sorted(cand));
-          ++checked;
-          if (r.force_closure() && r.quality_squared > better_q2) {
-            better_q2 = r.quality_squared;
-            better = cand;
-          }
+      for_each_neighbour_move(g, [&](const std::vector<int>& cand) {
+        const ClosureResult<Exact> r = eval_.exact(sorted(cand));
+        ++checked;
+        if (r.force_closure() && r.quality_squared > better_q2) {
+          better_q2 = r.quality_squared;
+          better = cand;
         }
-      }
+      });
       sg.neighbour_moves_checked = checked;
       if (!better) {
         verified = true;
