@@ -1,6 +1,5 @@
 #include "io/cgal_guards.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -80,7 +79,7 @@ void check_binary_off(const std::string& name, std::string_view text) {
     if (!i32(k))
       throw FileError(name, 0, "the file ends after " + std::to_string(j) + " of " + std::to_string(nf) + " faces");
     if (!valid_face_size(k))
-      throw FileError(name, 0, face_size_error(static_cast<std::size_t>(j), static_cast<std::size_t>(std::max(k, 0LL))));
+      throw FileError(name, 0, face_size_error(static_cast<std::size_t>(j), k));
     if (static_cast<unsigned long long>(k) * 4 > text.size() - pos)
       throw FileError(name, 0, "the file ends after " + std::to_string(j) + " of " + std::to_string(nf) + " faces");
     pos += static_cast<std::size_t>(k) * 4;

@@ -14,7 +14,7 @@ void MeshScan::fail(int line, std::string why) {
   }
 }
 
-std::string face_size_error(std::size_t face, std::size_t count) {
+std::string face_size_error(std::size_t face, long long count) {
   return "face " + std::to_string(face) + " has " + std::to_string(count) + " vertices; " +
          (count < 3 ? "a face needs at least 3" : "a polygon face may have at most " + std::to_string(kMaxPolygonVertices));
 }

@@ -28,7 +28,7 @@ inline constexpr std::size_t kMaxPolygonVertices = 1000;
 /// True for a vertex count a face may have: 3 to kMaxPolygonVertices.
 inline bool valid_face_size(long long count) { return count >= 3 && count <= static_cast<long long>(kMaxPolygonVertices); }
 /// "face j has n vertices; a face needs at least 3" (or "... at most kMaxPolygonVertices").
-std::string face_size_error(std::size_t face, std::size_t count);
+std::string face_size_error(std::size_t face, long long count);
 /// "face j uses vertex index i, out of range (...)".
 std::string index_error(std::size_t face, long long index, std::size_t nv, bool one_based);
 /// lines[i], or 0 when there is no such line.

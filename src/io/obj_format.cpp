@@ -50,7 +50,8 @@ MeshScan scan_obj(std::string_view text) {
     } else if (kw == "f") {
       const std::size_t j = s.face_lines.size();
       s.face_lines.push_back(l.number);
-      if (!valid_face_size(static_cast<long long>(l.tokens.size()) - 1)) s.fail(l.number, face_size_error(j, l.tokens.size() - 1));
+      const long long corners = static_cast<long long>(l.tokens.size()) - 1;
+      if (!valid_face_size(corners)) s.fail(l.number, face_size_error(j, corners));
       for (std::size_t k = 1; k < l.tokens.size(); ++k) {
         auto idx = obj_corner(l.tokens[k]);
         if (!idx || *idx == 0) {

@@ -116,7 +116,7 @@ MeshScan scan_off(std::string_view text) {
       continue;
     }
     if (!valid_face_size(*k)) {
-      s.fail(number, face_size_error(j, static_cast<std::size_t>(*k)));
+      s.fail(number, face_size_error(j, *k));
       continue;
     }
     if (tokens.size() < static_cast<std::size_t>(*k) + 1) {

@@ -181,7 +181,8 @@ Mesh read_mesh_bytes(const std::string& name, MeshFormat format, std::string_vie
   std::size_t split = 0, largest = 0;
   for (std::size_t j = 0; j < polygons.size(); ++j) {
     const Polygon& poly = polygons[j];
-    if (!internal::valid_face_size(static_cast<long long>(poly.size()))) reject(false, j, internal::face_size_error(j, poly.size()));
+    if (const auto corners = static_cast<long long>(poly.size()); !internal::valid_face_size(corners))
+      reject(false, j, internal::face_size_error(j, corners));
     for (std::size_t index : poly)
       // CGAL stores OBJ's 1-based and relative indices 0-based; report the stored value.
       if (index >= points.size()) reject(false, j, internal::index_error(j, static_cast<long long>(index), points.size(), false));
