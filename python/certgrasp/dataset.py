@@ -28,6 +28,7 @@ import argparse
 import json
 import os
 import sys
+import tempfile
 import time
 import zlib
 
@@ -92,7 +93,7 @@ def _model(settings):
     return certgrasp.soft_finger_elliptic(settings["mu"], settings["mu_torsion"])
 
 
-def sample_grasps(num_points: int, usable: "object", stem: str, settings: "dict[str, object]") -> "list[list[int]]":
+def sample_grasps(usable: "object", stem: str, settings: "dict[str, object]") -> "list[list[int]]":
     """The object's grasps: `grasps_per_object` sets of `fingers` distinct usable points, from a
     numpy generator seeded by (seed, CRC-32 of the stem): the same on every worker and machine."""
     import numpy as np
@@ -116,7 +117,7 @@ def label_object(path: str, settings: "dict[str, object]") -> "dict[str, object]
         t_load = time.perf_counter() - t0
         model = _model(settings)
         usable = np.any(np.asarray(obj.normals) != 0, axis=1)
-        grasps = sample_grasps(obj.num_points, usable, stem, settings)
+        grasps = sample_grasps(usable, stem, settings)
         contacts = np.array(grasps, dtype=np.int64)
         t1 = time.perf_counter()
         exact = certgrasp.grasp_quality_batch(obj, contacts, model, "filtered", threads=1, exact_values=True)
@@ -177,7 +178,7 @@ def _write_rows(out_dir, result):
     certgrasp.write_output_file(os.path.join(out_dir, result["stem"] + ".jsonl"), text.encode())
 
 
-def _load_manifest(out_dir, settings, files):
+def _load_manifest(out_dir, settings):
     path = os.path.join(out_dir, "manifest.json")
     if not os.path.exists(path):
         return {"settings": settings, "objects": {}}
@@ -200,7 +201,7 @@ def label_dataset(inputs: "list[str]", out_dir: str, settings: "dict[str, object
     settings = settings or default_settings()
     files = mesh_files(inputs)
     os.makedirs(out_dir, exist_ok=True)
-    manifest = _load_manifest(out_dir, settings, files)
+    manifest = _load_manifest(out_dir, settings)
     manifest["versions"] = _versions()
     objects = manifest["objects"]
     todo = []
@@ -214,12 +215,15 @@ def label_dataset(inputs: "list[str]", out_dir: str, settings: "dict[str, object
     _write_json(os.path.join(out_dir, "manifest.json"), manifest)
     if not todo:
         return manifest
-    cluster = None
+    cluster = scratch = None
     if scheduler:
         client = Client(scheduler)
     else:
         n = workers or os.cpu_count() or 1
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
+        # The embedded workers' scratch space (Dask's lock files): removed with the cluster.
+        scratch = tempfile.TemporaryDirectory(prefix="certgrasp-dask-")
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                               local_directory=scratch.name)
         client = Client(cluster)
     try:
         # Large objects first: the run's end is not held up by one big task started last.
@@ -250,6 +254,7 @@ def label_dataset(inputs: "list[str]", out_dir: str, settings: "dict[str, object
         client.close()
         if cluster is not None:
             cluster.close()
+            scratch.cleanup()
     return manifest
 
 

@@ -98,7 +98,9 @@ class DatasetTest(unittest.TestCase):
     def test_a_killed_worker_loses_and_duplicates_nothing(self):
         from distributed import Client, LocalCluster
         settings = dataset.default_settings(grasps_per_object=40, seed=7)
-        cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+        scratch = tempfile.TemporaryDirectory(prefix="certgrasp-dask-test-")
+        cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+                               local_directory=scratch.name)
         killed = []
         try:
             with Client(cluster) as client:
@@ -117,6 +119,7 @@ class DatasetTest(unittest.TestCase):
                 new_pids = list(client.run(os.getpid).values())
         finally:
             cluster.close()
+            scratch.cleanup()
         self.assertEqual(len(killed), 1)
         self.assertNotIn(killed[0], new_pids, "the worker was killed and replaced")
 
@@ -163,10 +166,10 @@ class DatasetTest(unittest.TestCase):
 
     def test_grasps_depend_on_the_seed_and_the_stem_only(self):
         usable = np.ones(100, bool)
-        a = dataset.sample_grasps(100, usable, "x", self.SETTINGS)
-        self.assertEqual(a, dataset.sample_grasps(100, usable, "x", self.SETTINGS))
-        self.assertNotEqual(a, dataset.sample_grasps(100, usable, "y", self.SETTINGS))
-        self.assertNotEqual(a, dataset.sample_grasps(100, usable, "x", dataset.default_settings(grasps_per_object=40,
+        a = dataset.sample_grasps(usable, "x", self.SETTINGS)
+        self.assertEqual(a, dataset.sample_grasps(usable, "x", self.SETTINGS))
+        self.assertNotEqual(a, dataset.sample_grasps(usable, "y", self.SETTINGS))
+        self.assertNotEqual(a, dataset.sample_grasps(usable, "x", dataset.default_settings(grasps_per_object=40,
                                                                                                 seed=8)))
 
 
