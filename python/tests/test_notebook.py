@@ -43,9 +43,20 @@ class NotebookTest(unittest.TestCase):
             "certgrasp.render.render_regions(obj, grasp, icr.regions, size=(640, 480))",
         ]
         nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(c) for c in cells])
-        with tempfile.TemporaryDirectory() as d:
-            client = nbclient.NotebookClient(nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": d}})
-            client.execute()
+        # IPython's profile and Jupyter's connection files go to a scratch directory, not $HOME.
+        with tempfile.TemporaryDirectory() as d, tempfile.TemporaryDirectory() as home:
+            saved = {k: os.environ.get(k) for k in ("IPYTHONDIR", "JUPYTER_RUNTIME_DIR")}
+            os.environ.update(IPYTHONDIR=os.path.join(home, "ipython"), JUPYTER_RUNTIME_DIR=os.path.join(home, "run"))
+            try:
+                client = nbclient.NotebookClient(nb, timeout=300, kernel_name="python3",
+                                                 resources={"metadata": {"path": d}})
+                client.execute()
+            finally:
+                for k, v in saved.items():
+                    if v is None:
+                        os.environ.pop(k, None)
+                    else:
+                        os.environ[k] = v
             self.assertEqual(os.listdir(d), [], "the figure must not be written to a file")
         outputs = nb.cells[-1].outputs
         errors = [o for o in outputs if o.output_type == "error"]
