@@ -7,7 +7,8 @@ Three ways in:
   Debian's python3): reads RESULT.json with the library's reader (certgrasp.read_result_file),
   rebuilds its object as the computation did and draws it; options ``--elev E --azim A
   --size WxH --views auto|1|2 --regions certified|nominal|maximal --mesh FILE | --cloud FILE
-  --title TEXT --no-legend --quiet``.
+  --outline RESULT2.json --outline-regions SET --outline-label TEXT --title TEXT --no-legend
+  --quiet``.
 * From Python::
 
       from certgrasp import render
@@ -22,7 +23,8 @@ Three ways in:
   outside), ``point_normals`` (clouds only: one outward normal per point), ``regions`` (one list
   of point indices per finger), ``contacts`` (one point index per finger), ``contact_points`` and
   ``contact_normals`` (inward, any length), and optionally ``title`` and ``labels`` (one legend
-  text per finger).
+  text per finger), ``outline`` (lists of point indices drawn as black outlines, e.g. another
+  result's regions: add_outline) with ``outline_label``.
 
 Exit codes of the program: 0 written, 2 bad input (RESULT.json, object, option), 4 internal error
 (a bug; please report), 5 matplotlib or numpy missing, 128 + signal when interrupted (the PNG is
@@ -32,7 +34,6 @@ internal error`` for exit code 4).
 
 import functools
 import io
-import json
 import math
 import os
 import signal
@@ -51,6 +52,10 @@ MAX_TITLE_CHARACTERS = 500
 PALETTE = [(228, 26, 28), (55, 126, 184), (77, 175, 74), (152, 78, 163),
            (255, 127, 0), (166, 86, 40), (247, 129, 191), (0, 170, 170)]
 GREY = (200, 200, 200)
+
+# Regions of at most this many points are drawn on top of the finger lines, outlined, and their
+# contact marker becomes a ring, so that a region of one to a few faces is not hidden under it.
+SMALL_REGION = 8
 
 
 class SceneError(ValueError):
@@ -213,7 +218,7 @@ def _membership(scene, np):
 def _draw_view(ax, scene, elev, azim, np, zoom=1.5, far_labels=True):
     """Draws the object, its regions and the contacts on the 3D axes `ax`; returns whether some
     contact is on the far side."""
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+    from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
 
     kind, V, F = scene["kind"], scene["_V"], scene["_F"]
     member = scene["_member"]
@@ -269,7 +274,24 @@ def _draw_view(ax, scene, elev, azim, np, zoom=1.5, far_labels=True):
         color = np.clip(base * (0.5 + 0.5 * lit)[:, None], 0, 1)
         ax.add_collection3d(Poly3DCollection(V[F[keep]], facecolors=color[keep], edgecolors=color[keep],
                                              linewidths=0.6, zorder=1))
+        for edges in scene.get("_outline_edges", []):
+            # an outline edge is drawn where one of its faces is seen
+            seen = edges[keep[edges[:, 2]]]
+            if len(seen):
+                ax.add_collection3d(Line3DCollection(V[seen[:, :2]], colors="black", linewidths=1.3, zorder=2))
+        for i in scene["_small"]:
+            sel = (face_region == i) & keep
+            if sel.any():
+                ax.add_collection3d(Poly3DCollection(V[F[sel]], facecolors=color[sel], edgecolors="black",
+                                                     linewidths=0.9, zorder=3.5))
 
+    if kind != "faces":
+        for i in scene["_small"]:
+            idx = np.asarray(scene["regions"][i], dtype=np.int64)
+            if len(idx):
+                P = V[idx]
+                ax.scatter(P[:, 0], P[:, 1], P[:, 2], s=28, c=[palette[i % len(palette)]], edgecolors="black",
+                           linewidths=0.7, depthshade=False, zorder=3.5)
     contacts = list(scene["contacts"])
     if not contacts:
         return False
@@ -286,7 +308,9 @@ def _draw_view(ax, scene, elev, azim, np, zoom=1.5, far_labels=True):
         # The dot is filled with the finger's region colour: a region of one face (the contact's
         # own) stays visible under its marker.
         fill = scene["_palette"][i % len(scene["_palette"])] if i < len(scene["regions"]) else "black"
-        ax.scatter([p[0]], [p[1]], [p[2]], s=70, marker="o", facecolors=[fill] if front else "white",
+        ring = i in scene["_small"]
+        ax.scatter([p[0]], [p[1]], [p[2]], s=48 if ring else 70, marker="o",
+                   facecolors="none" if ring else ([fill] if front else "white"),
                    edgecolors="black", linewidths=1.4, depthshade=False, zorder=4 if front else 0)
         # beyond the tail; a finger pointing (nearly) at the camera would hide its dot behind
         # the label: moved up on the screen then
@@ -299,6 +323,51 @@ def _draw_view(ax, scene, elev, azim, np, zoom=1.5, far_labels=True):
                 bbox=dict(boxstyle="round,pad=0.15", facecolor="white", edgecolor="black" if front else "0.5",
                           linewidth=0.6, linestyle="-" if front else ":"))
     return not visible.all()
+
+
+def _outline_edges(scene, np):
+    """Per outline region (scene key ``outline``: lists of point indices of the same object, e.g.
+    the regions of another result): its boundary edges as rows (vertex a, vertex b, face), the
+    edges of exactly one of its faces. A vertex region takes the faces with at least two of its
+    vertices, as in the drawing. Clouds have no faces: no outline."""
+    outline = scene.get("outline") or []
+    if scene["kind"] == "cloud" or not outline:
+        return []
+    F = scene["_F"]
+    out = []
+    for k, r in enumerate(outline):
+        idx = np.asarray(r, dtype=np.int64)
+        if len(idx) and (idx.min() < 0 or idx.max() >= scene["_n"]):
+            raise SceneError(f"scene: outline region {k + 1} has a point index outside [0, {scene['_n']})")
+        if scene["kind"] == "faces":
+            faces = np.unique(idx)
+        else:
+            inside = np.zeros(len(scene["_V"]), dtype=bool)
+            inside[idx] = True
+            faces = np.flatnonzero(inside[F].sum(axis=1) >= 2)
+        if not len(faces):
+            continue
+        e = np.concatenate([F[faces][:, [0, 1]], F[faces][:, [1, 2]], F[faces][:, [2, 0]]])
+        owner = np.concatenate([faces, faces, faces])
+        key = np.sort(e, axis=1)
+        _, inverse, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
+        once = counts[inverse.reshape(-1)] == 1
+        out.append(np.column_stack([key[once], owner[once]]))
+    return out
+
+
+def _seen_in_views(scene, angles, np):
+    """Per region: whether some of it faces the camera in one of the views."""
+    elements = _region_elements(scene, np)
+    two_sided = scene["kind"] != "cloud" and not scene["oriented"]
+    seen = np.zeros(len(elements), dtype=bool)
+    for e, a in angles:
+        d = _direction(e, a, np)
+        for i, (n, w) in enumerate(elements):
+            if len(w) and w.sum() > 0:
+                c = n @ d
+                seen[i] |= bool(((np.abs(c) if two_sided else c) > 1e-9).any())
+    return seen
 
 
 FORMATS = ("png", "pdf", "svg")
@@ -357,6 +426,8 @@ def render_scene(scene, png_path=None, elev=None, azim=None, size=(800, 600), ti
     angles = [(float(e), float(((a + 180) % 360) - 180)) for e, a in angles]
     kind = scene["kind"]
     scene["_member"], shared = _membership(scene, np)
+    scene["_small"] = {i for i, r in enumerate(scene["regions"]) if 0 < len(r) <= SMALL_REGION}
+    scene["_outline_edges"] = _outline_edges(scene, np)
     scene["_palette"] = np.array([region_color(i) for i in range(max(1, len(scene["regions"])))],
                                  dtype=float) / 255
     contacts = list(scene["contacts"])
@@ -377,21 +448,21 @@ def render_scene(scene, png_path=None, elev=None, azim=None, size=(800, 600), ti
     if text is None and "result" in scene:
         text = default_title(scene["result"], scene["result"].get("region_set", "certified"))
     hidden = False
-    small = max(6, min(10, int(8 * width / 800)))
     for k, (e, a) in enumerate(angles):
         w = 1.0 / len(angles)
         bottom = 0.16 if (legend and len(angles) == 2) else 0.0
         ax = fig.add_axes([k * w, bottom, w, 0.94 - bottom], projection="3d", proj_type="ortho")
         two = len(angles) == 2
         hidden |= _draw_view(ax, scene, e, a, np, zoom=1.2 if two else 1.5, far_labels=not two)
-        fig.text(k * w + w - 0.01, bottom + 0.01, f"--elev {e:g} --azim {a:g}", ha="right", va="bottom",
-                 fontsize=small - 1, color="0.4")
 
     handles = []
     palette = scene["_palette"]
     labels = scene.get("labels") or default_labels(contacts, scene["regions"], kind)
+    seen = _seen_in_views(scene, angles, np)
     for i, r in enumerate(scene["regions"]):
         label = labels[i] if i < len(labels) else f"finger {i + 1}: {len(r)} points"
+        if len(r) and not seen[i]:
+            label += " (not visible in this view)"
         handles.append(Patch(facecolor=palette[i % len(palette)], edgecolor="black", linewidth=0.5, label=label))
     if scene["regions"]:
         handles.append(Patch(facecolor=np.array(GREY) / 255, edgecolor="black", linewidth=0.5,
@@ -403,6 +474,9 @@ def render_scene(scene, png_path=None, elev=None, azim=None, size=(800, 600), ti
         if hidden:
             handles.append(Line2D([], [], color="black", marker="o", markerfacecolor="white", markersize=7,
                                   linestyle=":", linewidth=1.6, label="contact on the far side (hidden)"))
+    if scene.get("_outline_edges"):
+        handles.append(Line2D([], [], color="black", linewidth=1.3,
+                              label=scene.get("outline_label") or "outline: the compared regions"))
     if shared:
         handles.append(Patch(facecolor="none", edgecolor="none",
                              label=f"{shared} point(s) in several regions: first finger's colour"))
@@ -470,11 +544,26 @@ def _displayed_figure_class(figure_class):
     return DisplayedFigure
 
 
+def decimal_text(text):
+    """A rational like "1/5" as a decimal ("0.2"): exact when it terminates within 6 digits,
+    else 4 significant digits; anything else unchanged."""
+    from fractions import Fraction
+
+    try:
+        q = Fraction(str(text))
+    except (ValueError, ZeroDivisionError):
+        return str(text)
+    for digits in range(7):
+        if (q * 10 ** digits).denominator == 1:
+            return f"{float(q):.{digits}f}" if digits else str(q.numerator)
+    return f"{float(q):.4g}"
+
+
 def default_title(result, region_set="certified"):
     """One line: object, model, mu and the qualities."""
     s = result.get("settings", {})
     obj = os.path.basename(result.get("mesh") or result.get("cloud") or "object")
-    parts = [obj, f"{s.get('model', '?')} mu={s.get('mu', '?')}"]
+    parts = [obj, f"{s.get('model', '?')} mu = {decimal_text(s.get('mu', '?'))}"]
     if result.get("command") == "grasp":
         g = (result.get("grasps") or [{}])[0]
         if "quality" in g:
@@ -498,12 +587,38 @@ def default_labels(contacts, regions, kind):
 
 
 def render_result(result, png_path=None, elev=None, azim=None, size=(800, 600), region_set=None,
-                  mesh_path=None, title=None, legend=True, views=None, format=None):
+                  mesh_path=None, title=None, legend=True, views=None, format=None, outline=None,
+                  outline_set=None, outline_label=None):
     """Renders a RESULT.json of `certgrasp icr` (or the JSON of `certgrasp grasp`) to `png_path`
     (see render_scene: PNG, PDF or SVG; without a path, returns the Figure); needs the
-    `certgrasp` module. Returns the list of (elev, azim) used."""
+    `certgrasp` module. `outline`: a second RESULT.json of the same object whose regions
+    (`outline_set`, default certified) are drawn as black outlines over the colours, labelled
+    `outline_label` in the legend (see add_outline). Returns the list of (elev, azim) used."""
     scene = scene_from_result(result, region_set, mesh_path)
+    if outline is not None:
+        add_outline(scene, outline, outline_set, outline_label)
     return render_scene(scene, png_path, elev, azim, size, title, legend, views, format)
+
+
+def add_outline(scene, result, region_set=None, label=None):
+    """Adds the regions of another RESULT.json (path or certgrasp.ResultFile) of the same object
+    to `scene` as outlines (their boundary edges, drawn in black over the colours): e.g. the hard
+    finger's regions over the soft finger's. Raises SceneError when the two objects differ (point
+    kind or count) or the result has no regions."""
+    import certgrasp
+
+    r = certgrasp.read_result_file(os.fspath(result)) if isinstance(result, (str, os.PathLike)) else result
+    if r.command != "icr":
+        raise SceneError(f"outline: a result of {r.command} has no regions")
+    regions = r.regions_named(region_set or "certified")
+    n = r.to_json().get("num_points")
+    here = len(scene["faces"]) if scene["kind"] == "faces" else len(scene["vertices"])
+    if n is not None and int(n) != here:
+        raise SceneError(f"outline: its object has {n} points, the picture's has {here}")
+    scene["outline"] = [[int(p) for p in reg] for reg in regions]
+    if label is not None:
+        scene["outline_label"] = label
+    return scene
 
 
 def scene_from_object(obj, contacts, regions=(), title=None):
@@ -607,6 +722,10 @@ def main(argv=None):
     group = p.add_mutually_exclusive_group()
     group.add_argument("--mesh", help="the object mesh (default: the path in RESULT.json)")
     group.add_argument("--cloud", help="the object point cloud (default: the path in RESULT.json)")
+    p.add_argument("--outline", help="a second RESULT.json of the same object: its regions drawn as outlines")
+    p.add_argument("--outline-regions", choices=("certified", "nominal", "maximal"),
+                   help="which regions of --outline (default: certified)")
+    p.add_argument("--outline-label", help="legend text of the outlines")
     p.add_argument("--title", help="title line (default: object, model, mu, Q_s and Q_r)")
     p.add_argument("--no-legend", action="store_true", help="no legend")
     p.add_argument("--quiet", "-q", action="store_true", help="no summary on stderr")
@@ -627,8 +746,13 @@ def main(argv=None):
             # Before any work: the PNG is neither an input nor where no file can be written.
             result = certgrasp.read_result_file(args.result)
             certgrasp.check_output_paths(
-                [args.result, args.mesh or args.cloud or result.resolved_object_path()], [target])
+                [p for p in (args.result, args.mesh or args.cloud or result.resolved_object_path(), args.outline) if p],
+                [target])
             scene = scene_from_result(result, args.regions, args.mesh, args.cloud)
+            if args.outline is not None:
+                add_outline(scene, args.outline, args.outline_regions, args.outline_label)
+            elif args.outline_regions is not None or args.outline_label is not None:
+                raise SceneError("outline: --outline-regions and --outline-label need --outline FILE")
             views = None if args.views == "auto" else int(args.views)
             angles = render_scene(scene, target, args.elev, args.azim, _parse_size(args.size), args.title,
                                   not args.no_legend, views, format=out_format)

@@ -225,6 +225,151 @@ class RenderTest(unittest.TestCase):
         for i, rgb in enumerate(REGION_RGB):
             self.assertGreater(hue_pixels(img, rgb), 0, f"region {i + 1} of one face is hidden")
 
+    def _box_and_render(self):
+        sys.path.insert(0, PYTHON_DIR)
+        import certgrasp
+        from certgrasp import render
+
+        return certgrasp, certgrasp.load_object(BOX), render
+
+    @staticmethod
+    def _camera(elev, azim):
+        # matplotlib's view_init(elev, azim): the camera direction, written out here
+        import math
+
+        e, a = math.radians(elev), math.radians(azim)
+        return (math.cos(e) * math.cos(a), math.cos(e) * math.sin(a), math.sin(e))
+
+    def test_no_debug_text_on_the_picture(self):
+        # The chosen views are reported by the program (stderr), not printed on the picture: the
+        # figure's only texts are the title and the legend's.
+        _, obj, render = self._box_and_render()
+        contacts = [int(c) for c in GRASP.split(",")]
+        for views in (1, 2):
+            fig = render.render_regions(obj, contacts, self.icr["regions"], views=views, size=(400, 300),
+                                        title="the title")
+            texts = [t.get_text() for t in fig.texts]
+            self.assertEqual(texts, ["the title"], texts)
+            for ax in fig.axes:
+                for t in ax.texts:
+                    self.assertNotIn("elev", t.get_text())
+
+    def test_legend_names_regions_not_visible_in_the_view(self):
+        # One-face regions at the four contacts, one fixed view: a region whose face turns away
+        # from the camera (outward normal . camera <= 0, computed here from the mesh) is named
+        # "not visible" in the legend, the others are not.
+        _, obj, render = self._box_and_render()
+        contacts = [int(c) for c in GRASP.split(",")]
+        V, F = obj.mesh.vertices, obj.mesh.faces
+        for elev, azim in ((30, -60), (-30, 120), (20, 45)):
+            d = self._camera(elev, azim)
+            fig = render.render_regions(obj, contacts, [[c] for c in contacts], views=1, elev=elev, azim=azim,
+                                        size=(400, 300))
+            labels = [t.get_text() for t in fig.legends[0].get_texts()]
+            for i, c in enumerate(contacts):
+                a, b, cc = (V[k] for k in F[c])
+                n = [(b[1] - a[1]) * (cc[2] - a[2]) - (b[2] - a[2]) * (cc[1] - a[1]),
+                     (b[2] - a[2]) * (cc[0] - a[0]) - (b[0] - a[0]) * (cc[2] - a[2]),
+                     (b[0] - a[0]) * (cc[1] - a[1]) - (b[1] - a[1]) * (cc[0] - a[0])]
+                facing = sum(x * y for x, y in zip(n, d)) > 0
+                self.assertEqual("not visible" in labels[i], not facing, (elev, azim, labels[i]))
+
+    def test_small_regions_above_the_contact_markers(self):
+        # A region of at most render.SMALL_REGION faces is drawn over the finger lines, outlined,
+        # and its contact marker is a ring without fill, so the marker cannot hide it; a large
+        # region keeps a filled marker.
+        from mpl_toolkits.mplot3d.art3d import Path3DCollection, Poly3DCollection
+
+        _, obj, render = self._box_and_render()
+        contacts = [int(c) for c in GRASP.split(",")]
+        regions = [[contacts[0]], list(self.icr["regions"][1])]
+        self.assertGreater(len(regions[1]), render.SMALL_REGION)
+        fig = render.render_regions(obj, contacts[:2], regions, views=1, elev=30, azim=-60, size=(400, 300))
+        ax = fig.axes[0]
+        lines = [l.get_zorder() for l in ax.lines if l.get_color() == "black"]
+        polys = [c for c in ax.collections if isinstance(c, Poly3DCollection)]
+        over = [c for c in polys if c.get_zorder() > max(lines)]
+        face = obj.mesh.vertices[obj.mesh.faces[contacts[0]]]
+        d = self._camera(30, -60)
+        facing = sum(x * y for x, y in zip(-obj.normals[contacts[0]], d)) > 0
+        self.assertEqual(len(over), 1 if facing else 0)
+        if facing:
+            self.assertTrue(((over[0]._vec[:3].T[:3] - face) ** 2).sum() < 1e-9 * (1 + (face ** 2).sum()))
+        markers = [c for c in ax.collections if isinstance(c, Path3DCollection) and c.get_sizes()[0] >= 40]
+        self.assertEqual(len(markers), 2)
+        self.assertEqual(markers[0].get_facecolor().shape[0], 0)  # a ring: no fill
+        self.assertEqual(markers[1].get_facecolor().shape[0], 1)
+
+    def test_outline_of_a_second_result(self):
+        # `render SOFT --outline HARD`: the hard finger's regions as black outlines over the soft
+        # finger's colours. The drawn segments are exactly the boundary edges of each outline
+        # region (edges of one of its faces only) whose face looks at the camera, found here by
+        # brute force over the mesh.
+        certgrasp, obj, render = self._box_and_render()
+        soft = self.path("soft.json")
+        p = run("icr", "--mesh", BOX, "--contacts", GRASP, "--model", "sfl", "--mu", "1/2", "--mu-torsion", "1/4",
+                "--alpha", "1/5", "--quiet", "--out", soft)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        fig = render.render_result(soft, views=1, elev=30, azim=-60, size=(400, 300), outline=self.result,
+                                   outline_label="hard finger")
+        from mpl_toolkits.mplot3d.art3d import Line3DCollection
+
+        segs = []
+        for c in fig.axes[0].collections:
+            if isinstance(c, Line3DCollection):
+                segs += [tuple(sorted(tuple(round(float(x), 9) for x in pt) for pt in seg)) for seg in c._segments3d]
+        V, F = obj.mesh.vertices, obj.mesh.faces
+        d = self._camera(30, -60)
+        expected = []
+        for region in self.icr["regions"]:
+            count, owner = {}, {}
+            for f in region:
+                for a, b in ((F[f][0], F[f][1]), (F[f][1], F[f][2]), (F[f][2], F[f][0])):
+                    k = (min(a, b), max(a, b))
+                    count[k] = count.get(k, 0) + 1
+                    owner[k] = f
+            for k, n in count.items():
+                if n == 1 and sum(x * y for x, y in zip(-obj.normals[owner[k]], d)) > 0:
+                    expected.append(tuple(sorted(tuple(round(float(x), 9) for x in V[v]) for v in k)))
+        self.assertGreater(len(expected), 10)
+        self.assertEqual(sorted(segs), sorted(expected))
+        self.assertIn("hard finger", [t.get_text() for t in fig.legends[0].get_texts()])
+        # the CLI passes it on; wrong uses are refused with no file
+        out = self.path("outline.png")
+        p = run("render", soft, "--png", out, "--outline", self.result, "--outline-label", "hard", "--quiet")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(self.read_png(out).shape[:2], (600, 800))
+        grasp = self.path("grasp.json")
+        p = run("grasp", "--mesh", BOX, "--mu", "1/2", "--fingers", "4", "--restarts", "2", "--json", "--quiet")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with open(grasp, "w") as f:
+            f.write(p.stdout)
+        other = self.path("other.json")
+        ellipsoid = os.path.join(SOURCE_DIR, "data", "ellipsoid.off")
+        p = run("grasp", "--mesh", ellipsoid, "--mu", "1/2", "--fingers", "4", "--restarts", "2", "--json", "--quiet")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        p = run("icr", "--mesh", ellipsoid, "--contacts", ",".join(map(str, json.loads(p.stdout)["grasps"][0]["contacts"])),
+                "--mu", "1/2", "--alpha", "1/5", "--quiet", "--out", other)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        for args, words in ((["--outline-label", "x"], "outline"), (["--outline", grasp], "no regions"),
+                            (["--outline", self.path("missing.json")], "missing.json")):
+            with self.subTest(args=args):
+                p = run("render", soft, "--png", self.path("never.png"), *args, "--quiet")
+                self.assertEqual(p.returncode, 2, p.stderr)
+                self.assertIn(words, p.stderr)
+                self.assertFalse(os.path.exists(self.path("never.png")))
+        p = run("render", soft, "--png", self.path("never.png"), "--outline", other, "--quiet")
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("points", p.stderr)
+        self.assertFalse(os.path.exists(self.path("never.png")))
+
+    def test_title_prints_mu_in_decimals(self):
+        _, _, render = self._box_and_render()
+        for text, shown in (("1/5", "0.2"), ("3/10", "0.3"), ("1/2", "0.5"), ("1/3", "0.3333"), ("2", "2"),
+                            ("1/8", "0.125")):
+            title = render.default_title({"command": "icr", "settings": {"model": "hard", "mu": text}})
+            self.assertIn(f"mu = {shown},", title + ",")
+
     def test_out_writes_png_pdf_or_svg_by_extension(self):
         # `render --out FILE`: the format by the extension; another extension is refused with no
         # file; --png and --out exclude each other.

@@ -58,6 +58,7 @@ struct RenderOptions {
   std::string views = "auto";
   std::string mesh, cloud;
   std::string title;
+  std::string outline, outline_regions, outline_label;
   bool no_legend = false;
   std::string python = CERTGRASP_RENDER_PYTHON;
   bool quiet = false;
@@ -212,8 +213,13 @@ int run(const RenderOptions& o) {
     throw InputError("views", o.views, "must be auto, 1 or 2");
   if (o.regions != "certified" && o.regions != "nominal" && o.regions != "maximal")
     throw InputError("regions", o.regions, "must be certified, nominal or maximal");
+  if (!o.outline_regions.empty() && o.outline_regions != "certified" && o.outline_regions != "nominal" &&
+      o.outline_regions != "maximal")
+    throw InputError("outline regions", o.outline_regions, "must be certified, nominal or maximal");
+  if (o.outline.empty() && (!o.outline_regions.empty() || !o.outline_label.empty()))
+    throw InputError("outline", "", "the outline's regions and label need a second result file to outline");
   // The object named inside RESULT.json is checked by the renderer, which reads it.
-  check_output_paths({o.result, o.mesh, o.cloud}, {o.png, o.pdf, o.svg, o.out});
+  check_output_paths({o.result, o.mesh, o.cloud, o.outline}, {o.png, o.pdf, o.svg, o.out});
   // Values as --option=VALUE and the result after "--": any text (a leading '-' included) is data.
   const std::string output = !o.png.empty() ? "--png=" + o.png
                              : !o.pdf.empty() ? "--pdf=" + o.pdf
@@ -229,6 +235,9 @@ int run(const RenderOptions& o) {
   if (!o.mesh.empty()) args.push_back("--mesh=" + o.mesh);
   if (!o.cloud.empty()) args.push_back("--cloud=" + o.cloud);
   if (!o.title.empty()) args.push_back("--title=" + o.title);
+  if (!o.outline.empty()) args.push_back("--outline=" + o.outline);
+  if (!o.outline_regions.empty()) args.push_back("--outline-regions=" + o.outline_regions);
+  if (!o.outline_label.empty()) args.push_back("--outline-label=" + o.outline_label);
   if (o.no_legend) args.push_back("--no-legend");
   if (o.quiet) args.push_back("--quiet");
   args.insert(args.end(), {"--", o.result});
@@ -276,7 +285,8 @@ void register_render(CLI::App& app, int& result) {
       "  certgrasp icr --mesh data/box.off --contacts 2140,2212,2408,2646 --mu 1/2 --alpha 1/2 --out result.json\n"
       "  certgrasp render result.json --png regions.png\n"
       "  certgrasp render result.json --png regions.png --elev 30 --azim -60 --size 1200x900 --title 'box, mu 1/2'\n"
-      "  certgrasp render result.json --regions maximal --png maximal.png --quiet");
+      "  certgrasp render result.json --regions maximal --png maximal.png --quiet\n"
+      "  certgrasp render soft.json --outline hard.json --outline-label 'hard finger' --pdf soft.pdf");
   sub->add_option("result", opts->result, "RESULT.json of `certgrasp icr` (or the JSON of `certgrasp grasp --json`)")
       ->required();
   // Exactly one of --png / --pdf / --svg / --out (a usage error otherwise, exit 1).
@@ -300,6 +310,11 @@ void register_render(CLI::App& app, int& result) {
   sub->add_option("--title", opts->title,
                   "title line, at most " + std::to_string(kMaxTitleCharacters) +
                       " characters (default: object, model, mu, Q_s and Q_r)");
+  sub->add_option("--outline", opts->outline,
+                  "a second RESULT.json of the same object (e.g. the hard finger's): its regions drawn as black outlines");
+  sub->add_option("--outline-regions", opts->outline_regions,
+                  "which regions of --outline: certified (default), nominal or maximal");
+  sub->add_option("--outline-label", opts->outline_label, "legend text of the outlines");
   sub->add_flag("--no-legend", opts->no_legend, "no legend");
   sub->add_option("--python", opts->python, "the Python interpreter with matplotlib")->capture_default_str();
   sub->add_flag("--quiet,-q", opts->quiet, "no summary on stderr");
