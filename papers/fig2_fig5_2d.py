@@ -40,18 +40,25 @@ def rot(v, a):
 
 
 def axes3d(ax, title):
-    ax.set_xlabel("f_x", fontsize=7)
-    ax.set_ylabel("f_y", fontsize=7)
-    ax.set_zlabel("tau", fontsize=7)
-    ax.tick_params(labelsize=6)
-    ax.set_title(title, fontsize=8)
+    ax.set_xlabel("f_x", fontsize=8, labelpad=6)
+    ax.set_ylabel("f_y", fontsize=8)
+    ax.set_zlabel("tau (rho = 1)", fontsize=8)
+    ax.tick_params(labelsize=7)
+    ax.set_title(title, fontsize=9)
+
+
+def save(fig, stem):
+    """PNG for the Markdown and a vector PDF beside it."""
+    fig.savefig(stem + ".png", dpi=110)
+    fig.savefig(stem + ".pdf")
+    plt.close(fig)
 
 
 def main():
     out = sys.argv[1]
     ss = np.linspace(0, 2 * np.pi, N, endpoint=False)
     # Fig. 2: the ellipse and the cones for mu = 0.2 and 0.4
-    fig = plt.figure(figsize=(9, 3.0), dpi=80)
+    fig = plt.figure(figsize=(10, 3.4))
     ax = fig.add_subplot(1, 3, 1)
     e = np.linspace(0, 2 * np.pi, 200)
     ax.plot(A * np.cos(e), B * np.sin(e), "k-", lw=0.8)
@@ -60,8 +67,10 @@ def main():
         ax.plot(*p, "ko", ms=2)
         ax.arrow(p[0], p[1], 0.25 * n[0], 0.25 * n[1], head_width=0.05, lw=0.5, color="C0")
     ax.set_aspect("equal")
-    ax.set_title("a) discretized ellipse, inward normals", fontsize=8)
-    ax.tick_params(labelsize=6)
+    ax.set_title("a) discretized ellipse, inward normals", fontsize=9)
+    ax.set_xlabel("x (length units)", fontsize=8)
+    ax.set_ylabel("y", fontsize=8)
+    ax.tick_params(labelsize=7)
     for k, mu in enumerate((0.2, 0.4)):
         ax = fig.add_subplot(1, 3, 2 + k, projection="3d")
         for s in ss:
@@ -71,13 +80,12 @@ def main():
             ax.scatter(w[:, 0], w[:, 1], w[:, 2], s=3, color="k")
         axes3d(ax, f"{'bc'[k]}) primitive wrenches, mu = {mu}")
     fig.tight_layout()
-    fig.savefig(f"{out}/fig2_2d.png", dpi=80)
-    plt.close(fig)
+    save(fig, f"{out}/fig2_2d")
 
     # Fig. 5: one contact, position uncertainty dp = 0.1 and normal uncertainty theta = 3 deg
     p, n, t = contact(ss[3])
     mu = 0.3
-    fig = plt.figure(figsize=(7, 3.2), dpi=80)
+    fig = plt.figure(figsize=(8, 3.6))
     ax = fig.add_subplot(1, 2, 1, projection="3d")
     for a in np.linspace(0, 2 * np.pi, 36, endpoint=False):
         for r in (0.05, 0.1):
@@ -97,12 +105,11 @@ def main():
     for m, c, lab in ((mu_min, "C0", "mu_min"), (mu_max, "C2", "mu_max"), (mu, "C3", "nominal")):
         w = np.array(cone(p, n, t, m))
         ax.plot(w[:, 0], w[:, 1], w[:, 2], "-", color=c, lw=1.5, label=lab)
-    ax.legend(fontsize=6)
+    ax.legend(fontsize=7)
     axes3d(ax, "b) theta = 3 deg: cones between mu_min and mu_max")
     fig.tight_layout()
-    fig.savefig(f"{out}/fig5_2d.png", dpi=80)
-    plt.close(fig)
-    print(f"fig2_2d.png, fig5_2d.png: mu = 0.3, theta = 3 deg gives mu_min = {mu_min:.4f}, mu_max = {mu_max:.4f}")
+    save(fig, f"{out}/fig5_2d")
+    print(f"fig2_2d.png/.pdf, fig5_2d.png/.pdf: mu = 0.3, theta = 3 deg gives mu_min = {mu_min:.4f}, mu_max = {mu_max:.4f}")
 
 
 if __name__ == "__main__":

@@ -16,6 +16,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from binomial import clopper_pearson  # noqa: E402
+
 
 def rows(path):
     with open(path) as f:
@@ -39,6 +42,13 @@ def g(x, digits=4):
     return f"{x:.{digits}g}"
 
 
+def save(fig, stem):
+    """PNG for the Markdown and PDF for print, from the same figure."""
+    fig.savefig(stem + ".png", dpi=110)
+    fig.savefig(stem + ".pdf")
+    plt.close(fig)
+
+
 def slope(xs, ys):
     xs, ys = np.array(xs, float), np.array(ys, float)
     ok = (xs > 0) & (ys > 0) & np.isfinite(ys)
@@ -55,11 +65,10 @@ def main():
     sfe = rows(f"{d}/gap_sfe.csv")
     dis = rows(f"{d}/disagreement.csv")
     icr = rows(f"{d}/icr_sizes.csv")
+    timing = rows(f"{d}/timing.csv")
     objects = [r["object"] for r in grasps]
     markers = dict(zip(objects, "osD^v<>"))
     colours = {o: f"C{i}" for i, o in enumerate(objects)}
-    md = []
-    P = md.append
 
     # ---------- gap vs m, hard and SFL
     fits = {}
@@ -78,61 +87,97 @@ def main():
                 if arith == "float":
                     sel = [(a, b) for a, b in zip(m, y) if a >= 8]
                     fits[(o, model)] = slope([a for a, _ in sel], [b for _, b in sel])
-        mm = np.array([3, 64])
-        ax.loglog(mm, 1.0 * (mm / 3.0) ** -2, "k:", lw=1, label="slope -2")
-        ax.set_title(f"{model}: (Q_outer - Q_inner) / Q_outer")
+        mm = np.geomspace(3, 64, 60)
+        ax.loglog(mm, 1 - np.cos(np.pi / mm), "k-", lw=1.5, alpha=0.6, label="1 - cos(pi/m)")
+        ax.set_title(f"{'hard finger' if model == 'hard' else 'SFL'}, mu = 0.5")
         ax.set_xlabel("cone edges m")
+        ax.set_xticks([3, 4, 6, 8, 12, 16, 24, 32, 48, 64])
+        ax.set_xticklabels(["3", "4", "6", "8", "12", "16", "24", "32", "48", "64"])
         ax.grid(True, which="both", alpha=0.3)
+    axes[0].set_ylabel("relative gap (Q_outer - Q_inner) / Q_outer")
     axes[0].legend(fontsize=6, ncol=2)
     fig.tight_layout()
-    fig.savefig(f"{d}/gap_hard_sfl.png", dpi=80)
-    plt.close(fig)
+    save(fig, f"{d}/gap_hard_sfl")
 
     # ---------- SFE
     sfits = {}
-    fig, axes = plt.subplots(1, 2, figsize=(9, 3.6), sharey=True)
+    diag_fits = {}
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.8), sharey=True)
     for o in objects:
         for arith, style in (("float", "-"), ("exact", "none")):
             rs = [r for r in sfe if r["object"] == o and r["arith"] == arith
                   and r["status_inner"] == "interior" and r["status_outer"] == "interior"]
             a = sorted([r for r in rs if r["K"] == "2"], key=lambda r: int(r["m_or_J"]))
             b = sorted([r for r in rs if r["m_or_J"] == "16"], key=lambda r: int(r["K"]))
-            for ax, sub, key in ((axes[0], a, "m_or_J"), (axes[1], b, "K")):
+            c = sorted([r for r in rs if int(r["m_or_J"]) == 4 * int(r["K"])], key=lambda r: int(r["K"]))
+            for ax, sub, key in ((axes[0], a, "m_or_J"), (axes[1], b, "K"), (axes[2], c, "primitives_per_contact")):
                 if sub:
                     x = [int(r[key]) for r in sub]
                     y = [fnum(r["rel_gap"]) for r in sub]
                     ax.loglog(x, y, linestyle=style, marker=markers[o], color=colours[o], mfc="none" if arith == "float" else None,
                               ms=4 if arith == "float" else 6, label=f"{o} ({arith})")
                     if arith == "float":
-                        sel = [(p, q) for p, q in zip(x, y) if (p >= 6 if key == "m_or_J" else True)]
-                        sfits[(o, key)] = slope([p for p, _ in sel], [q for _, q in sel])
-    axes[0].set_title("SFE, K = 2: gap vs J")
-    axes[0].set_xlabel("J")
+                        if key == "primitives_per_contact":
+                            diag_fits[o] = (slope([int(r["m_or_J"]) for r in sub], y), [(int(r["m_or_J"]), q) for r, q in zip(sub, y)])
+                        else:
+                            sel = [(p, q) for p, q in zip(x, y) if (p >= 6 if key == "m_or_J" else True)]
+                            sfits[(o, key)] = slope([p for p, _ in sel], [q for _, q in sel])
+    axes[0].set_title("SFE, K = 2 latitudes: gap vs J")
+    axes[0].set_xlabel("points per latitude J")
     axes[1].set_title("SFE, J = 16: gap vs K")
-    axes[1].set_xlabel("K")
+    axes[1].set_xlabel("latitudes per hemisphere K")
+    axes[2].set_title("SFE, J = 4K: gap vs primitives")
+    axes[2].set_xlabel("primitives per contact (2K - 1) J + 2")
+    axes[0].set_ylabel("relative gap (Q_outer - Q_inner) / Q_outer")
     for ax in axes:
         ax.grid(True, which="both", alpha=0.3)
     axes[0].legend(fontsize=6, ncol=2)
     fig.tight_layout()
-    fig.savefig(f"{d}/gap_sfe.png", dpi=80)
-    plt.close(fig)
+    save(fig, f"{d}/gap_sfe")
 
-    # ---------- disagreement
-    fig, ax = plt.subplots(figsize=(5, 3.6))
-    for o in objects:
-        for model, style in (("hard", "-"), ("sfl", "--")):
+    # ---------- disagreement (certified statuses): undecided among outer force-closure grasps
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8), sharey=True)
+    for ax, model in zip(axes, ("hard", "sfl")):
+        for j, o in enumerate(objects):
             rs = [r for r in dis if r["object"] == o and r["model"] == model]
-            m = [int(r["m"]) for r in rs]
-            y = [int(r["undecided"]) / max(1, int(r["samples"]) - int(r["float_failures"])) for r in rs]
-            ax.plot(m, y, linestyle=style, marker=markers[o], color=colours[o], ms=4, label=f"{o} {model}")
-    ax.set_xscale("log")
-    ax.set_xlabel("cone edges m")
-    ax.set_ylabel("fraction of random grasps undecided")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=6, ncol=2)
+            m = np.array([int(r["m"]) for r in rs], float) * (1 + 0.025 * (j - 2))
+            k = [int(r["undecided"]) for r in rs]
+            n = [int(r["fc_outer"]) for r in rs]
+            y = np.array([a / b if b else np.nan for a, b in zip(k, n)])
+            ci = np.array([clopper_pearson(a, b) for a, b in zip(k, n)])
+            ax.errorbar(m, y, yerr=[y - ci[:, 0], ci[:, 1] - y], marker=markers[o], color=colours[o], ms=4,
+                        capsize=2, lw=1, label=o)
+        ax.set_xscale("log")
+        ax.set_xticks([3, 4, 5, 6, 8, 10, 12, 16])
+        ax.set_xticklabels(["3", "4", "5", "6", "8", "10", "12", "16"])
+        ax.set_xlabel("cone edges m")
+        ax.set_title(f"{'hard finger' if model == 'hard' else 'SFL'}: undecided / outer force closure")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].set_ylabel("fraction undecided (95 % interval)")
+    axes[0].legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(f"{d}/disagreement.png", dpi=80)
-    plt.close(fig)
+    save(fig, f"{d}/disagreement")
+
+    # ---------- runtime against accuracy (hard finger)
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    styles = {"exact": ("s", "--"), "filtered": ("o", "-"), "float": ("^", ":")}
+    for o in objects:
+        for arith, (mk, ls) in styles.items():
+            rs = sorted([r for r in timing if r["object"] == o and r["arith"] == arith], key=lambda r: int(r["m"]))
+            if rs:
+                ax.loglog([fnum(r["seconds_mean"]) for r in rs], [fnum(r["rel_gap_mean"]) for r in rs], linestyle=ls,
+                          marker=mk, color=colours[o], ms=4, lw=1, label=f"{o} {arith}")
+    first = [r for r in timing if r["object"] == objects[0] and r["arith"] == "filtered"]
+    for r in first:
+        ax.annotate(f"m={r['m']}", (fnum(r["seconds_mean"]), fnum(r["rel_gap_mean"])), fontsize=6,
+                    textcoords="offset points", xytext=(3, 3))
+    ax.set_xlabel("seconds per grasp (inner and outer hull, mean)")
+    ax.set_ylabel("relative gap (mean over the grasps)")
+    ax.set_title("hard finger: accuracy against runtime per m")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=5, ncol=3)
+    fig.tight_layout()
+    save(fig, f"{d}/timing")
 
     # ---------- ICR sizes
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.6))
@@ -154,8 +199,7 @@ def main():
         ax.grid(True, which="both", alpha=0.3)
     axes[0].legend(fontsize=6, ncol=2)
     fig.tight_layout()
-    fig.savefig(f"{d}/icr_sizes.png", dpi=80)
-    plt.close(fig)
+    save(fig, f"{d}/icr_sizes")
 
     # ---------- Markdown
     text = open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "linearisation_text.md")).read()
@@ -231,22 +275,21 @@ def main():
                  f"{g(sfits.get((o, 'm_or_J'), float('nan')), 3)} | {g(sfits.get((o, 'K'), float('nan')), 3)} |")
     tables["SLOPES"] = "\n".join(t)
 
+    def pct(k, n):
+        if n == 0:
+            return "-"
+        lo, hi = clopper_pearson(k, n)
+        return f"{k}/{n} = {100 * k / n:.1f} % ({100 * lo:.1f}-{100 * hi:.1f})"
+
     ms = sorted({int(r["m"]) for r in dis})
+    disr = {(r["object"], r["model"], int(r["m"])): r for r in dis}
     t = ["| object | model | " + " | ".join(f"m={m}" for m in ms) + " |", "|---|---|" + "---|" * len(ms)]
     for o in objects:
         for model in ("hard", "sfl"):
             cells = []
             for m in ms:
-                r = [x for x in dis if x["object"] == o and x["model"] == model and int(x["m"]) == m]
-                if not r:
-                    cells.append("-")
-                    continue
-                r = r[0]
-                n = int(r["samples"]) - int(r["float_failures"])
-                c = f"{int(r['undecided'])}/{n}"
-                if int(r["undecided_exact_checked"]):
-                    c += f" (exact {r['undecided_exact_confirmed']}/{r['undecided_exact_checked']})"
-                cells.append(c)
+                r = disr.get((o, model, m))
+                cells.append("-" if r is None else pct(int(r["undecided"]), int(r["fc_outer"])))
             t.append(f"| {o} | {model} | " + " | ".join(cells) + " |")
     tables["DISAGREE"] = "\n".join(t)
     t = ["| object | model | " + " | ".join(f"m={m}" for m in ms) + " |", "|---|---|" + "---|" * len(ms)]
@@ -254,12 +297,110 @@ def main():
         for model in ("hard", "sfl"):
             cells = []
             for m in ms:
-                r = [x for x in dis if x["object"] == o and x["model"] == model and int(x["m"]) == m]
-                cells.append(f"{r[0]['fc_inner']}/{r[0]['fc_outer']}" if r else "-")
+                r = disr.get((o, model, m))
+                cells.append(f"{r['fc_inner']}/{r['fc_outer']}/{r['undecided']}" if r else "-")
             t.append(f"| {o} | {model} | " + " | ".join(cells) + " |")
     tables["FC_COUNTS"] = "\n".join(t)
     samples = {r["samples"] for r in dis}
     tables["SAMPLES"] = ", ".join(sorted(samples))
+
+    def pooled(m, model=None):
+        rs = [r for r in dis if int(r["m"]) == m and (model is None or r["model"] == model)]
+        return sum(int(r["undecided"]) for r in rs), sum(int(r["fc_outer"]) for r in rs), \
+            sum(int(r["samples"]) for r in rs)
+
+    t = ["| m | undecided / outer force closure, hard (95 % interval) | the same, SFL | undecided / all grasps, both models |",
+         "|---|---|---|---|"]
+    for m in ms:
+        kh, nh, _ = pooled(m, "hard")
+        ks, ns, _ = pooled(m, "sfl")
+        k, _, n = pooled(m)
+        t.append(f"| {m} | {pct(kh, nh)} | {pct(ks, ns)} | {pct(k, n)} |")
+    tables["DISAGREE_POOLED"] = "\n".join(t)
+    fw = sum(int(r["float_wrong_inner"]) + int(r["float_wrong_outer"]) for r in dis)
+    ff = sum(int(r["float_failures"]) for r in dis)
+    fn = sum(2 * int(r["samples"]) for r in dis)
+    tables["FLOAT_WRONG"] = (f"{fw} of {fn} float statuses (inner and outer, all rows) differ from the certified ones, "
+                             f"and qhull failed on {ff} of {fn // 2} float sandwiches")
+    tsec = sum(fnum(r["seconds_filtered"]) for r in dis)
+    fsec = sum(fnum(r["seconds_float"]) for r in dis)
+    tables["DIS_TIME"] = f"{g(tsec, 3)} s certified (filtered), {g(fsec, 3)} s float"
+
+    # 1 - cos(pi/m) against the measured gap (hard and SFL, m >= 8, the value used in the summary)
+    t = ["| object | model | gap / (1 - cos(pi/m)) at m = 8, 12, 16, 24, 32, 48, 64 | min | max |", "|---|---|---|---|---|"]
+    allr = []
+    for o in objects:
+        for model in ("hard", "sfl"):
+            vals = []
+            for m in (8, 12, 16, 24, 32, 48, 64):
+                r = pick(gap, o, model, m)
+                if r is not None:
+                    vals.append(fnum(r["rel_gap"]) / (1 - math.cos(math.pi / m)))
+            allr += vals
+            if vals:
+                t.append(f"| {o} | {model} | {' '.join(g(v, 3) for v in vals)} | {g(min(vals), 3)} | {g(max(vals), 3)} |")
+    tables["COS_RATIO"] = "\n".join(t)
+    tables["COS_RATIO_RANGE"] = f"{g(min(allr), 3)} to {g(max(allr), 3)}" if allr else "-"
+
+    # SFE diagonal J = 4K on every object
+    t = ["| object | J = 4, K = 1 | J = 8, K = 2 | J = 12, K = 3 | J = 16, K = 4 | slope in J |", "|---|---|---|---|---|---|"]
+    for o in objects:
+        if o in diag_fits:
+            sl, pts = diag_fits[o]
+            cells = {j: y for j, y in pts}
+            t.append(f"| {o} | " + " | ".join(g(cells.get(j, float('nan')), 3) for j in (4, 8, 12, 16)) + f" | {g(sl, 3)} |")
+    tables["SFE_DIAG_TABLE"] = "\n".join(t)
+    dsl = [v[0] for v in diag_fits.values() if v[0] == v[0]]
+    tables["SFE_DIAG_RANGE"] = f"{g(min(dsl), 3)} to {g(max(dsl), 3)}" if dsl else "-"
+
+    t = ["| object | Pareto front (J, K: primitives per contact, gap) |", "|---|---|"]
+    for o in objects:
+        pts = [(int(r["primitives_per_contact"]), fnum(r["rel_gap"]), int(r["m_or_J"]), int(r["K"])) for r in sfe
+               if r["object"] == o and r["arith"] == "float" and r["status_inner"] == "interior"
+               and r["status_outer"] == "interior"]
+        front = [p for p in pts if not any(q[0] <= p[0] and q[1] < p[1] for q in pts)]
+        front.sort()
+        t.append(f"| {o} | " + ", ".join(f"({j}, {k}: {n}, {g(y, 2)})" for n, y, j, k in front) + " |")
+    tables["SFE_PARETO"] = "\n".join(t)
+    tables["SFE_EXACT_MAX"] = str(max((int(r["primitives_per_contact"]) for r in sfe if r["arith"] == "exact"), default=0))
+    tables["EXACT_MAX"] = str(max((int(r["m"]) for r in timing if r["arith"] == "exact"), default=0))
+    secs = os.path.join(d, "run_seconds")
+    tables["RUN_SECONDS"] = open(secs).read().strip() if os.path.exists(secs) else "-"
+
+    # runtime against accuracy
+    tms = sorted({int(r["m"]) for r in timing})
+    t = ["| object | arith | " + " | ".join(f"m={m}" for m in tms) + " |", "|---|---|" + "---|" * len(tms)]
+    tr = {(r["object"], r["arith"], int(r["m"])): r for r in timing}
+    for o in objects:
+        for arith in ("exact", "filtered", "float"):
+            cells = []
+            for m in tms:
+                r = tr.get((o, arith, int(m)))
+                cells.append("-" if r is None else f"{g(fnum(r['seconds_mean']), 2)} s")
+            t.append(f"| {o} | {arith} | " + " | ".join(cells) + " |")
+        cells = []
+        for m in tms:
+            r = tr.get((o, "filtered", int(m)))
+            cells.append("-" if r is None else f"{g(fnum(r['rel_gap_mean']), 3)} ({g(fnum(r['rel_gap_min']), 2)}-{g(fnum(r['rel_gap_max']), 2)})")
+        t.append(f"| {o} | gap: mean (min-max) | " + " | ".join(cells) + " |")
+    tables["TIMING"] = "\n".join(t)
+    tg = {r["grasps"] for r in timing if r["arith"] == "filtered"}
+    tables["TIMING_GRASPS"] = ", ".join(sorted(tg))
+    bad = [(r["object"], r["m"], r["arith"], r["agree"], r["grasps"]) for r in timing
+           if r["arith"] != "filtered" and r["agree"] != r["grasps"]]
+    tables["TIMING_AGREE"] = ("every exact and float row agrees with the filtered one (status, and Q to 1e-12)" if not bad else
+                              "disagreements with the filtered answers: " + "; ".join(f"{o} m={m} {a}: {k} of {n} agree" for o, m, a, k, n in bad))
+    ratios_t = []
+    for o in objects:
+        for m in tms:
+            e, f, fl = tr.get((o, "exact", m)), tr.get((o, "filtered", m)), tr.get((o, "float", m))
+            if f and fl and fnum(fl["seconds_mean"]) > 0:
+                ratios_t.append((o, m, fnum(f["seconds_mean"]) / fnum(fl["seconds_mean"]),
+                                 fnum(e["seconds_mean"]) / fnum(f["seconds_mean"]) if e and fnum(f["seconds_mean"]) > 0 else float("nan")))
+    fr = [x[2] for x in ratios_t]
+    er = [x[3] for x in ratios_t if x[3] == x[3]]
+    tables["TIMING_RATIOS"] = (f"filtered over float {g(min(fr), 3)} to {g(max(fr), 3)} (median {g(float(np.median(fr)), 3)}); "
+                               f"exact over filtered {g(min(er), 3)} to {g(max(er), 3)} (median {g(float(np.median(er)), 3)})") if fr and er else "-"
 
     t = ["| object | m | Q_r | arith | inner: faces (per region) | inner: area | outer: faces (per region) | outer: area | outer/inner area | time in/out (s) |",
          "|---|---|---|---|---|---|---|---|---|---|"]
@@ -317,35 +458,8 @@ def main():
     js = [v for (o, k), v in sfits.items() if k == "m_or_J" and v == v]
     ks = [v for (o, k), v in sfits.items() if k == "K" and v == v]
     tables["SFE_J_SLOPE_RANGE"] = f"{g(min(js), 3)} to {g(max(js), 3)}" if js else "-"
-    diag = []
-    for r in sfe:
-        if r["object"] == objects[0] and r["arith"] == "float" and int(r["m_or_J"]) == 4 * int(r["K"]) \
-                and r["status_inner"] == "interior" and r["status_outer"] == "interior":
-            diag.append((int(r["m_or_J"]), fnum(r["rel_gap"])))
-    diag.sort()
-    tables["SFE_DIAG"] = (f"{objects[0]}, J = 4K, points " + ", ".join(f"(J={j}: {g(y, 3)})" for j, y in diag) +
-                          f": slope in J {g(slope([j for j, _ in diag], [y for _, y in diag]), 3)}") if len(diag) >= 2 else "-"
     tables["SFE_K_SLOPE_RANGE"] = f"{g(min(ks), 3)} to {g(max(ks), 3)}" if ks else "-"
 
-    def frac(m):
-        rs = [r for r in dis if int(r["m"]) == m]
-        und = sum(int(r["undecided"]) for r in rs)
-        n = sum(int(r["samples"]) - int(r["float_failures"]) for r in rs)
-        return f"{und} of {n}" if n else "-"
-
-    tables["UND_FIRST"] = f"m = {ms[0]}: {frac(ms[0])}" if ms else "-"
-    tables["UND_LAST"] = f"m = {ms[-1]}: {frac(ms[-1])}" if ms else "-"
-    conf = sum(int(r["undecided_exact_confirmed"]) for r in dis)
-    chk = sum(int(r["undecided_exact_checked"]) for r in dis)
-    tables["UND_EXACT"] = f"{conf} of {chk}"
-    if conf == chk:
-        tables["UND_EXACT_SENTENCE"] = (f"Every undecided grasp that was re-checked exactly ({chk}) is undecided in exact "
-                                        "arithmetic too, so these are disagreements of the two linearisations, not float noise.")
-    else:
-        tables["UND_EXACT_SENTENCE"] = (f"Of the {chk} undecided grasps re-checked exactly, {conf} are undecided in exact "
-                                        f"arithmetic too; the other {chk - conf} are float artefacts (in exact arithmetic "
-                                        "inner and outer agree; the float status of a grasp with the origin very near a "
-                                        "facet is not reliable), so the float counts slightly overstate the disagreement.")
     ratios = {}
     for k in keys:
         ri = [r for r in icr if (r["object"], r["m"], r["arith"]) == k and r["linearisation"] == "inner" and r["status"] == "ok"]

@@ -44,12 +44,18 @@ class Renderer:
         self.native = ok
         self.name = "`certgrasp render`" if ok else "papers/render_regions.py (matplotlib)"
 
-    def __call__(self, mesh, result, which, png, title):
+    def __call__(self, mesh, result, which, png, title, outline=None, outline_label=None):
+        """PNG at `png` and a PDF beside it; `outline`: a second result whose certified regions are
+        drawn as outlines (certgrasp render --outline)."""
         if self.native:
             regions = {"regions": "certified", "nominal_regions": "nominal", "maximal_regions": "maximal"}[which]
-            r = subprocess.run([self.cg, "render", result, "--png", png, "--mesh", mesh, "--regions", regions,
-                                "--title", title, "-q"], capture_output=True, text=True)
-            if r.returncode == 0:
+            extra = ["--outline", outline, "--outline-label", outline_label] if outline else []
+            ok = True
+            for flag, path in (("--png", png), ("--pdf", os.path.splitext(png)[0] + ".pdf")):
+                r = subprocess.run([self.cg, "render", result, flag, path, "--mesh", mesh, "--regions", regions,
+                                    "--title", title, "-q", *extra], capture_output=True, text=True)
+                ok = ok and r.returncode == 0
+            if ok:
                 return
             sys.stderr.write(f"certgrasp render failed ({r.stderr.strip()}); using render_regions.py\n")
             self.native = False
@@ -108,8 +114,95 @@ def fmt_regions(faces, ar):
     return " / ".join(f"{n} ({g(a, 3)})" for n, a in zip(faces, ar))
 
 
+def spread(xs, digits=3):
+    """mean +- sd (min-max) of a list."""
+    xs = [float(x) for x in xs]
+    if not xs:
+        return "-"
+    sd = float(np.std(xs, ddof=1)) if len(xs) > 1 else 0.0
+    return f"{g(float(np.mean(xs)), digits)} +- {g(sd, 2)} ({g(min(xs), digits)}-{g(max(xs), digits)})"
+
+
+def starts_tables(path, T, verdicts):
+    """Tables of papers/reproduction_starts.py's starts.csv: several starting grasps per figure."""
+    import csv
+    rows = list(csv.DictReader(open(path)))
+
+    def tot(r, key="faces"):
+        return sum(float(x) for x in r[key].split())
+
+    def get(fig, conv, seed, setting, dp="0"):
+        for r in rows:
+            if (r["figure"], r["convention"], r["seed"], r["setting"], r["dp"]) == (fig, conv, seed, setting, dp):
+                return r
+        return None
+
+    convs = ("paper", "size-free")
+    t = ["| convention | starts | nominal: total faces | minimal (mu = 0.1): total faces | minimal / nominal area | starts with smaller minimal regions |",
+         "|---|---|---|---|---|---|"]
+    for conv in convs:
+        seeds = sorted({r["seed"] for r in rows if r["figure"] == "fig3" and r["convention"] == conv}, key=int)
+        nom = [get("fig3", conv, k, "nominal") for k in seeds]
+        mini = [get("fig3", conv, k, "minimal") for k in seeds]
+        ratio = [tot(m, "areas") / tot(n, "areas") for n, m in zip(nom, mini) if tot(n, "areas") > 0]
+        smaller = sum(tot(m) < tot(n) for n, m in zip(nom, mini))
+        t.append(f"| {conv} | {len(seeds)} | {spread([tot(n) for n in nom])} | {spread([tot(m) for m in mini])} | "
+                 f"{spread(ratio)} | {smaller} of {len(seeds)} |")
+        if conv == "paper":
+            verdicts.append(("Fig. 3 over several starts (primitive rule, rho = 1)",
+                             "holds" if smaller == len(seeds) else f"holds for {smaller} of {len(seeds)}",
+                             f"minimal/nominal area {spread(ratio)}"))
+    T["STARTS_FIG3"] = "\n".join(t)
+    T["STARTS_BOX"] = "; ".join(f"seed {k}: {get('fig3', 'paper', k, 'nominal')['contacts']}"
+                                for k in sorted({r["seed"] for r in rows if r["figure"] == "fig3"}, key=int))
+    t = ["| convention | starts | Q_s SFL / hard | hard: total faces | SFL: total faces | mean gain per region (SFL area / hard area - 1) | starts with a gain |",
+         "|---|---|---|---|---|---|---|"]
+    for conv in convs:
+        seeds = sorted({r["seed"] for r in rows if r["figure"] == "fig4" and r["convention"] == conv}, key=int)
+        gains, qs = [], []
+        for k in seeds:
+            sf, hd = get("fig4", conv, k, "sfl"), get("fig4", conv, k, "hard")
+            a_s, a_h = [float(x) for x in sf["areas"].split()], [float(x) for x in hd["areas"].split()]
+            per = [x / y - 1 for x, y in zip(a_s, a_h) if y > 0]
+            gains.append(100 * float(np.mean(per)) if per else float("nan"))
+            qs.append(f"{g(float(sf['q_s']), 3)}/{g(float(hd['q_s']), 3)}")
+        t.append(f"| {conv} | {len(seeds)} | {', '.join(qs)} | {spread([tot(get('fig4', conv, k, 'hard')) for k in seeds])} | "
+                 f"{spread([tot(get('fig4', conv, k, 'sfl')) for k in seeds])} | {spread(gains)} % | "
+                 f"{sum(x > 0 for x in gains)} of {len(seeds)} |")
+        T[f"STARTS_FIG4_GAIN_{conv.upper().replace('-', '_')}"] = spread(gains)
+        verdicts.append((f"Fig. 4 over several starts (primitive rule, {'rho = 1' if conv == 'paper' else 'size-free'})",
+                         "holds" if all(x > 0 for x in gains) else f"holds for {sum(x > 0 for x in gains)} of {len(seeds)}",
+                         f"mean gain {spread(gains)} %, paper 42 %"))
+    T["STARTS_FIG4"] = "\n".join(t)
+    dps = sorted({r["dp"] for r in rows if r["figure"] == "fig8" and r["setting"] == "normal"}, key=float)
+    t = ["| convention | starts | nominal | theta = 3 deg, " + " | theta = 3 deg, ".join(f"dp = {d}" for d in dps) + " |",
+         "|---|---|---|" + "---|" * len(dps)]
+    for conv in convs:
+        seeds = sorted({r["seed"] for r in rows if r["figure"] == "fig8" and r["convention"] == conv}, key=int)
+        cells = [spread([tot(get("fig8", conv, k, "nominal")) for k in seeds], 3)]
+        for d in dps:
+            rs = [get("fig8", conv, k, "normal", d) for k in seeds]
+            empty = sum(any(int(x) == 0 for x in r["faces"].split()) for r in rs)
+            cells.append(spread([tot(r) for r in rs], 3) + (f"; {empty} with an empty region" if empty else ""))
+        t.append(f"| {conv} | {len(seeds)} | " + " | ".join(cells) + " |")
+        mono = 0
+        for k in seeds:
+            seq = [tot(get("fig8", conv, k, "nominal"))] + [tot(get("fig8", conv, k, "normal", d)) for d in dps]
+            mono += all(a >= b for a, b in zip(seq, seq[1:]))
+        if conv == "paper":
+            verdicts.append(("Fig. 8 over several starts: more uncertainty (theta = 3 deg, then growing dp) never enlarges a region set",
+                             "holds" if mono == len(seeds) else f"holds for {mono} of {len(seeds)}",
+                             "total faces, nominal then dp = " + ", ".join(dps)))
+    T["STARTS_FIG8"] = "\n".join(t)
+    T["STARTS_PART"] = "; ".join(f"seed {k}: {get('fig8', 'paper', k, 'nominal')['contacts']}"
+                                 for k in sorted({r["seed"] for r in rows if r["figure"] == "fig8"}, key=int))
+    T["STARTS_SECONDS"] = g(sum(float(r["seconds"]) for r in rows), 3)
+
+
 def main():
     work, out, md_path, cg = sys.argv[1:5]
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(cg)), "python"))
+    from certgrasp.render import decimal_text as decimal
     os.makedirs(out, exist_ok=True)
     render = Renderer(cg)
     box, part = os.path.join(work, "parallelepiped.off"), os.path.join(work, "workpiece.off")
@@ -132,8 +225,8 @@ def main():
         sets = {s["kind"]: s for s in r3["region_sets"]}
         rows = ["| regions | mu | Q_s under this mu | faces per region (area) | total faces | total area |",
                 "|---|---|---|---|---|---|"]
-        rows.append(f"| nominal | {sets['nominal']['mu']} | {g(sets['nominal']['start_quality'], 5)} | {fmt_regions(fn, an)} | {sum(fn)} | {g(sum(an), 4)} |")
-        rows.append(f"| minimal (kappa = 2) | {sets['minimal']['mu']} | {g(sets['minimal']['start_quality'], 5)} | {fmt_regions(fm, am)} | {sum(fm)} | {g(sum(am), 4)} |")
+        rows.append(f"| nominal | {decimal(sets['nominal']['mu'])} | {g(sets['nominal']['start_quality'], 5)} | {fmt_regions(fn, an)} | {sum(fn)} | {g(sum(an), 4)} |")
+        rows.append(f"| minimal (kappa = 2) | {decimal(sets['minimal']['mu'])} | {g(sets['minimal']['start_quality'], 5)} | {fmt_regions(fm, am)} | {sum(fm)} | {g(sum(am), 4)} |")
         T[f"FIG3_{R}"] = "\n".join(rows)
         T[f"FIG3_{R}_QS"] = g(r3["q_s"], 6)
         sub = all(set(a) <= set(b) for a, b in zip(r3["regions"], r3["nominal_regions"]))
@@ -144,7 +237,7 @@ def main():
                          f"minimal/nominal area {T[f'FIG3_{R}_RATIO']}; every minimal region inside its nominal one: {'yes' if sub else 'no'}"))
         for which, kind in (("nominal_regions", "nominal"), ("regions", "minimal")):
             render(box, os.path.join(work, f"fig3_{rule}.json"), which, f"{out}/fig3_{kind}_{rule}.png",
-                   f"Fig. 3 {kind} ({rule} rule), mu = {sets[kind]['mu']}, Q_r = 0.05")
+                   f"Fig. 3 {kind} regions ({rule} rule): hard finger, mu = {decimal(sets[kind]['mu'])}, m = 8, Q_r = 0.05")
 
         # ---------------- Fig. 4
         rs, rh = load(work, f"fig4_sfl_{rule}.json"), load(work, f"fig4_hard_{rule}.json")
@@ -179,9 +272,10 @@ def main():
                         f"{' / '.join(map(str, f_h))} | {g(100 * float(np.mean(pa)), 3)} % | {g(100 * float(np.mean(pf)), 3)} % |")
         T[f"FIG4_{R}_SIZES"] = "\n".join(rows)
         render(box, os.path.join(work, f"fig4_sfl_{rule}.json"), "regions", f"{out}/fig4_sfl_{rule}.png",
-               f"Fig. 4 SFL ({rule} rule), mu = 0.3, mu_l = 0.5, Q_r = 0.03")
+               f"Fig. 4 SFL regions ({rule} rule): mu = 0.3, mu_l = 0.5, m = 8, Q_r = 0.03",
+               outline=os.path.join(work, f"fig4_hard_{rule}.json"), outline_label="hard-finger regions, same grasp and Q_r")
         render(box, os.path.join(work, f"fig4_hard_{rule}.json"), "regions", f"{out}/fig4_hard_{rule}.png",
-               f"Fig. 4 hard ({rule} rule), mu = 0.3, Q_r = 0.03")
+               f"Fig. 4 hard-finger regions ({rule} rule): mu = 0.3, m = 8, Q_r = 0.03")
 
         # ---------------- Fig. 8
         rn, rb = load(work, f"fig8_normal_{rule}.json"), load(work, f"fig8_both_{rule}.json")
@@ -213,8 +307,22 @@ def main():
         for res, which, kind in ((f"fig8_normal_{rule}.json", "nominal_regions", "nominal"),
                                  (f"fig8_normal_{rule}.json", "regions", "minimal_normal"),
                                  (f"fig8_both_{rule}.json", "regions", "minimal_normal_position")):
+            setting = {"nominal": "nominal, theta = 0, dp = 0", "minimal_normal": "minimal, theta = 3 deg, dp = 0",
+                       "minimal_normal_position": "minimal, theta = 3 deg, dp = 0.5"}[kind]
             render(part, os.path.join(work, res), which, f"{out}/fig8_{kind}_{rule}.png",
-                   f"Fig. 8 {kind.replace('_', ' ')} ({rule} rule)")
+                   f"Fig. 8 ({rule} rule): hard finger, mu = 0.3, m = 8, Q_r = 0.05, {setting}")
+
+    # ---------------- Fig. 3 on the 4 x 3 x 2 box (same start faces)
+    rows = ["| rule | nominal faces per region (area) | minimal faces per region (area) | Q_s |", "|---|---|---|---|"]
+    for rule in ("paper", "primitive"):
+        r = load(work, f"fig3_x0.2_{rule}.json")
+        a_small = abox * 0.04
+        fn, an = region_stats(r["nominal_regions"], a_small)
+        fm, am = region_stats(r["regions"], a_small)
+        rows.append(f"| {rule} | {fmt_regions(fn, an)} | {fmt_regions(fm, am)} | {g(r['q_s'], 5)} |")
+    T["FIG3_SMALL"] = "\n".join(rows)
+
+    starts_tables(os.path.join(out, "starts.csv"), T, verdicts)
 
     diag = paper_rule_diagnosis(cg, work, box, "fig4_hard_paper.json", ["--mu", "0.3", "--edges", "8"])
     diag_s = paper_rule_diagnosis(cg, work, box, "fig4_sfl_paper.json",
@@ -228,6 +336,8 @@ def main():
     T["FIG25"] = open(f25).read().strip().split("gives ", 1)[-1] if os.path.exists(f25) else "-"
     t3 = load(work, "fig3_paper.json")["timings"]
     T["TIME_FIG3"] = g(t3["total_seconds"], 3)
+    secs = os.path.join(work, "run_seconds")
+    T["RUN_SECONDS"] = open(secs).read().strip() if os.path.exists(secs) else "-"
     text = open(os.path.join(HERE, "reproduction_text.md")).read()
     for k, v in T.items():
         text = text.replace("{{" + k + "}}", v)

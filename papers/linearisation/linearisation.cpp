@@ -3,8 +3,8 @@
 // run_linearisation.sh turns them into plots and papers/linearisation.md.
 //
 //   linearisation --data data --test-data build/test-data --out DIR [--exact-max-prims 26]
-//                 [--float-max-prims 250]
-//                 [--samples 100] [--parts grasps,gap,sfe,disagree,icr] [--quick]
+//                 [--float-max-prims 250] [--sfe-exact-max-prims 22] [--samples 200]
+//                 [--timing-grasps 6] [--timing-exact-max-m 12] [--parts grasps,gap,sfe,disagree,timing,icr] [--quick]
 //
 // Every quality is computed from the library API (primitive_wrenches, convex_hull,
 // evaluate_closure, independent_contact_regions). Column `arith` says whether a row is exact
@@ -29,6 +29,7 @@
 #include "certgrasp/grasp_object.hpp"
 #include "certgrasp/icr/independent_contact_regions.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
+#include "certgrasp/quality/grasp_quality.hpp"
 #include "certgrasp/synthesis/grasp_search.hpp"
 
 namespace {
@@ -115,8 +116,11 @@ struct Options {
   std::string data = "data", test_data = "build/test-data", out = "linearisation-out";
   int exact_max_prims = 26;
   int float_max_prims = 250;
-  int samples = 100;
-  std::string parts = "grasps,gap,sfe,disagree,icr";
+  int samples = 200;
+  int sfe_exact_max_prims = 22;
+  int timing_grasps = 6;
+  int timing_exact_max_m = 12;
+  std::string parts = "grasps,gap,sfe,disagree,timing,icr";
   bool quick = false;
 };
 
@@ -218,81 +222,162 @@ void part_gap(const Options& opt, const std::vector<Object>& objs) {
 void part_sfe(const Options& opt, const std::vector<Object>& objs) {
   std::ofstream csv(opt.out + "/gap_sfe.csv");
   csv << kGapHeader;
-  // Two sweeps: J at K = 2, and K at J = 16; plus the full grid on the first object.
+  // The full (J, K) grid up to J = 16, K = 4 (at most 114 primitives per contact) on every
+  // object; on the first object also J = 24, 32 and K = 6, 8 (up to --float-max-prims). Exact
+  // hulls up to --sfe-exact-max-prims primitives per contact.
   std::vector<int> Js = {3, 4, 6, 8, 12, 16, 24, 32}, Ks = {1, 2, 3, 4, 6, 8};
   if (opt.quick) Js = {3, 4}, Ks = {1, 2};
+  Options o_opt = opt;
+  o_opt.exact_max_prims = std::min(opt.exact_max_prims, opt.sfe_exact_max_prims);
   for (std::size_t oi = 0; oi < objs.size(); ++oi) {
     const auto& o = objs[oi];
-    std::vector<std::pair<int, int>> pts;
     for (int J : Js)
-      for (int K : Ks)
-        if (oi == 0 || K == 2 || J == 16) pts.push_back({J, K});
-    for (auto [J, K] : pts) {
-      run_point(csv, opt, o, "sfe", J, K);
-      std::cerr << "sfe " << o.name << " J=" << J << " K=" << K << '\n';
-    }
+      for (int K : Ks) {
+        if (oi != 0 && (J > 16 || K > 4)) continue;
+        run_point(csv, o_opt, o, "sfe", J, K);
+        std::cerr << "sfe " << o.name << " J=" << J << " K=" << K << '\n';
+      }
   }
 }
 
-// Random 4-contact grasps (uniform over faces); inner vs outer status per m, float; every
-// disagreement with <= 10 primitives per contact is re-checked exactly.
+// Random 4-contact grasps, 4 distinct faces drawn uniformly (seeded per object).
+std::vector<std::vector<int>> random_grasps(const Object& o, int count) {
+  std::mt19937_64 rng(12345);
+  std::vector<std::vector<int>> grasps;
+  const int n = static_cast<int>(o.obj->num_points());
+  while (static_cast<int>(grasps.size()) < count) {
+    std::vector<int> g;
+    while (g.size() < 4) {
+      int p = static_cast<int>(rng() % static_cast<std::uint64_t>(n));
+      if (std::find(g.begin(), g.end(), p) == g.end()) g.push_back(p);
+    }
+    grasps.push_back(g);
+  }
+  return grasps;
+}
+
+struct Sandwich {
+  bool ok = false;
+  bool fc_inner = false, fc_outer = false;
+  double q_inner = 0, q_outer = 0;
+  double seconds = 0;
+};
+
+// Inner and outer status and quality of one grasp, in `mode` (the library's sandwich).
+Sandwich sandwich(const Object& o, const std::vector<int>& g, const ContactModel& model, Arithmetic mode) {
+  Sandwich s;
+  GraspQualitySettings gs{.model = model, .linearisation = QualityLinearisation::sandwich};
+  gs.arithmetic = mode;
+  const auto t0 = Clock::now();
+  try {
+    const GraspQuality q = grasp_quality(*o.obj, g, gs);
+    s.fc_inner = q.inner->status() == ClosureStatus::interior;
+    s.fc_outer = q.outer->status() == ClosureStatus::interior;
+    s.q_inner = q.quality_lower;
+    s.q_outer = q.quality_upper;
+    s.ok = true;
+  } catch (const HullError&) {
+    s.ok = false;
+  }
+  s.seconds = seconds_since(t0);
+  return s;
+}
+
+// Inner vs outer force closure of random grasps per m: certified statuses (filtered mode, the
+// exact answers), and the float sandwich beside them. Undecided: outer force closure, inner not
+// (nothing proven about the true grasp at this m).
 void part_disagree(const Options& opt, const std::vector<Object>& objs) {
   std::ofstream csv(opt.out + "/disagreement.csv");
-  csv << "object,model,m,samples,fc_inner,fc_outer,undecided,undecided_exact_checked,"
-         "undecided_exact_confirmed,float_failures,joggled,seconds\n";
-  // m <= 16: one float hull at m = 64 takes seconds here, times 100 grasps x 20 cases.
+  csv << "object,model,m,samples,fc_inner,fc_outer,undecided,float_failures,float_undecided,"
+         "float_wrong_inner,float_wrong_outer,seconds_filtered,seconds_float\n";
   std::vector<int> ms = {3, 4, 5, 6, 8, 10, 12, 16};
   if (opt.quick) ms = {3, 8};
-  const int recheck_max = std::min(opt.exact_max_prims, 10);  // exact re-checks up to m = 8 (hard)
   for (const auto& o : objs) {
-    std::mt19937_64 rng(12345);
-    std::vector<std::vector<int>> grasps;
-    const int n = static_cast<int>(o.obj->num_points());
-    while (static_cast<int>(grasps.size()) < opt.samples) {
-      std::vector<int> g;
-      while (g.size() < 4) {
-        int p = static_cast<int>(rng() % static_cast<std::uint64_t>(n));
-        if (std::find(g.begin(), g.end(), p) == g.end()) g.push_back(p);
-      }
-      grasps.push_back(g);
-    }
+    const auto grasps = random_grasps(o, opt.quick ? 20 : opt.samples);
     for (const std::string type : {"hard", "sfl"})
       for (int m : ms) {
-        const auto t0 = Clock::now();
-        const ContactModel in = make_model(type, o.mu_t, m, 0, Linearisation::inner);
-        const ContactModel out = make_model(type, o.mu_t, m, 0, Linearisation::outer);
-        int fci = 0, fco = 0, und = 0, checked = 0, confirmed = 0, failures = 0, joggled = 0;
+        const ContactModel model = make_model(type, o.mu_t, m, 0, Linearisation::inner);
+        int fci = 0, fco = 0, und = 0, failures = 0, fund = 0, wi = 0, wo = 0;
+        double tc = 0, tf = 0;
         for (const auto& g : grasps) {
-          QResult qi, qo;
-          try {
-            qi = quality<Float>(o, g, in);
-            qo = quality<Float>(o, g, out);
-          } catch (const Error&) {
+          const Sandwich c = sandwich(o, g, model, Arithmetic::filtered);
+          const Sandwich f = sandwich(o, g, model, Arithmetic::floating);
+          tc += c.seconds;
+          tf += f.seconds;
+          CERTGRASP_ASSERT(c.ok, "the certified hull does not fail");
+          CERTGRASP_ASSERT(!(c.fc_inner && !c.fc_outer), "inner force closure implies outer");
+          fci += c.fc_inner;
+          fco += c.fc_outer;
+          und += c.fc_outer && !c.fc_inner;
+          if (!f.ok) {
             ++failures;
             continue;
           }
-          if (!qi.ok || !qo.ok) { ++failures; continue; }
-          joggled += (qi.joggle > 0 || qo.joggle > 0);
-          const bool a = qi.status == "interior", b = qo.status == "interior";
-          fci += a;
-          fco += b;
-          if (a != b) {
-            ++und;
-            if (in.primitives_per_contact() <= recheck_max) {
-              ++checked;
-              const auto ei = quality<Exact>(o, g, in);
-              const auto eo = quality<Exact>(o, g, out);
-              confirmed += (ei.status == "interior") != (eo.status == "interior");
-            }
-          }
+          fund += f.fc_outer != f.fc_inner;
+          wi += f.fc_inner != c.fc_inner;
+          wo += f.fc_outer != c.fc_outer;
         }
-        csv << o.name << ',' << type << ',' << m << ',' << grasps.size() << ',' << fci << ','
-            << fco << ',' << und << ',' << checked << ',' << confirmed << ',' << failures << ','
-            << joggled << ',' << format_double(seconds_since(t0)) << '\n';
+        csv << o.name << ',' << type << ',' << m << ',' << grasps.size() << ',' << fci << ',' << fco << ','
+            << und << ',' << failures << ',' << fund << ',' << wi << ',' << wo << ',' << format_double(tc)
+            << ',' << format_double(tf) << '\n';
         csv.flush();
-        std::cerr << "disagree " << o.name << ' ' << type << " m=" << m << " undecided " << und
+        std::cerr << "disagree " << o.name << ' ' << type << " m=" << m << " undecided " << und << "/" << fco
                   << '\n';
       }
+  }
+}
+
+// Runtime against accuracy per m (hard finger): the sandwich of the object's grasp and of the
+// first `timing_grasps` random grasps that are outer force closure at m = 8, in exact, filtered
+// and float arithmetic; the relative gap of each grasp at that m.
+void part_timing(const Options& opt, const std::vector<Object>& objs) {
+  std::ofstream csv(opt.out + "/timing.csv");
+  csv << "object,m,grasps,arith,seconds_mean,seconds_max,rel_gap_mean,rel_gap_min,rel_gap_max,agree\n";
+  std::vector<int> ms = {3, 4, 6, 8, 12, 16, 24};
+  if (opt.quick) ms = {3, 8};
+  for (const auto& o : objs) {
+    std::vector<std::vector<int>> set = {o.grasp};
+    const ContactModel m8 = make_model("hard", o.mu_t, 8, 0, Linearisation::inner);
+    for (const auto& g : random_grasps(o, opt.samples)) {
+      if (static_cast<int>(set.size()) > (opt.quick ? 2 : opt.timing_grasps)) break;
+      const Sandwich s = sandwich(o, g, m8, Arithmetic::floating);
+      if (s.ok && s.fc_inner && s.fc_outer) set.push_back(g);
+    }
+    for (int m : ms) {
+      const ContactModel model = make_model("hard", o.mu_t, m, 0, Linearisation::inner);
+      std::vector<Sandwich> ref;
+      for (Arithmetic mode : {Arithmetic::filtered, Arithmetic::exact, Arithmetic::floating}) {
+        if (mode == Arithmetic::exact && m > opt.timing_exact_max_m) continue;
+        double total = 0, worst = 0, gsum = 0, gmin = 1e300, gmax = 0;
+        int n = 0, agree = 0;
+        for (std::size_t i = 0; i < set.size(); ++i) {
+          const Sandwich s = sandwich(o, set[i], model, mode);
+          CERTGRASP_ASSERT(s.ok || mode == Arithmetic::floating, "only the float hull may fail");
+          if (!s.ok) continue;
+          ++n;
+          total += s.seconds;
+          worst = std::max(worst, s.seconds);
+          const double gap = s.q_outer > 0 ? (s.q_outer - s.q_inner) / s.q_outer : 0;
+          gsum += gap;
+          gmin = std::min(gmin, gap);
+          gmax = std::max(gmax, gap);
+          if (mode == Arithmetic::filtered) {
+            ref.push_back(s);
+            ++agree;
+          } else {
+            const Sandwich& r = ref[i];
+            agree += r.fc_inner == s.fc_inner && r.fc_outer == s.fc_outer &&
+                     std::abs(r.q_inner - s.q_inner) <= 1e-12 * std::max(1.0, r.q_inner) &&
+                     std::abs(r.q_outer - s.q_outer) <= 1e-12 * std::max(1.0, r.q_outer);
+          }
+        }
+        csv << o.name << ',' << m << ',' << n << ',' << to_string(mode) << ',' << format_double(n ? total / n : 0)
+            << ',' << format_double(worst) << ',' << format_double(n ? gsum / n : 0) << ',' << format_double(gmin)
+            << ',' << format_double(gmax) << ',' << agree << '\n';
+        csv.flush();
+      }
+      std::cerr << "timing " << o.name << " m=" << m << '\n';
+    }
   }
 }
 
@@ -365,11 +450,15 @@ int main(int argc, char** argv) {
     else if (a == "--exact-max-prims") opt.exact_max_prims = std::stoi(next());
     else if (a == "--float-max-prims") opt.float_max_prims = std::stoi(next());
     else if (a == "--samples") opt.samples = std::stoi(next());
+    else if (a == "--sfe-exact-max-prims") opt.sfe_exact_max_prims = std::stoi(next());
+    else if (a == "--timing-grasps") opt.timing_grasps = std::stoi(next());
+    else if (a == "--timing-exact-max-m") opt.timing_exact_max_m = std::stoi(next());
     else if (a == "--parts") opt.parts = next();
     else if (a == "--quick") opt.quick = true;
     else {
       std::cerr << "usage: linearisation [--data DIR] [--test-data DIR] [--out DIR] "
-                   "[--exact-max-prims N] [--float-max-prims N] [--samples S] [--parts grasps,gap,sfe,disagree,icr] "
+                   "[--exact-max-prims N] [--float-max-prims N] [--sfe-exact-max-prims N] [--samples S] "
+                   "[--timing-grasps G] [--timing-exact-max-m M] [--parts grasps,gap,sfe,disagree,timing,icr] "
                    "[--quick]\n";
       return a == "--help" ? 0 : 1;
     }
@@ -388,6 +477,7 @@ int main(int argc, char** argv) {
     if (want(opt, "gap")) part_gap(opt, objs);
     if (want(opt, "sfe")) part_sfe(opt, objs);
     if (want(opt, "disagree")) part_disagree(opt, objs);
+    if (want(opt, "timing")) part_timing(opt, objs);
     if (want(opt, "icr")) part_icr(opt, objs);
   } catch (const std::exception& e) {
     std::cerr << "linearisation: error: " << e.what() << '\n';
