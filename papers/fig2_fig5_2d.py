@@ -8,12 +8,16 @@ Ellipse semi-axes 2 and 1 about its centre (rho = 1), 24 boundary points, inward
 primitive forces f = n +- mu t (unit normal component, as in eq. 1 with the paper's
 normalisation), torque tau = p x f.
 """
+import os
 import sys
 
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from figure_files import save  # noqa: E402
 
 A, B, N = 2.0, 1.0, 24
 
@@ -45,13 +49,6 @@ def axes3d(ax, title):
     ax.set_zlabel("tau (rho = 1)", fontsize=8)
     ax.tick_params(labelsize=7)
     ax.set_title(title, fontsize=9)
-
-
-def save(fig, stem):
-    """PNG for the Markdown and a vector PDF beside it."""
-    fig.savefig(stem + ".png", dpi=110)
-    fig.savefig(stem + ".pdf")
-    plt.close(fig)
 
 
 def main():

@@ -18,6 +18,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from binomial import clopper_pearson  # noqa: E402
+from figure_files import save  # noqa: E402
 
 
 def rows(path):
@@ -40,13 +41,6 @@ def g(x, digits=4):
     if x == 0:
         return "0"
     return f"{x:.{digits}g}"
-
-
-def save(fig, stem):
-    """PNG for the Markdown and PDF for print, from the same figure."""
-    fig.savefig(stem + ".png", dpi=110)
-    fig.savefig(stem + ".pdf")
-    plt.close(fig)
 
 
 def slope(xs, ys):
@@ -122,6 +116,10 @@ def main():
                         else:
                             sel = [(p, q) for p, q in zip(x, y) if (p >= 6 if key == "m_or_J" else True)]
                             sfits[(o, key)] = slope([p for p, _ in sel], [q for _, q in sel])
+    axes[0].set_xticks([3, 4, 6, 8, 12, 16, 24, 32])
+    axes[0].set_xticklabels(["3", "4", "6", "8", "12", "16", "24", "32"])
+    axes[1].set_xticks([1, 2, 3, 4, 6, 8])
+    axes[1].set_xticklabels(["1", "2", "3", "4", "6", "8"])
     axes[0].set_title("SFE, K = 2 latitudes: gap vs J")
     axes[0].set_xlabel("points per latitude J")
     axes[1].set_title("SFE, J = 16: gap vs K")
@@ -179,23 +177,32 @@ def main():
     fig.tight_layout()
     save(fig, f"{d}/timing")
 
-    # ---------- ICR sizes
-    fig, axes = plt.subplots(1, 2, figsize=(9, 3.6))
+    # ---------- ICR sizes, relative to the finest inner regions (m = 64), linear axes
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8), sharey=True)
+    mticks = sorted({int(r["m"]) for r in icr})
     for o in objects:
+        ref = [r for r in icr if r["object"] == o and r["linearisation"] == "inner" and r["arith"] == "float"
+               and r["status"] == "ok" and int(r["m"]) == max(mticks)]
+        if not ref or int(ref[0]["faces_total"]) == 0:
+            continue
+        f0, a0 = int(ref[0]["faces_total"]), fnum(ref[0]["area_total"])
         for lin, style in (("inner", "-"), ("outer", "--")):
             rs = [r for r in icr if r["object"] == o and r["linearisation"] == lin and r["arith"] == "float"
                   and r["status"] == "ok"]
             m = [int(r["m"]) for r in rs]
-            axes[0].plot(m, [int(r["faces_total"]) for r in rs], linestyle=style, marker=markers[o], color=colours[o], ms=4,
-                         label=f"{o} {lin}")
-            axes[1].plot(m, [fnum(r["area_total"]) for r in rs], linestyle=style, marker=markers[o], color=colours[o], ms=4,
-                         label=f"{o} {lin}")
-    axes[0].set_ylabel("faces in the 4 regions")
-    axes[1].set_ylabel("area of the 4 regions (mesh units^2)")
+            axes[0].plot(m, [int(r["faces_total"]) / f0 for r in rs], linestyle=style, marker=markers[o],
+                         color=colours[o], ms=4, label=f"{o} {lin}")
+            axes[1].plot(m, [fnum(r["area_total"]) / a0 for r in rs], linestyle=style, marker=markers[o],
+                         color=colours[o], ms=4, label=f"{o} {lin}")
+    axes[0].set_ylabel(f"size / size of the inner regions at m = {max(mticks)}")
+    axes[0].set_title("faces in the 4 regions")
+    axes[1].set_title("area of the 4 regions")
     for ax in axes:
         ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel("cone edges m")
+        ax.set_xticks(mticks)
+        ax.set_xticklabels([str(x) for x in mticks])
+        ax.set_xlabel("cone edges m (hard finger)")
+        ax.axhline(1, color="k", lw=0.8, alpha=0.5)
         ax.grid(True, which="both", alpha=0.3)
     axes[0].legend(fontsize=6, ncol=2)
     fig.tight_layout()

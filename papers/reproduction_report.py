@@ -96,6 +96,21 @@ def paper_rule_diagnosis(cg, work, mesh, result_name, model_args):
     return out
 
 
+def where(mesh, faces):
+    """Where each contact is: its face's outward normal (axis-aligned on these objects) and centroid."""
+    V, F = read_off(mesh)
+    out = []
+    for f in faces:
+        t = V[F[f]]
+        n = np.cross(t[1] - t[0], t[2] - t[0])
+        n = n / np.linalg.norm(n)
+        k = int(np.argmax(np.abs(n)))
+        axis = ("+" if n[k] > 0 else "-") + "xyz"[k] if abs(n[k]) > 1 - 1e-9 else "(" + ", ".join(g(x, 2) for x in n) + ")"
+        c = t.mean(axis=0)
+        out.append(f"{f} on a {axis} face at ({', '.join(g(float(x), 3) for x in c)})")
+    return "; ".join(out)
+
+
 def region_stats(regions, area):
     faces = [len(r) for r in regions]
     ar = [float(sum(area[f] for f in r)) for r in regions]
@@ -159,10 +174,11 @@ def starts_tables(path, T, verdicts):
          "|---|---|---|---|---|---|---|"]
     for conv in convs:
         seeds = sorted({r["seed"] for r in rows if r["figure"] == "fig4" and r["convention"] == conv}, key=int)
-        gains, qs = [], []
+        gains, qs, noless = [], [], 0
         for k in seeds:
             sf, hd = get("fig4", conv, k, "sfl"), get("fig4", conv, k, "hard")
             a_s, a_h = [float(x) for x in sf["areas"].split()], [float(x) for x in hd["areas"].split()]
+            noless += all(x >= y for x, y in zip(a_s, a_h))
             per = [x / y - 1 for x, y in zip(a_s, a_h) if y > 0]
             gains.append(100 * float(np.mean(per)) if per else float("nan"))
             qs.append(f"{g(float(sf['q_s']), 3)}/{g(float(hd['q_s']), 3)}")
@@ -172,7 +188,8 @@ def starts_tables(path, T, verdicts):
         T[f"STARTS_FIG4_GAIN_{conv.upper().replace('-', '_')}"] = spread(gains)
         verdicts.append((f"Fig. 4 over several starts (primitive rule, {'rho = 1' if conv == 'paper' else 'size-free'})",
                          "holds" if all(x > 0 for x in gains) else f"holds for {sum(x > 0 for x in gains)} of {len(seeds)}",
-                         f"mean gain {spread(gains)} %, paper 42 %"))
+                         f"mean gain {spread(gains)} %, paper 42 %; no SFL region smaller than its hard one on "
+                         f"{noless} of {len(seeds)} starts"))
     T["STARTS_FIG4"] = "\n".join(t)
     dps = sorted({r["dp"] for r in rows if r["figure"] == "fig8" and r["setting"] == "normal"}, key=float)
     t = ["| convention | starts | nominal | theta = 3 deg, " + " | theta = 3 deg, ".join(f"dp = {d}" for d in dps) + " |",
@@ -212,6 +229,8 @@ def main():
     gb, gp = load(work, "grasp_box.json")["grasps"][0], load(work, "grasp_part.json")["grasps"][0]
     T["GRASP_BOX"] = ", ".join(map(str, gb["contacts"]))
     T["GRASP_PART"] = ", ".join(map(str, gp["contacts"]))
+    T["GRASP_BOX_WHERE"] = where(box, gb["contacts"])
+    T["GRASP_PART_WHERE"] = where(part, gp["contacts"])
     rel = os.path.relpath(out, os.path.dirname(os.path.abspath(md_path)))
     T["DIR"] = rel
     verdicts = []
@@ -271,6 +290,7 @@ def main():
             rows.append(f"| {name} | {g(a_s['q_s'], 5)} / {g(a_h['q_s'], 5)} | {' / '.join(map(str, f_s))} | "
                         f"{' / '.join(map(str, f_h))} | {g(100 * float(np.mean(pa)), 3)} % | {g(100 * float(np.mean(pf)), 3)} % |")
         T[f"FIG4_{R}_SIZES"] = "\n".join(rows)
+        T["FIG4_SMALL_GAIN"] = g(100 * float(np.mean(pa)), 3)
         render(box, os.path.join(work, f"fig4_sfl_{rule}.json"), "regions", f"{out}/fig4_sfl_{rule}.png",
                f"Fig. 4 SFL regions ({rule} rule): mu = 0.3, mu_l = 0.5, m = 8, Q_r = 0.03",
                outline=os.path.join(work, f"fig4_hard_{rule}.json"), outline_label="hard-finger regions, same grasp and Q_r")

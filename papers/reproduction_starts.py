@@ -30,8 +30,10 @@ from fractions import Fraction
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
 sys.path.insert(0, os.environ.get("CERTGRASP_PYTHON_DIR", os.path.join(HERE, "..", "build", "python")))
 import certgrasp  # noqa: E402
+from figure_files import save  # noqa: E402
 
 DP_SWEEP = ("0", "0.05", "0.1", "0.2", "0.3", "0.5")
 FIELDS = ("figure", "convention", "seed", "contacts", "setting", "q_s", "q_r", "mu_used", "dp",
@@ -144,9 +146,7 @@ def plot(path, out):
     axes[0].set_ylabel("faces in the 4 minimal regions")
     axes[0].legend(fontsize=7)
     fig.tight_layout()
-    for ext in ("png", "pdf"):
-        fig.savefig(os.path.join(out, f"fig8_dp_sweep.{ext}"), dpi=110)
-    plt.close(fig)
+    save(fig, os.path.join(out, "fig8_dp_sweep"))
 
 
 if __name__ == "__main__":

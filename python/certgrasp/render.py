@@ -483,8 +483,18 @@ def render_scene(scene, png_path=None, elev=None, azim=None, size=(800, 600), ti
     if legend and handles:
         fontsize = max(7, min(11, int(9 * width / 800)))
         if len(angles) == 2:
-            fig.legend(handles=handles, loc="lower center", ncol=3 if len(handles) > 4 else len(handles),
-                       fontsize=fontsize, frameon=True, framealpha=0.9)
+            # as many columns as the longest label lets fit across the picture (about 0.6 em per
+            # character plus the marker), at most 3
+            longest = max(len(h.get_label()) for h in handles)
+            fit = int(width // (longest * 0.6 * fontsize * dpi / 72 + 40))
+            ncol = max(1, min(3, fit, len(handles)))
+            fig.legend(handles=handles, loc="lower center", ncol=ncol, fontsize=fontsize, frameon=True,
+                       framealpha=0.9)
+            # the views above the legend's rows
+            rows = -(-len(handles) // ncol)
+            bottom = min(0.45, 0.03 + rows * 1.5 * fontsize / 72 * dpi / height)
+            for k, ax in enumerate(fig.axes):
+                ax.set_position([k / len(angles), bottom, 1 / len(angles), 0.94 - bottom])
         else:
             fig.legend(handles=handles, loc="lower left", fontsize=fontsize, frameon=True, framealpha=0.9)
     if text:
@@ -578,11 +588,12 @@ def default_title(result, region_set="certified"):
 
 
 def default_labels(contacts, regions, kind):
-    unit = {"faces": "faces", "vertices": "vertices", "cloud": "points"}.get(kind, "points")
+    unit = {"faces": "face", "vertices": "vertex", "cloud": "point"}.get(kind, "point")
+    plural = {"face": "faces", "vertex": "vertices", "point": "points"}
     out = []
     for i, r in enumerate(regions):
         c = f" (start {contacts[i]})" if i < len(contacts) else ""
-        out.append(f"finger {i + 1}{c}: {len(r)} {unit}")
+        out.append(f"finger {i + 1}{c}: {len(r)} {unit if len(r) == 1 else plural[unit]}")
     return out
 
 
