@@ -406,7 +406,9 @@ def main():
                                  fnum(e["seconds_mean"]) / fnum(f["seconds_mean"]) if e and fnum(f["seconds_mean"]) > 0 else float("nan")))
     fr = [x[2] for x in ratios_t]
     er = [x[3] for x in ratios_t if x[3] == x[3]]
-    tables["TIMING_RATIOS"] = (f"filtered over float {g(min(fr), 3)} to {g(max(fr), 3)} (median {g(float(np.median(fr)), 3)}); "
+    worst_f = max(ratios_t, key=lambda x: x[2]) if ratios_t else None
+    tables["TIMING_RATIOS"] = (f"filtered over float {g(min(fr), 3)} to {g(max(fr), 3)} (median {g(float(np.median(fr)), 3)}; "
+                               f"the largest on the {worst_f[0]}, at m = {worst_f[1]}); "
                                f"exact over filtered {g(min(er), 3)} to {g(max(er), 3)} (median {g(float(np.median(er)), 3)})") if fr and er else "-"
 
     t = ["| object | m | Q_r | arith | inner: faces (per region) | inner: area | outer: faces (per region) | outer: area | outer/inner area | time in/out (s) |",
@@ -473,6 +475,19 @@ def main():
         ro = [r for r in icr if (r["object"], r["m"], r["arith"]) == k and r["linearisation"] == "outer" and r["status"] == "ok"]
         if ri and ro and fnum(ri[0]["area_total"]) > 0 and k[2] == "float":
             ratios.setdefault(int(k[1]), []).append(fnum(ro[0]["area_total"]) / fnum(ri[0]["area_total"]))
+    per_obj = {}
+    for k in keys:
+        ri = [r for r in icr if (r["object"], r["m"], r["arith"]) == k and r["linearisation"] == "inner" and r["status"] == "ok"]
+        ro = [r for r in icr if (r["object"], r["m"], r["arith"]) == k and r["linearisation"] == "outer" and r["status"] == "ok"]
+        if ri and ro and fnum(ri[0]["area_total"]) > 0 and k[2] == "float":
+            per_obj.setdefault(k[0], []).append((int(k[1]), fnum(ro[0]["area_total"]) / fnum(ri[0]["area_total"])))
+    rises = []
+    for o, v in per_obj.items():
+        v.sort()
+        rises += [f"{o} from m = {a[0]} to {b[0]}" for a, b in zip(v, v[1:]) if b[1] > a[1] + 1e-12]
+    tables["ICR_NONMONO"] = ("The ratio rises with m in places (" + "; ".join(rises) + "), for the same reason as "
+                             "Q_inner: the m-gons are not nested.") if rises else \
+        "The ratio falls with m on every object here, although nothing forces it to (the m-gons are not nested)."
     tables["ICR_RATIOS"] = "; ".join(f"m = {m}: {g(min(v), 3)} to {g(max(v), 3)}" for m, v in sorted(ratios.items()))
 
     for k, v in tables.items():
