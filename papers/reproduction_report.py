@@ -43,18 +43,28 @@ class Renderer:
             ok = False
         self.native = ok
         self.name = "`certgrasp render`" if ok else "papers/render_regions.py (matplotlib)"
+        self.group_views = {}
 
-    def __call__(self, mesh, result, which, png, title, outline=None, outline_label=None):
+    def __call__(self, mesh, result, which, png, title, outline=None, outline_label=None, group=None):
         """PNG at `png` and a PDF beside it; `outline`: a second result whose certified regions are
-        drawn as outlines (certgrasp render --outline)."""
+        drawn as outlines (certgrasp render --outline). Pictures of one `group` (one figure,
+        compared side by side) share the views chosen for the first of them."""
+        import re
         if self.native:
             regions = {"regions": "certified", "nominal_regions": "nominal", "maximal_regions": "maximal"}[which]
             extra = ["--outline", outline, "--outline-label", outline_label] if outline else []
+            views = self.group_views.get(group)
+            if views:
+                extra += ["--elev", f"{views[0][0]:g}", "--azim", f"{views[0][1]:g}", "--views", str(len(views))]
             ok = True
             for flag, path in (("--png", png), ("--pdf", os.path.splitext(png)[0] + ".pdf")):
                 r = subprocess.run([self.cg, "render", result, flag, path, "--mesh", mesh, "--regions", regions,
-                                    "--title", title, "-q", *extra], capture_output=True, text=True)
+                                    "--title", title, *extra], capture_output=True, text=True)
                 ok = ok and r.returncode == 0
+                if ok and group is not None and group not in self.group_views:
+                    seen = [(float(e), float(a)) for e, a in re.findall(r"view --elev (\S+) --azim ([^,)\s]+)", r.stderr)]
+                    self.group_views[group] = seen
+                    extra += ["--elev", f"{seen[0][0]:g}", "--azim", f"{seen[0][1]:g}", "--views", str(len(seen))]
             if ok:
                 return
             sys.stderr.write(f"certgrasp render failed ({r.stderr.strip()}); using render_regions.py\n")
@@ -256,7 +266,8 @@ def main():
                          f"minimal/nominal area {T[f'FIG3_{R}_RATIO']}; every minimal region inside its nominal one: {'yes' if sub else 'no'}"))
         for which, kind in (("nominal_regions", "nominal"), ("regions", "minimal")):
             render(box, os.path.join(work, f"fig3_{rule}.json"), which, f"{out}/fig3_{kind}_{rule}.png",
-                   f"Fig. 3 {kind} regions ({rule} rule): hard finger, mu = {decimal(sets[kind]['mu'])}, m = 8, Q_r = 0.05")
+                   f"Fig. 3 {kind} regions ({rule} rule): hard finger, mu = {decimal(sets[kind]['mu'])}, m = 8, Q_r = 0.05",
+                   group="fig3")
 
         # ---------------- Fig. 4
         rs, rh = load(work, f"fig4_sfl_{rule}.json"), load(work, f"fig4_hard_{rule}.json")
@@ -293,9 +304,10 @@ def main():
         T["FIG4_SMALL_GAIN"] = g(100 * float(np.mean(pa)), 3)
         render(box, os.path.join(work, f"fig4_sfl_{rule}.json"), "regions", f"{out}/fig4_sfl_{rule}.png",
                f"Fig. 4 SFL regions ({rule} rule): mu = 0.3, mu_l = 0.5, m = 8, Q_r = 0.03",
-               outline=os.path.join(work, f"fig4_hard_{rule}.json"), outline_label="hard-finger regions, same grasp and Q_r")
+               outline=os.path.join(work, f"fig4_hard_{rule}.json"), outline_label="hard-finger regions, same grasp and Q_r",
+               group="fig4")
         render(box, os.path.join(work, f"fig4_hard_{rule}.json"), "regions", f"{out}/fig4_hard_{rule}.png",
-               f"Fig. 4 hard-finger regions ({rule} rule): mu = 0.3, m = 8, Q_r = 0.03")
+               f"Fig. 4 hard-finger regions ({rule} rule): mu = 0.3, m = 8, Q_r = 0.03", group="fig4")
 
         # ---------------- Fig. 8
         rn, rb = load(work, f"fig8_normal_{rule}.json"), load(work, f"fig8_both_{rule}.json")
@@ -330,7 +342,7 @@ def main():
             setting = {"nominal": "nominal, theta = 0, dp = 0", "minimal_normal": "minimal, theta = 3 deg, dp = 0",
                        "minimal_normal_position": "minimal, theta = 3 deg, dp = 0.5"}[kind]
             render(part, os.path.join(work, res), which, f"{out}/fig8_{kind}_{rule}.png",
-                   f"Fig. 8 ({rule} rule): hard finger, mu = 0.3, m = 8, Q_r = 0.05, {setting}")
+                   f"Fig. 8 ({rule} rule): hard finger, mu = 0.3, m = 8, Q_r = 0.05, {setting}", group="fig8")
 
     # ---------------- Fig. 3 on the 4 x 3 x 2 box (same start faces)
     rows = ["| rule | nominal faces per region (area) | minimal faces per region (area) | Q_s |", "|---|---|---|---|"]
