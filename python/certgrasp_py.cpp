@@ -721,6 +721,7 @@ py::object zones_object(const cg::SearchZones<T>& z) {
       d["index"] = k;
       d["normal"] = normal;
       d["offset"] = number(f.offset);
+      if (z.rule == cg::InclusionRule::lp) d["lp_threshold"] = number(f.lp_threshold);
       facets.append(d);
     }
     py::dict c;
@@ -1670,7 +1671,7 @@ PYBIND11_MODULE(_certgrasp, m) {
       py::arg("qr") = py::none(), py::arg("rule") = "primitive", py::arg("kappa") = 1, py::arg("theta") = 0,
       py::arg("dp") = 0, py::arg("arith") = "filtered", py::arg("threads") = 0, py::arg("progress") = py::none(),
       "ICRs around the starting grasp `contacts` (paper Algorithm 1, as `certgrasp icr`): exactly one of alpha "
-      "(Q_r = alpha Q_s, 0 < alpha <= 1) or qr (absolute Q_r); rule 'primitive' or 'paper'; friction "
+      "(Q_r = alpha Q_s, 0 < alpha <= 1) or qr (absolute Q_r); rule 'primitive', 'paper' or 'lp'; friction "
       "uncertainty kappa >= 1 (mu_min = mu / kappa, eq. 3); normal uncertainty theta (degrees); position "
       "uncertainty dp (mesh units, eqs. 8-9); arith 'filtered' (default), 'exact' or 'float'; threads growing the "
       "regions side by side (0: all cores, 1: serial; the same regions). progress(stage, done, total) is called "

@@ -66,7 +66,7 @@ TEST(EnumNames, EveryTableIsComplete) {
   expect_complete_table<QualityLinearisation>(3);
   expect_complete_table<ClosureStatus>(4);
   expect_complete_table<Certifies>(3);
-  expect_complete_table<InclusionRule>(2);
+  expect_complete_table<InclusionRule>(3);
   expect_complete_table<PointKind>(3);
   expect_complete_table<CloudNormals>(2);
 }
@@ -90,7 +90,7 @@ TEST(EnumNames, ParseErrorsNameTheFieldAndTheAllowedValues) {
                                 "linearisation: expected 'inner' or 'outer' (got 'sandwich')");
   expect_refused<QualityLinearisation>("both", "linearisation",
                                        "linearisation: expected 'inner', 'outer' or 'sandwich' (got 'both')");
-  expect_refused<InclusionRule>("Paper", "rule", "rule: expected 'primitive' or 'paper' (got 'Paper')");
+  expect_refused<InclusionRule>("Paper", "rule", "rule: expected 'primitive', 'paper' or 'lp' (got 'Paper')");
   expect_refused<PointKind>("edges", "points", "points: expected 'faces' or 'vertices' (or 'cloud') (got 'edges')");
   expect_refused<CloudNormals>("in", "cloud-normals", "cloud-normals: expected 'inward' or 'outward' (got 'in')");
   // An empty text is refused too (InputError then omits the "(got ...)" part).

@@ -615,6 +615,20 @@ class IcrTest(unittest.TestCase):
         self.assertEqual(icr.minimal.dp, Fraction(5, 1000))
         self.assertFalse(icr.maximal.certified)
 
+    def test_lp_rule_matches_cli_and_contains_primitive(self):
+        model = certgrasp.hard_finger(mu="1/2", edges=8)
+        lp = certgrasp.independent_contact_regions(Box.obj(), GRASP, model, alpha="1/2", rule="lp")
+        self.assertEqual(regions_as_lists(lp.regions), cli_icr("--mu", "1/2", "--alpha", "1/2", "--rule", "lp")["regions"])
+        prim = certgrasp.independent_contact_regions(Box.obj(), GRASP, model, alpha="1/2")
+        for small, large in zip(regions_as_lists(prim.regions), regions_as_lists(lp.regions)):
+            self.assertTrue(set(small) <= set(large))
+        for c in lp.nominal.zones:
+            self.assertEqual(c["rule"], "lp")
+            for f in c["facets"]:
+                a2 = sum(x * x for x in f["normal"])
+                self.assertGreaterEqual(f["lp_threshold"], 0)
+                self.assertGreaterEqual(f["lp_threshold"] ** 2, lp.q_r_squared * a2)
+
     def test_paper_rule_and_float_match_cli(self):
         model = certgrasp.hard_finger(mu="1/2", edges=8)
         icr = certgrasp.independent_contact_regions(Box.obj(), GRASP, model, alpha="1/2", rule="paper")

@@ -209,7 +209,7 @@ void name_option_types(CLI::App& app) {
       {"contacts", "LIST"}, {"initial", "LIST"}, {"center", "X,Y,Z"}, {"size", "WxH"}, {"title", "WORDS"},
       {"arith", "filtered|exact|float"}, {"cloud-normals", "inward|outward"},
       {"linearisation", "inner|outer|sandwich"}, {"model", "hard|sfl|sfe"}, {"points", "faces|vertices"},
-      {"regions", "certified|nominal|maximal"}, {"rule", "primitive|paper"}, {"views", "auto|1|2"}};
+      {"regions", "certified|nominal|maximal"}, {"rule", "primitive|paper|lp"}, {"views", "auto|1|2"}};
   for (CLI::Option* o : app.get_options()) {
     const auto it = types.find(o->get_single_name());
     if (it != types.end() && o->get_type_size() != 0) o->type_name(it->second);

@@ -136,7 +136,7 @@ void register_icr(CLI::App& app, int& result) {
       ->capture_default_str();
   sub->add_option("--position-uncertainty", opts->dp, "radius dp of the contact position ball, mesh units (eqs. 8-11)")
       ->capture_default_str();
-  sub->add_option("--rule", opts->rule, "inclusion rule: primitive or paper")->capture_default_str();
+  sub->add_option("--rule", opts->rule, "inclusion rule: primitive, paper or lp (a convex combination per zone, exact LP)")->capture_default_str();
   sub->add_option("--arith", opts->arith, "arithmetic: filtered (exact answers, double filter in front), exact or float")->capture_default_str();
   add_result_options(*sub, opts->result, "RESULT.json");
   sub->add_option("--ply", opts->ply, "write the mesh with the regions coloured (PLY)");

@@ -67,7 +67,7 @@ Tri interval_zone_test(const std::array<Interval, 6>& a, const Interval& thresho
   return Tri::unknown;
 }
 
-/// passes_rule in three-valued logic on the enclosures (Kleene's AND / OR). The caller holds
+/// passes_rule in three-valued logic on the enclosures (Kleene's AND / OR; lp as in P4.7). The caller holds
 /// CGAL::Protect_FPU_rounding.
 Tri interval_passes_rule(const IntervalZones& z, const std::vector<std::array<Interval, 6>>& w, ZoneTestCounters& counters) {
   const std::size_t nf = z.cz.facets.size();
@@ -106,7 +106,20 @@ Tri interval_passes_rule(const IntervalZones& z, const std::vector<std::array<In
   }
   Tri r = Tri::yes;
   for (const auto& zone : z.cz.primitive_zones) {
-    const Tri t = some_wrench(zone);
+    Tri t = some_wrench(zone);
+    if (z.rule == InclusionRule::lp && t != Tri::yes) {
+      // lp: a zone one wrench does not serve is refused when one facet has every wrench
+      // outside, else it needs the LP, on the exact path.
+      t = Tri::unknown;
+      for (const int lf : zone) {
+        bool all_out = true;
+        for (std::size_t j = 0; j < w.size() && all_out; ++j) all_out = test(j, static_cast<std::size_t>(lf)) == Tri::no;
+        if (all_out) {
+          t = Tri::no;
+          break;
+        }
+      }
+    }
     if (t == Tri::no) return Tri::no;
     if (t == Tri::unknown) r = Tri::unknown;
   }

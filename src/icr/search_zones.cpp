@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "certgrasp/errors.hpp"
+#include "icr/zone_lp.hpp"
 #include "numeric/scaled_double.hpp"
 
 namespace certgrasp {
@@ -40,8 +41,10 @@ SearchZones<T> search_zones(const ConvexHull<T>& hull, const WrenchSet<T>& w, co
       zf.filter_threshold = td ? *td : 0.0;
       zf.filter_root_threshold = td ? std::sqrt(*td) : 0.0;
       zf.filter_usable = td.has_value();
+      if (rule == InclusionRule::lp) zf.lp_threshold = internal::sqrt_upper_bound(zf.threshold);
     } else {
       zf.threshold = qr * std::sqrt(norm_sq);
+      zf.lp_threshold = zf.threshold;
     }
     z.facets.push_back(zf);
   }
@@ -144,6 +147,25 @@ bool in_zone_halfspace(const SearchZones<T>& z, int facet, const Wrench<T>& x, Z
   }
 }
 
+namespace {
+
+// The LP entry of wrench x for facet f: a.x, under position uncertainty a.x minus a rational
+// upper bound of (dp / rho) |f| |a_tau|.
+template <class T>
+T lp_coefficient(const SearchZones<T>& z, const ZoneFacet<T>& f, const Wrench<T>& x) {
+  const T A = dot6(f.normal, x);
+  if (!z.robust()) return A;
+  const T force_sq = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+  if constexpr (is_exact_v<T>) {
+    // A - u with u >= (dp / rho) |f| |a_tau| (P4.8).
+    return A - internal::sqrt_upper_bound(z.position_term * force_sq * f.torque_norm_sq);
+  } else {
+    return A - z.position_term * std::sqrt(force_sq) * std::sqrt(f.torque_norm_sq);
+  }
+}
+
+}  // namespace
+
 template <class T>
 bool passes_rule(const SearchZones<T>& z, int contact, const std::vector<Wrench<T>>& point_wrenches,
                  ZoneTestCounters* counters) {
@@ -160,24 +182,49 @@ bool passes_rule(const SearchZones<T>& z, int contact, const std::vector<Wrench<
     }
     return false;
   }
-  // primitive rule: every primitive zone must hold some wrench of the point. Cache the
-  // half-space decisions: decided[w * |F(i)| + local facet] = 0 unknown, 1 in, 2 out.
+  // primitive and lp rules: every primitive zone must hold some wrench of the point (lp: or a
+  // convex combination). Cache the half-space decisions: decided[w * |F(i)| + local facet] =
+  // 0 unknown, 1 in, 2 out.
   std::vector<unsigned char> decided(point_wrenches.size() * cz.facets.size(), 0);
+  auto inside = [&](std::size_t w, int lf) {
+    unsigned char& d = decided[w * cz.facets.size() + lf];
+    if (d == 0) d = in_zone_halfspace(z, cz.facets[lf], point_wrenches[w], counters) ? 1 : 2;
+    return d == 1;
+  };
+  std::vector<const std::vector<int>*> open;  // lp: zones left to the LP
   for (const auto& zone : cz.primitive_zones) {
     bool served = false;
     for (std::size_t w = 0; w < point_wrenches.size() && !served; ++w) {
       bool all = true;
-      for (int lf : zone) {
-        unsigned char& d = decided[w * cz.facets.size() + lf];
-        if (d == 0) d = in_zone_halfspace(z, cz.facets[lf], point_wrenches[w], counters) ? 1 : 2;
-        if (d == 2) {
+      for (int lf : zone)
+        if (!inside(w, lf)) {
           all = false;
           break;
         }
-      }
       served = all;
     }
-    if (!served) return false;
+    if (served) continue;
+    if (z.rule != InclusionRule::lp) return false;
+    // Refused without an LP when every wrench is outside one facet's half-space (P4.7).
+    for (int lf : zone) {
+      bool all_out = true;
+      for (std::size_t w = 0; w < point_wrenches.size() && all_out; ++w) all_out = !inside(w, lf);
+      if (all_out) return false;
+    }
+    open.push_back(&zone);
+  }
+  for (const std::vector<int>* zone : open) {
+    if (counters) ++counters->lps;
+    std::vector<std::vector<T>> rows;
+    std::vector<T> rhs;
+    for (int lf : *zone) {
+      const ZoneFacet<T>& f = z.facets[cz.facets[lf]];
+      std::vector<T> row;
+      for (const auto& x : point_wrenches) row.push_back(lp_coefficient(z, f, x));
+      rows.push_back(std::move(row));
+      rhs.push_back(f.lp_threshold);
+    }
+    if (sign_of(internal::zone_lp_optimum(rows, rhs)) <= 0) return false;
   }
   return true;
 }

@@ -158,7 +158,10 @@ Json search_zones_json(const SearchZones<T>& z) {
       const auto& f = z.facets[k];
       Json normal = Json::array();
       for (int i = 0; i < 6; ++i) normal.push_back(number_string(f.normal[i]));
-      facets.push_back({{"normal", normal}, {"offset", number_string(f.offset)}});
+      Json facet{{"normal", normal}, {"offset", number_string(f.offset)}};
+      // lp: the LP's right-hand side, an upper bound of Q_r |a| (docs/design.md P4.8).
+      if (z.rule == InclusionRule::lp) facet["lp_threshold"] = number_string(f.lp_threshold);
+      facets.push_back(std::move(facet));
     }
     c["facets"] = facets;
     c["primitive_zones"] = cz.primitive_zones;
@@ -277,6 +280,14 @@ Json icr_result_json(const GraspObject& object, const IcrSettings& s, const IcrR
   j["timings"] = {{"setup_seconds", times.setup_seconds}, {"total_seconds", times.total_seconds},
                   {"hull_seconds", cert.seconds_hull},    {"zones_seconds", cert.seconds_zones},
                   {"growing_seconds", cert.seconds_growing}};
+  if (s.rule == InclusionRule::lp) {
+    // Zones decided by an LP (neither served by one wrench nor refused by one facet).
+    std::size_t lps = 0;
+    for (const auto* rs : {&r.nominal, r.minimal ? &*r.minimal : nullptr, r.maximal ? &*r.maximal : nullptr})
+      if (rs)
+        for (const auto& st : rs->stats) lps += st.zone_tests.lps;
+    j["zone_lps"] = lps;
+  }
   std::vector<std::string> notes = object.notes();
   if (s.arithmetic == Arithmetic::filtered && certified_mode) {
     // Decisions the double filters proved, and those left to rationals: hull certificates,

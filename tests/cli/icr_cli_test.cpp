@@ -126,12 +126,21 @@ Recheck recheck(const Json& j, const std::string& mesh_path, const ContactModel&
     const std::string rule = zj.at("rule");
     EXPECT_EQ(rule, j.at("settings").at("rule").get<std::string>());
     ZoneData z;
+    const bool lp = rule == "lp";
+    std::vector<Exact> lp_thresholds;  // lp: the LP's right-hand sides, upper bounds of Q_r |a|
     for (const auto& f : zj.at("facets")) {
       std::array<Exact, 6> a;
       EXPECT_EQ(f.at("normal").size(), 6u);
       for (int k = 0; k < 6; ++k) a[k] = q(f.at("normal")[k]);
       z.normals.push_back(a);
       z.offsets.push_back(q(f.at("offset")));
+      EXPECT_EQ(f.contains("lp_threshold"), lp);
+      if (lp) {
+        const Exact t = q(f.at("lp_threshold"));
+        EXPECT_GE(sgn(t), 0);
+        EXPECT_GE(t * t, qr2 * dot_exact(a, a)) << "lp_threshold below Q_r |a|";
+        lp_thresholds.push_back(t);
+      }
     }
     z.primitive_zones = zj.at("primitive_zones").get<std::vector<std::vector<int>>>();
     const auto zone_primitive = zj.at("zone_primitive").get<std::vector<int>>();
@@ -173,14 +182,20 @@ Recheck recheck(const Json& j, const std::string& mesh_path, const ContactModel&
     EXPECT_EQ(used.size(), z.normals.size()) << "every facet of F(i) belongs to some primitive zone";
     // Memberships.
     const bool paper = rule == "paper";
+    if (lp) {
+      EXPECT_EQ(sgn(c), 0) << "the lp re-check here has no position uncertainty";
+    }
+    auto passes = [&](int p) {
+      const auto pw = point_wrenches<Exact>(object, model, p);
+      return lp ? independent_lp_rule(z, lp_thresholds, qr2, pw) : independent_rule(z, paper, qr2, c, pw);
+    };
     const std::vector<int>& region = regions[i];
     const std::set<int> in(region.begin(), region.end());
     if (region.empty()) continue;
     EXPECT_EQ(region.front(), contacts[i]);
     for (int p : region) {
       if (keep_start && p == contacts[i]) continue;
-      EXPECT_TRUE(independent_rule(z, paper, qr2, c, point_wrenches<Exact>(object, model, p)))
-          << "region point " << p << " fails the re-check";
+      EXPECT_TRUE(passes(p)) << "region point " << p << " fails the re-check";
       ++rc.region_points;
     }
     std::set<int> outside;
@@ -189,8 +204,7 @@ Recheck recheck(const Json& j, const std::string& mesh_path, const ContactModel&
         if (!in.count(s)) outside.insert(s);
     for (int s : outside) {
       if (is_zero(object.contact<Exact>(static_cast<int>(s)).normal)) continue;
-      EXPECT_FALSE(independent_rule(z, paper, qr2, c, point_wrenches<Exact>(object, model, s)))
-          << "neighbour " << s << " passes the re-check but is not in the region";
+      EXPECT_FALSE(passes(s)) << "neighbour " << s << " passes the re-check but is not in the region";
       ++rc.neighbours;
     }
   }
@@ -441,6 +455,23 @@ TEST_F(IcrCli, PaperRuleRecheckSixContacts) {
   EXPECT_EQ(j.at("settings").at("rule"), "paper");
   const Recheck rc = recheck(j, mesh, m, true);
   EXPECT_GT(rc.region_points, 0) << "a paper region with more than the start";
+  EXPECT_GT(rc.neighbours, 0);
+}
+
+TEST_F(IcrCli, LpRuleRecheckBoxSfl) {
+  // --rule lp: each facet carries its LP right-hand side; memberships re-checked with cddlib's LP.
+  const std::string mesh = data_file("box.off");
+  const ContactModel m = ContactModel::sfl(rat(1, 2), rat(1, 5), 4);
+  ASSERT_EQ(icr("--mesh '" + mesh + "' --contacts " + kBoxStart +
+                " --model sfl --mu 1/2 --mu-torsion 1/5 --edges 4 --rule lp --alpha 1/3 --out '" + path("lp.json") +
+                "' --quiet"),
+            0)
+      << err_;
+  const Json j = read_json("lp.json");
+  EXPECT_EQ(j.at("settings").at("rule"), "lp");
+  EXPECT_GT(j.at("zone_lps").get<int>(), 0) << "some zones needed the LP";
+  const Recheck rc = recheck(j, mesh, m, true);
+  EXPECT_GT(rc.region_points, 0);
   EXPECT_GT(rc.neighbours, 0);
 }
 

@@ -24,6 +24,7 @@
 #include "certgrasp/hull/convex_hull.hpp"
 #include "certgrasp/icr/independent_contact_regions.hpp"
 #include "certgrasp/mesh/mesh_io.hpp"
+#include "oracle/cdd_hull.hpp"
 
 namespace certgrasp::icr_test {
 
@@ -247,6 +248,18 @@ inline mpz_class isqrt_ceil(const mpz_class& n) {
   return r;
 }
 
+/// A rational lower bound of sqrt(x) within 2^-bits (x >= 0): floor(sqrt(floor(x 4^bits))) / 2^bits,
+/// by GMP's integer root.
+inline Exact sqrt_lower(const Exact& x, unsigned bits) {
+  const mpz_class scale = mpz_class(1) << bits;
+  const mpz_class n = (x.get_num() * scale * scale) / x.get_den();
+  mpz_class r;
+  mpz_sqrt(r.get_mpz_t(), n.get_mpz_t());
+  Exact q(r, scale);
+  q.canonicalize();
+  return q;
+}
+
 /// A rational displacement with |delta|^2 <= dp^2 exactly. `on_sphere` picks an integer vector
 /// with an integer norm (so |delta| = dp exactly); otherwise a random direction scaled by a
 /// rational lower bound of dp / |v| times a random t in (0, 1], and t = 1 rounds towards the
@@ -391,6 +404,41 @@ inline bool independent_rule(const ZoneData& z, bool paper, const Exact& qr2, co
         break;
       }
     if (!served) return false;
+  }
+  return true;
+}
+
+/// The lp rule decided by the test's own code: each primitive zone holds one wrench (in all of
+/// its half-spaces, decided as in independent_rule) or cddlib's exact LP finds a convex
+/// combination x with a_k.x - t_k > 0 on every facet k of the zone. `t` are the LP's right-hand
+/// sides per facet of `z` (the library's upper bounds of Q_r |a_k|; the caller checks them).
+inline bool independent_lp_rule(const ZoneData& z, const std::vector<Exact>& t, const Exact& qr2,
+                                const std::vector<Wrench<Exact>>& wrenches) {
+  for (const auto& zone : z.primitive_zones) {
+    bool served = false;
+    for (const auto& x : wrenches) {
+      bool all = true;
+      for (int k : zone) all = all && halfspace_exact(z.normals[k], qr2, x);
+      served = served || all;
+    }
+    if (served) continue;
+    // Every wrench outside one half-space: so is every combination (a linear function), no LP.
+    bool blocked = false;
+    for (int k : zone) {
+      bool all_out = true;
+      for (const auto& x : wrenches) all_out = all_out && !halfspace_exact(z.normals[k], qr2, x);
+      blocked = blocked || all_out;
+    }
+    if (blocked) return false;
+    std::vector<std::vector<Exact>> rows;
+    std::vector<Exact> rhs;
+    for (int k : zone) {
+      std::vector<Exact> row;
+      for (const auto& x : wrenches) row.push_back(dot_exact(z.normals[k], x));
+      rows.push_back(row);
+      rhs.push_back(t[k]);
+    }
+    if (sgn(oracle::cdd_zone_lp_maximum(rows, rhs)) <= 0) return false;
   }
   return true;
 }

@@ -295,6 +295,64 @@ TEST(IcrCertification, EllipsoidVerticesHardPrimitiveRule) {
   both_rules_case("ellipsoid vertices hard", object, hard4(), find_start_grasp(object, hard4()), 4, 0, 404, 4, false);
 }
 
+// ---- the lp rule (P4.7, P4.8): larger regions, the same certificate ----------------------------
+
+/// Rule lp against rule primitive on one setting (dp > 0: position uncertainty, the certified
+/// regions are the minimal ones): lp regions contain the primitive ones; `grasps` random grasps
+/// from the lp regions (boundary points included) and the farthest members are certified by
+/// cddlib, and so are `grasps` grasps drawn from the points only lp admits (each region
+/// restricted to them where there are some), displaced within dp when dp > 0.
+void lp_case(const std::string& name, const GraspObject& object, const ContactModel& model,
+             const std::vector<int>& start, const Exact& alpha, int grasps, unsigned seed, const Exact& dp = 0) {
+  ASSERT_EQ(start.size(), 4u) << name << ": no deterministic force-closure start was found";
+  IcrSettings sp = settings_for(model, start, InclusionRule::primitive, alpha);
+  sp.uncertainty.dp = dp;
+  IcrSettings sl = sp;
+  sl.rule = InclusionRule::lp;
+  const IcrResult<Exact> prim = independent_contact_regions<Exact>(object, sp);
+  const IcrResult<Exact> lp = independent_contact_regions<Exact>(object, sl);
+  const RegionSet<Exact>& cp = prim.certified();
+  const RegionSet<Exact>& cl = lp.certified();
+  ASSERT_TRUE(cl.certified) << cl.not_certified_reason;
+  ASSERT_EQ(cl.regions.size(), start.size());
+  std::vector<std::vector<int>> only(start.size());
+  std::size_t lp_only = 0;
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    ASSERT_FALSE(cl.regions[i].empty()) << cl.empty_reasons[i];
+    EXPECT_TRUE(subset(cp.regions[i], cl.regions[i])) << name << ": primitive region " << i << " not in lp";
+    const std::set<int> in_prim(cp.regions[i].begin(), cp.regions[i].end());
+    for (int p : cl.regions[i])
+      if (!in_prim.count(p)) only[i].push_back(p);
+    lp_only += only[i].size();
+    if (only[i].empty()) only[i] = cl.regions[i];
+  }
+  CertStats st;
+  certify(object, model, cl.regions, lp.qr_squared, dp, grasps, seed, st);
+  certify(object, model, only, lp.qr_squared, dp, grasps, seed + 1, st);
+  if (sgn(dp) > 0) {
+    EXPECT_GT(st.on_sphere, 0);
+  }
+  report(name + " lp", "primitive " + sizes_string(cp.regions) + ", lp " + sizes_string(cl.regions) + ", " +
+                           std::to_string(lp_only) + " points only lp admits, " + std::to_string(st.grasps) +
+                           " grasps certified (" + std::to_string(st.perturbed) + " displaced)");
+}
+
+TEST(IcrCertification, LpRuleBoxHard) { lp_case("box hard", box(), hard4(), kBoxStart, rat(1, 2), 4, 111); }
+TEST(IcrCertification, LpRuleBoxSfl) { lp_case("box sfl", box(), sfl4(), kBoxStart, rat(1, 3), 3, 112); }
+TEST(IcrCertification, LpRuleCylinderSfe) {
+  lp_case("cylinder sfe", cylinder(), sfe42(), start_of(cylinder()), rat(1, 2), 2, 113);
+}
+TEST(IcrCertification, LpRuleFandiskHard) {
+  lp_case("fandisk hard", fandisk(), hard4(), start_of(fandisk()), rat(1, 2), 3, 114);
+}
+TEST(IcrCertification, LpRuleFandiskSfl) { lp_case("fandisk sfl", fandisk(), sfl4(), start_of(fandisk()), rat(1, 3), 2, 115); }
+TEST(IcrCertification, LpRulePositionUncertaintyBoxHard) {
+  lp_case("box hard dp=1/100", box(), hard4(), kBoxStart, rat(1, 3), 3, 116, rat(1, 100));
+}
+TEST(IcrCertification, LpRulePositionUncertaintyFandiskHard) {
+  lp_case("fandisk hard dp=1/200", fandisk(), hard4(), start_of(fandisk()), rat(1, 3), 2, 117, rat(1, 200));
+}
+
 // ---- paper regions larger than the start: six hard contacts with little friction ---------------
 
 TEST(IcrCertification, SixContactsNonTrivialPaperRegions) {

@@ -224,7 +224,7 @@ TEST(IcrRegionGrowing, FilteredAndExactGrowTheSameRegions) {
       const ConvexHull<Exact> hull = convex_hull(w.wrenches);
       const ClosureResult<Exact> c = evaluate_closure(hull);
       if (!c.force_closure()) continue;
-      for (InclusionRule rule : {InclusionRule::primitive, InclusionRule::paper}) {
+      for (InclusionRule rule : {InclusionRule::primitive, InclusionRule::paper, InclusionRule::lp}) {
         for (const Exact& alpha2 : {rat(1, 4), Exact(1)}) {
           SearchZones<Exact> exact = search_zones(hull, w, c.quality_squared * alpha2, rule);
           SearchZones<Exact> filtered = exact;
@@ -237,6 +237,8 @@ TEST(IcrRegionGrowing, FilteredAndExactGrowTheSameRegions) {
             EXPECT_EQ(rf, re) << to_string(rule) << " contact " << i;
             EXPECT_EQ(se.points_exact, 0u);
             EXPECT_EQ(se.zone_tests.exact_fallbacks, 0u);
+            EXPECT_EQ(sf.zone_tests.lps, se.zone_tests.lps) << "the filters decide no zone the LP would";
+            if (rule == InclusionRule::lp) continue;  // zones no wrench serves go to the exact LP
             tested += sf.points_tested;
             exact_points += sf.points_exact;
             if (!keep_start) exact_at_alpha_one += sf.points_exact;
@@ -330,6 +332,73 @@ TEST(IcrRegionGrowing, PrimitiveRegionsContainPaperRegions) {
   }
   report("primitive vs paper (mean over cases)", std::to_string(prim_sum / cases.size()) + " vs " +
                                                      std::to_string(paper_sum / cases.size()));
+}
+
+TEST(IcrRegionGrowing, LpRegionsContainPrimitiveRegionsAndAreMaximal) {
+  // lp ⊇ primitive (P4.7), and the lp regions are exactly the components of the lp rule decided
+  // here (one wrench per zone, or cddlib's LP, tests/icr/icr_test_support.hpp) on zones rebuilt
+  // from a hull recomputed here: every member passes it, every outer neighbour fails it. The LP's
+  // right-hand sides are the library's, checked here to be tight upper bounds of Q_r |a_k|.
+  struct Case {
+    std::string name;
+    const GraspObject* object;
+    ContactModel model;
+    std::vector<int> start;
+    Exact alpha;
+  };
+  ASSERT_EQ(start_of(fandisk()).size(), 4u);
+  ASSERT_EQ(start_of(cylinder()).size(), 4u);
+  const std::vector<Case> cases{{"box hard 1/2", &box(), hard4(), kBoxStart, rat(1, 2)},
+                                {"box sfl 1/10", &box(), sfl4(), kBoxStart, rat(1, 10)},
+                                {"cylinder hard 1/3", &cylinder(), hard4(), start_of(cylinder()), rat(1, 3)},
+                                {"fandisk hard 1/2", &fandisk(), hard4(), start_of(fandisk()), rat(1, 2)}};
+  std::size_t lp_only = 0, prim_total = 0, lp_total = 0;
+  const Exact slack = 1 + Exact(1, mpz_class(1) << 60);
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    const IcrSettings sp = settings(c.model, c.start, InclusionRule::primitive, c.alpha);
+    const IcrSettings sl = settings(c.model, c.start, InclusionRule::lp, c.alpha);
+    const auto prim = independent_contact_regions<Exact>(*c.object, sp);
+    const auto lp = independent_contact_regions<Exact>(*c.object, sl);
+    expect_subsets(c.name + " primitive in lp", prim.nominal.regions, lp.nominal.regions);
+    ASSERT_TRUE(lp.nominal.zones.has_value());
+    const SearchZones<Exact>& z = *lp.nominal.zones;
+    const WrenchSet<Exact> w =
+        primitive_wrenches(c.object->contacts<Exact>(c.start), c.model, c.object->torque_frame<Exact>());
+    const ConvexHull<Exact> hull = convex_hull(w.wrenches);
+    for (std::size_t i = 0; i < c.start.size(); ++i) {
+      const ZoneData mine = independent_zones(hull, w, static_cast<int>(i));
+      std::vector<Exact> t;
+      for (std::size_t k = 0; k < mine.normals.size(); ++k) {
+        const Exact& tk = z.facets[mine.global[k]].lp_threshold;
+        const Exact y = lp.qr_squared * dot_exact(mine.normals[k], mine.normals[k]);
+        ASSERT_GE(sgn(tk), 0);
+        ASSERT_GE(tk * tk, y) << "lp threshold below Q_r |a|";
+        ASSERT_LE(tk * tk, y * slack * slack) << "lp threshold not tight";
+        t.push_back(tk);
+      }
+      const std::vector<int>& region = lp.nominal.regions[i];
+      ASSERT_FALSE(region.empty());
+      EXPECT_EQ(region.front(), c.start[i]);
+      for (int p : region) {
+        if (p == c.start[i]) continue;
+        EXPECT_TRUE(independent_lp_rule(mine, t, lp.qr_squared, point_wrenches<Exact>(*c.object, c.model, p)))
+            << "region point " << p << " fails the lp rule decided here";
+      }
+      for (int p : outer_neighbours(*c.object, region)) {
+        if (is_zero(c.object->contact<Exact>(p).normal)) continue;
+        EXPECT_FALSE(independent_lp_rule(mine, t, lp.qr_squared, point_wrenches<Exact>(*c.object, c.model, p)))
+            << "neighbour " << p << " passes the lp rule decided here: the region is not maximal";
+      }
+      EXPECT_TRUE(connected(*c.object, region));
+      lp_only += region.size() - prim.nominal.regions[i].size();
+      prim_total += prim.nominal.regions[i].size();
+      lp_total += region.size();
+    }
+    report(c.name, "primitive " + sizes_string(prim.nominal.regions) + ", lp " + sizes_string(lp.nominal.regions));
+  }
+  EXPECT_GT(lp_only, 0u) << "lp admits points the primitive rule refuses on these meshes";
+  report("lp vs primitive (points over all cases)", std::to_string(lp_total) + " vs " + std::to_string(prim_total));
 }
 
 TEST(IcrRegionGrowing, NonTrivialPaperRegionsSixContacts) {

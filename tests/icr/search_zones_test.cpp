@@ -23,6 +23,7 @@
 #include "certgrasp/errors.hpp"
 #include "certgrasp/icr/region_growing.hpp"
 #include "icr/icr_test_support.hpp"
+#include "oracle/cdd_hull.hpp"
 
 namespace certgrasp {
 namespace {
@@ -462,6 +463,140 @@ TEST(IcrSearchZones, InclusionRuleNames) {
   EXPECT_EQ(parse_inclusion_rule("paper"), InclusionRule::paper);
   EXPECT_THROW(parse_inclusion_rule("Paper"), InputError);
   EXPECT_THROW(parse_inclusion_rule(""), InputError);
+}
+
+TEST(IcrSearchZones, LpRuleName) {
+  EXPECT_EQ(to_string(InclusionRule::lp), "lp");
+  EXPECT_EQ(parse_inclusion_rule("lp"), InclusionRule::lp);
+  EXPECT_THROW(parse_inclusion_rule("LP"), InputError);
+}
+
+// ---- the lp rule (P4.7, P4.8) on a hand-made zone ----------------------------------------------
+
+/// search_zones on a hand-made "hull" with two facets, a = e_1 and a = e_2 (offset 1), both
+/// through wrench 0, the only primitive of contact 0: one primitive zone
+/// {x_1 > Q_r, x_2 > Q_r}. search_zones reads only facets and incidences; every threshold,
+/// the lp one included, is the library's.
+/// With `torque`, the normals are e_1 + e_6 and e_2 + e_6 (|a| = sqrt(2), |a_tau| = 1).
+SearchZones<Exact> two_facet_zones(const Exact& qr2, InclusionRule rule, const Exact& dp_over_rho = 0,
+                                   bool torque = false) {
+  ConvexHull<Exact> hull;
+  hull.num_points = 1;
+  hull.affine_rank = 6;
+  for (int i : {0, 1}) {
+    HullFacet<Exact> f;
+    for (auto& v : f.normal) v = 0;
+    f.normal[i] = 1;
+    if (torque) f.normal[5] = 1;
+    f.offset = 1;
+    f.on_facet = {0};
+    hull.facets.push_back(f);
+  }
+  WrenchSet<Exact> w;
+  w.add(Wrench<Exact>{Exact(1), Exact(1), Exact(0), Exact(0), Exact(0), Exact(0)}, 0);
+  return search_zones(hull, w, qr2, rule, dp_over_rho);
+}
+
+/// The wrenches (2r, 0, 0, ..) and (0, 2r, 0, ..): neither alone is in the zone; a combination
+/// (2r l, 2r (1 - l)) is in it iff both coordinates exceed Q_r, which needs r > Q_r (their sum
+/// is 2r), and for r > Q_r the midpoint (r, r) is.
+std::vector<Wrench<Exact>> two_wrenches(const Exact& r) {
+  Wrench<Exact> a{2 * r, Exact(0), Exact(0), Exact(0), Exact(0), Exact(0)};
+  Wrench<Exact> b{Exact(0), 2 * r, Exact(0), Exact(0), Exact(0), Exact(0)};
+  return {a, b};
+}
+
+TEST(IcrSearchZones, LpAdmitsACombinationThePrimitiveRuleRefuses) {
+  const Exact qr2 = rat(1, 4);  // Q_r = 1/2, rational: the thresholds are exact
+  const SearchZones<Exact> lp = two_facet_zones(qr2, InclusionRule::lp);
+  const SearchZones<Exact> prim = two_facet_zones(qr2, InclusionRule::primitive);
+  for (const auto& f : lp.facets) EXPECT_EQ(f.lp_threshold, rat(1, 2));
+  const Exact r = rat(1, 2) + rat(1, 1000);
+  const auto w = two_wrenches(r);
+  const ZoneData mine{{lp.facets[0].normal, lp.facets[1].normal}, {Exact(1), Exact(1)}, {{0, 1}}, {0}, {0, 1}};
+  EXPECT_FALSE(independent_rule(mine, false, qr2, Exact(0), w)) << "no single wrench serves the zone";
+  EXPECT_FALSE(passes_rule(prim, 0, w));
+  const Wrench<Exact> mid{r, r, Exact(0), Exact(0), Exact(0), Exact(0)};
+  ASSERT_TRUE(halfspace_exact(lp.facets[0].normal, qr2, mid) && halfspace_exact(lp.facets[1].normal, qr2, mid));
+  ZoneTestCounters counters;
+  EXPECT_TRUE(passes_rule(lp, 0, w, &counters)) << "the midpoint is in the zone";
+  EXPECT_EQ(counters.lps, 1u);
+  // On the boundary (r = Q_r: the best combination has x_1 = x_2 = Q_r, the half-spaces are
+  // open) and below it, refused.
+  EXPECT_FALSE(passes_rule(lp, 0, two_wrenches(rat(1, 2))));
+  EXPECT_FALSE(passes_rule(lp, 0, two_wrenches(rat(1, 2) - rat(1, 1000))));
+  // A wrench that serves the zone alone needs no LP (the primitive test first).
+  ZoneTestCounters single;
+  const std::vector<Wrench<Exact>> one{Wrench<Exact>{Exact(1), Exact(1), Exact(0), Exact(0), Exact(0), Exact(0)}};
+  EXPECT_TRUE(passes_rule(lp, 0, one, &single));
+  EXPECT_EQ(single.lps, 0u);
+  // Every wrench outside one facet: refused without an LP.
+  ZoneTestCounters refused;
+  const std::vector<Wrench<Exact>> low{Wrench<Exact>{Exact(5), rat(1, 2), Exact(0), Exact(0), Exact(0), Exact(0)},
+                                       Wrench<Exact>{Exact(7), Exact(0), Exact(0), Exact(0), Exact(0), Exact(0)}};
+  EXPECT_FALSE(passes_rule(lp, 0, low, &refused));
+  EXPECT_EQ(refused.lps, 0u);
+}
+
+TEST(IcrSearchZones, LpThresholdIsARationalUpperBoundAtAnIrrationalBoundary) {
+  // Q_r = sqrt(2): the LP compares with rational bounds t of sqrt(2) |a| = sqrt(2).
+  const Exact qr2 = 2;
+  const SearchZones<Exact> lp = two_facet_zones(qr2, InclusionRule::lp);
+  for (const auto& f : lp.facets) {
+    EXPECT_GE(sgn(f.lp_threshold), 0);
+    EXPECT_GE(f.lp_threshold * f.lp_threshold, qr2 * dot_exact(f.normal, f.normal)) << "t < Q_r |a|";
+  }
+  // r just below sqrt(2) (within 2^-200, far closer than any rounding of t): no combination is in
+  // the zone, so the point must be refused. A threshold rounded down (t < sqrt(2)) admits it.
+  const Exact below = sqrt_lower(qr2, 200);
+  ASSERT_LT(below * below, qr2);
+  EXPECT_FALSE(passes_rule(lp, 0, two_wrenches(below))) << "admitted below the boundary: t is not an upper bound";
+  // r above sqrt(2) by a relative 2^-50: inside, and admitted (t exceeds sqrt(2) by far less).
+  const Exact above = below * (1 + Exact(1, mpz_class(1) << 50));
+  ASSERT_GT(above * above, qr2);
+  EXPECT_TRUE(passes_rule(lp, 0, two_wrenches(above))) << "the bound t is too loose";
+  // One wrench (r, r) with r above sqrt(2) by 2^-200, below t: the primitive rule admits it, and
+  // so must lp (containment, P4.7: the primitive test runs before the LP against t).
+  const Exact just = sqrt_lower(qr2, 200) + Exact(1, mpz_class(1) << 199);
+  ASSERT_GT(just * just, qr2);
+  const std::vector<Wrench<Exact>> single{Wrench<Exact>{just, just, Exact(0), Exact(0), Exact(0), Exact(0)}};
+  EXPECT_TRUE(passes_rule(two_facet_zones(qr2, InclusionRule::primitive), 0, single));
+  EXPECT_TRUE(passes_rule(lp, 0, single)) << "lp refuses a point the primitive rule admits";
+}
+
+TEST(IcrSearchZones, LpRobustCoefficientsCoverEveryDisplacement) {
+  // Normals e_1 + e_6 and e_2 + e_6, Q_r^2 = 1/2 (Q_r |a| = 1), dp / rho = 1/10, wrenches
+  // (2r, 0, ..) and (0, 2r, ..) with torque 0. The robust LP (P4.8) has rows
+  // [2r (1 - c), -2rc], [-2rc, 2r (1 - c)] (c = dp / rho; (dp / rho) |f| |a_tau| = 2rc, rational
+  // here), so it admits iff r (1 - 2c) > 1, i.e. r > 5/4; without the position term it would admit
+  // every r > 1.
+  const Exact c = rat(1, 10), qr2 = rat(1, 2);
+  const SearchZones<Exact> lp = two_facet_zones(qr2, InclusionRule::lp, c, true);
+  ASSERT_TRUE(lp.robust());
+  // The displacement delta = dp (-3/5, 4/5, 0) moves wrench w = (f, 0) to (f, delta x f / rho);
+  // cddlib's LP over the displaced wrenches, against the exact thresholds 1, is the truth for it.
+  auto displaced_optimum = [&](const Exact& r) {
+    const Vec3<Exact> delta{-c * rat(3, 5), c * rat(4, 5), Exact(0)};
+    std::vector<std::vector<Exact>> rows(2);
+    for (const auto& x : two_wrenches(r)) {
+      const Vec3<Exact> f{x[0], x[1], x[2]};
+      const Vec3<Exact> m = cross(delta, f);
+      const Wrench<Exact> moved{x[0], x[1], x[2], m[0], m[1], m[2]};
+      for (int k = 0; k < 2; ++k) rows[k].push_back(dot_exact(lp.facets[k].normal, moved));
+    }
+    return oracle::cdd_zone_lp_maximum(rows, {Exact(1), Exact(1)});
+  };
+  // r = 11/10: this displacement leaves no combination in the zone (its optimum is 0.86 r - 1),
+  // and the robust LP refuses.
+  ASSERT_LE(sgn(displaced_optimum(rat(11, 10))), 0);
+  EXPECT_FALSE(passes_rule(lp, 0, two_wrenches(rat(11, 10)))) << "admitted although a displacement within dp breaks it";
+  EXPECT_TRUE(passes_rule(two_facet_zones(qr2, InclusionRule::lp, Exact(0), true), 0, two_wrenches(rat(11, 10))))
+      << "without position uncertainty the same point is admitted";
+  // r = 13/10 > 5/4: admitted, and this displacement indeed keeps a combination in the zone.
+  EXPECT_TRUE(passes_rule(lp, 0, two_wrenches(rat(13, 10))));
+  EXPECT_GT(sgn(displaced_optimum(rat(13, 10))), 0);
+  // Exactly at r = 5/4 the LP optimum is 0: refused (open half-spaces).
+  EXPECT_FALSE(passes_rule(lp, 0, two_wrenches(rat(5, 4))));
 }
 
 // ---- the filters of the filtered mode against the exact decisions ------------------------------

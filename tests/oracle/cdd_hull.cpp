@@ -218,4 +218,47 @@ Exact cdd_quality_squared(const CddHull& hull) {
   return best;
 }
 
+Exact cdd_zone_lp_maximum(const std::vector<std::vector<Exact>>& rows, const std::vector<Exact>& rhs) {
+  if (rows.empty() || rows.size() != rhs.size() || rows.front().empty())
+    throw std::invalid_argument("cdd_zone_lp_maximum: at least one row and one column");
+  const std::size_t m = rows.front().size(), K = rows.size();
+  initialise_cdd();
+  const std::lock_guard<std::mutex> lock(cdd_mutex());
+  // Variables x = (lambda_0 .. lambda_{m-1}, s); each row of M is b + A x >= 0 (column 0 is b).
+  const auto n_rows = static_cast<dd_rowrange>(K + m + 1);
+  const MatrixHandle M(dd_CreateMatrix(n_rows, static_cast<dd_colrange>(m + 2)));
+  if (!M) throw std::runtime_error("cdd_zone_lp_maximum: dd_CreateMatrix failed");
+  M->representation = dd_Inequality;
+  M->numbtype = dd_Rational;
+  auto put = [&](std::size_t r, std::size_t c, const Exact& v) { dd_set(M->matrix[r][c], v.get_mpq_t()); };
+  for (std::size_t k = 0; k < K; ++k) {
+    if (rows[k].size() != m) throw std::invalid_argument("cdd_zone_lp_maximum: ragged rows");
+    // -rhs_k + sum_w rows[k][w] lambda_w - s >= 0, times the lcm L of the row's denominators
+    // (integers keep cddlib's tableau short; the coefficient of s becomes -L).
+    mpz_class L = rhs[k].get_den();
+    for (const Exact& v : rows[k]) mpz_lcm(L.get_mpz_t(), L.get_mpz_t(), v.get_den_mpz_t());
+    const Exact scale(L);
+    put(k, 0, -rhs[k] * scale);
+    for (std::size_t w = 0; w < m; ++w) put(k, w + 1, rows[k][w] * scale);
+    put(k, m + 1, -scale);
+  }
+  for (std::size_t w = 0; w < m; ++w) put(K + w, w + 1, Exact(1));  // lambda_w >= 0
+  put(K + m, 0, Exact(-1));  // sum lambda - 1 = 0, an equation
+  for (std::size_t w = 0; w < m; ++w) put(K + m, w + 1, Exact(1));
+  set_addelem(M->linset, static_cast<long>(K + m + 1));
+  M->objective = dd_LPmax;
+  dd_set(M->rowvec[m + 1], Exact(1).get_mpq_t());
+  dd_ErrorType err = dd_NoError;
+  const std::unique_ptr<std::remove_pointer_t<dd_LPPtr>, void (*)(dd_LPPtr)> lp(dd_Matrix2LP(M.get(), &err),
+                                                                                 dd_FreeLPData);
+  check(err, "dd_Matrix2LP");
+  if (!lp) throw std::runtime_error("cdd_zone_lp_maximum: dd_Matrix2LP returned nothing");
+  dd_LPSolve(lp.get(), dd_DualSimplex, &err);
+  check(err, "dd_LPSolve");
+  if (lp->LPS != dd_Optimal) throw std::runtime_error("cdd_zone_lp_maximum: the LP is not solved to optimality");
+  Exact v;
+  mpq_set(v.get_mpq_t(), lp->optvalue);
+  return v;
+}
+
 }  // namespace certgrasp::oracle

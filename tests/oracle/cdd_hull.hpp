@@ -2,7 +2,8 @@
 // An independent exact reference for the 6D convex hull of any number of points (tests only),
 // built on cddlib's double description method in GMP rationals (libcddgmp, Debian libcdd-dev).
 //
-// It shares nothing with the library but the Exact, Wrench and ClosureStatus types: the points
+// It shares nothing with the library but the Exact, Wrench and ClosureStatus types (cdd_zone_lp_maximum,
+// an exact LP, likewise): the points
 // are handed to cddlib as a V-representation and dd_DDMatrix2Poly converts it to an
 // H-representation, whose linearity (equation) rows describe the affine hull and whose other
 // rows are candidate facets. The affine rank is computed here by plain rational Gaussian
@@ -48,5 +49,10 @@ ClosureStatus cdd_status(const CddHull& hull);
 
 /// Ferrari-Canny Q^2 = min over facets of offset^2 / |normal|^2 when interior, else 0.
 Exact cdd_quality_squared(const CddHull& hull);
+
+/// The LP of the lp inclusion rule solved by cddlib's exact dual simplex (GMP rationals):
+/// max s s.t. sum_w lambda_w rows[k][w] - s >= rhs[k] for all k, lambda >= 0, sum lambda = 1.
+/// Throws std::runtime_error when cddlib fails or does not report an optimum.
+Exact cdd_zone_lp_maximum(const std::vector<std::vector<Exact>>& rows, const std::vector<Exact>& rhs);
 
 }  // namespace certgrasp::oracle

@@ -7,6 +7,8 @@
 /// Under position uncertainty dp the robust half-space is
 /// {x : a . x - (dp |f| / rho) |a_tau| > Q_r |a|}, f the force part of x and a_tau the torque part
 /// of a, decided exactly as A > sqrt(X) + sqrt(Y) <=> A > 0, D = A^2 - X - Y > 0, D^2 > 4 X Y.
+/// The `lp` rule asks for a convex combination of the point's wrenches in each primitive zone, an
+/// exact LP against rational upper bounds of the thresholds (docs/design.md P4.7).
 
 #include <string>
 #include <string_view>
@@ -21,16 +23,17 @@ namespace certgrasp {
 
 enum class InclusionRule {
   primitive,  ///< every primitive zone S_ij holds a wrench of the point (default, larger regions)
-  paper       ///< one wrench of the point in S_i = intersection of H_k over F(i) (Algorithm 1, 4d)
+  paper,      ///< one wrench of the point in S_i = intersection of H_k over F(i) (Algorithm 1, 4d)
+  lp          ///< every S_ij holds a convex combination of the point's wrenches (exact LP, P4.7)
 };
-/// Names "primitive" and "paper" (to_string(InclusionRule)).
+/// Names "primitive", "paper" and "lp" (to_string(InclusionRule)).
 template <>
 struct EnumNames<InclusionRule> {
   static constexpr std::string_view field = "rule";
-  static constexpr std::array<EnumName<InclusionRule>, 2> names{{
-      {InclusionRule::primitive, "primitive"}, {InclusionRule::paper, "paper"}}};
+  static constexpr std::array<EnumName<InclusionRule>, 3> names{{
+      {InclusionRule::primitive, "primitive"}, {InclusionRule::paper, "paper"}, {InclusionRule::lp, "lp"}}};
 };
-/// Parses "primitive" or "paper"; throws InputError otherwise.
+/// Parses "primitive", "paper" or "lp"; throws InputError otherwise.
 inline InclusionRule parse_inclusion_rule(std::string_view text) { return parse_enum<InclusionRule>(text); }
 
 /// The zones of one contact i: F(i) as indices into SearchZones::facets, and one primitive zone
@@ -48,6 +51,8 @@ struct ZoneFacet {
   T offset;           ///< b
   T threshold;        ///< exact: Q_r^2 |a|^2; float: Q_r |a|
   T torque_norm_sq;   ///< |a_tau|^2
+  /// Rule lp only: exact, a rational upper bound t >= Q_r |a| (t^2 >= Q_r^2 |a|^2, P4.8); float, Q_r |a|.
+  T lp_threshold = T(0);
   /// Exact mode only, a semi-static filter in front of the exact test: a scaled by a power of
   /// two 2^-e so that |a_i| <= 1, rounded to double, and sqrt(Q_r^2 |a|^2 2^-2e) rounded.
   std::array<double, 6> filter_normal{};
@@ -81,6 +86,7 @@ SearchZones<T> search_zones(const ConvexHull<T>& hull, const WrenchSet<T>& w, co
 struct ZoneTestCounters {
   std::size_t tests = 0;
   std::size_t exact_fallbacks = 0;
+  std::size_t lps = 0;  ///< rule lp: zones neither served by one wrench nor refused by one facet
 };
 
 /// Whether wrench x lies in the (robust) half-space of facet k. Exact mode decides exactly
@@ -90,6 +96,8 @@ bool in_zone_halfspace(const SearchZones<T>& z, int facet, const Wrench<T>& x,
                        ZoneTestCounters* counters = nullptr);
 
 /// Whether a point whose primitive wrenches are `point_wrenches` passes the rule for contact i.
+/// Rule lp: each primitive zone is served by one wrench (the primitive test), refused when one of
+/// its facets has every wrench outside, and otherwise decided by the exact LP (P4.7).
 template <class T>
 bool passes_rule(const SearchZones<T>& z, int contact, const std::vector<Wrench<T>>& point_wrenches,
                  ZoneTestCounters* counters = nullptr);
