@@ -1164,7 +1164,7 @@ PYBIND11_MODULE(_certgrasp, m) {
       .def_property_readonly("linearisation", [](const cg::ContactModel& c) { return cg::to_string(c.linearisation()); })
       .def_property_readonly("mu", [](const cg::ContactModel& c) { return fraction(c.mu()); })
       .def_property_readonly("mu_torsion", [](const cg::ContactModel& c) { return fraction(c.mu_torsion()); },
-                             "mu_l (sfl) or mu_e (sfe); 0 for hard")
+                             "mu_l (sfl) or mu_e (sfe); 0 for hard and frictionless")
       .def_property_readonly("edges", &cg::ContactModel::edges, "m (hard, sfl) or J (sfe)")
       .def_property_readonly("latitudes", &cg::ContactModel::latitudes, "K (sfe), 0 otherwise")
       .def_property_readonly("primitives_per_contact", &cg::ContactModel::primitives_per_contact)
@@ -1180,6 +1180,8 @@ PYBIND11_MODULE(_certgrasp, m) {
       .def("with_mu", [](const cg::ContactModel& c, py::object mu) { return c.with_mu(to_exact(mu, "mu")); },
            py::arg("mu"))
       .def("__repr__", [](const cg::ContactModel& c) {
+        if (c.type() == cg::ContactType::frictionless)
+          return "ContactModel(frictionless, " + cg::to_string(c.linearisation()) + ")";
         std::string s = "ContactModel(" + cg::to_string(c.type()) + ", mu=" + cg::to_string(c.mu());
         if (c.type() != cg::ContactType::hard) s += ", mu_torsion=" + cg::to_string(c.mu_torsion());
         if (c.type() == cg::ContactType::sfe)
@@ -1212,11 +1214,29 @@ PYBIND11_MODULE(_certgrasp, m) {
       "Soft finger, elliptic model (SFE, paper eq. 5, primitives eq. 6): mu, mu_e, J points per latitude, K "
         "latitudes ((2K-1)J + 2 primitives).");
   m.def(
+      "frictionless",
+      [](const std::string& lin) { return cg::ContactModel::frictionless(linearisation(lin)); },
+      py::arg("linearisation") = "inner",
+      "Frictionless point contact: one primitive per contact, the normal force (force closure needs at least 7 "
+      "contacts).");
+  m.def(
       "contact_model",
       [](const std::string& type, py::object mu, std::optional<int> edges, py::object mu_torsion,
          std::optional<int> J, std::optional<int> K, const std::string& lin) {
-        const Exact m_ = to_exact(mu, "mu");
         const cg::ContactType t = cg::parse_contact_type(type);
+        if (t == cg::ContactType::frictionless) {
+          auto refuse = [](const char* name, bool given) {
+            if (given) throw cg::InputError(name, "", "is not a parameter of the frictionless model");
+          };
+          refuse("mu", !mu.is_none());
+          refuse("edges", edges.has_value());
+          refuse("mu_torsion", !mu_torsion.is_none());
+          refuse("J", J.has_value());
+          refuse("K", K.has_value());
+          return cg::ContactModel::frictionless(linearisation(lin));
+        }
+        if (mu.is_none()) throw cg::InputError("mu", "", "the " + cg::to_string(t) + " model needs mu");
+        const Exact m_ = to_exact(mu, "mu");
         auto torsion = [&] {
           if (mu_torsion.is_none()) throw cg::InputError("mu_torsion", "", "soft-finger models need mu_torsion");
           return to_exact(mu_torsion, "mu_torsion");
@@ -1234,14 +1254,15 @@ PYBIND11_MODULE(_certgrasp, m) {
           case cg::ContactType::hard: return cg::ContactModel::hard(m_, edges.value_or(8), linearisation(lin));
           case cg::ContactType::sfl: return cg::ContactModel::sfl(m_, torsion(), edges.value_or(8), linearisation(lin));
           case cg::ContactType::sfe: return cg::ContactModel::sfe(m_, torsion(), J.value_or(8), K.value_or(3), linearisation(lin));
+          case cg::ContactType::frictionless: break;
         }
         throw cg::InternalError("unknown contact type");
       },
-      py::arg("type"), py::arg("mu"), py::arg("edges") = py::none(), py::arg("mu_torsion") = py::none(),
+      py::arg("type"), py::arg("mu") = py::none(), py::arg("edges") = py::none(), py::arg("mu_torsion") = py::none(),
       py::arg("J") = py::none(), py::arg("K") = py::none(), py::arg("linearisation") = "inner",
-      "The model named as on the command line: type 'hard', 'sfl' or 'sfe' with the CLI's options (edges 8, J 8, "
-      "K 3 unless given); a parameter the model does not use (mu_torsion for hard, edges for sfe, J and K for hard "
-      "and sfl) raises InputError.");
+      "The model named as on the command line: type 'hard', 'sfl', 'sfe' or 'frictionless' with the CLI's options "
+      "(edges 8, J 8, K 3 unless given); a parameter the model does not use (mu_torsion for hard, edges for sfe, J "
+      "and K for hard and sfl, all of them for frictionless) raises InputError.");
 
   // Wrenches and quality.
   py::class_<Wrenches>(m, "Wrenches",

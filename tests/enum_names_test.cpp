@@ -61,7 +61,7 @@ void expect_refused(const std::string& text, const std::string& field, const std
 
 TEST(EnumNames, EveryTableIsComplete) {
   expect_complete_table<Arithmetic>(3);
-  expect_complete_table<ContactType>(3);
+  expect_complete_table<ContactType>(4);
   expect_complete_table<Linearisation>(2);
   expect_complete_table<QualityLinearisation>(3);
   expect_complete_table<ClosureStatus>(4);
@@ -74,6 +74,7 @@ TEST(EnumNames, EveryTableIsComplete) {
 TEST(EnumNames, TheNamesOfResultsAndSettings) {
   EXPECT_EQ(to_string(Arithmetic::floating), "float");
   EXPECT_EQ(to_string(ContactType::sfe), "sfe");
+  EXPECT_EQ(to_string(ContactType::frictionless), "frictionless");
   EXPECT_EQ(to_string(Linearisation::outer), "outer");
   EXPECT_EQ(to_string(QualityLinearisation::sandwich), "sandwich");
   EXPECT_EQ(to_string(ClosureStatus::degenerate), "degenerate");
@@ -85,7 +86,7 @@ TEST(EnumNames, TheNamesOfResultsAndSettings) {
 
 TEST(EnumNames, ParseErrorsNameTheFieldAndTheAllowedValues) {
   expect_refused<Arithmetic>("double", "arith", "arith: expected 'exact', 'filtered' or 'float' (got 'double')");
-  expect_refused<ContactType>("soft", "model", "model: expected 'hard', 'sfl' or 'sfe' (got 'soft')");
+  expect_refused<ContactType>("soft", "model", "model: expected 'hard', 'sfl', 'sfe' or 'frictionless' (got 'soft')");
   expect_refused<Linearisation>("sandwich", "linearisation",
                                 "linearisation: expected 'inner' or 'outer' (got 'sandwich')");
   expect_refused<QualityLinearisation>("both", "linearisation",

@@ -730,6 +730,14 @@ class UserErrorTest(unittest.TestCase):
         self.assertEqual(repr(certgrasp.contact_model("sfe", "1/2", mu_torsion="1/5")),
                          repr(certgrasp.soft_finger_elliptic("1/2", "1/5")))
         self.assertEqual(certgrasp.contact_model("hard", "1/2").edges, 8)
+        for name, value in (("mu", "1/2"), ("edges", 4), ("mu_torsion", "1/5"), ("J", 4), ("K", 2)):
+            self.assert_input_error(lambda: certgrasp.contact_model("frictionless", **{name: value}), name,
+                                    "is not a parameter of the frictionless model")
+        self.assert_input_error(lambda: certgrasp.contact_model("hard"), "mu", "the hard model needs mu")
+        fl = certgrasp.contact_model("frictionless")
+        self.assertEqual((fl.type, fl.primitives_per_contact, fl.mu), ("frictionless", 1, Fraction(0)))
+        self.assertEqual(repr(fl), repr(certgrasp.frictionless()))
+        self.assertEqual(certgrasp.frictionless("outer").linearisation, "outer")
 
     def test_contact_of_out_of_range(self):
         for bad in (2 ** 40, 2 ** 70):

@@ -22,7 +22,7 @@ void ModelOptions::add_to(CLI::App& app, bool object_required) {
       ->capture_default_str();
   app.add_option("--points", points, "contact points: faces (centroids, exact normals) or vertices")
       ->capture_default_str();
-  app.add_option("--model", model, "contact model: hard, sfl or sfe")->capture_default_str();
+  app.add_option("--model", model, "contact model: hard, sfl, sfe or frictionless")->capture_default_str();
   app.add_option("--mu", mu, "friction coefficient (decimal or p/q, exact)");
   app.add_option("--edges,-m", edges, "cone edges m (hard, sfl)")->capture_default_str();
   app.add_option("--mu-torsion", mu_torsion, "torsional coefficient: mu_l (sfl) or mu_e (sfe)");
@@ -62,6 +62,13 @@ void ModelOptions::refuse_options_that_do_not_apply() const {
       break;
     case ContactType::sfe:
       refuse_if_given(*app, "--edges", "the sfe model's primitives are set by --j and --k");
+      break;
+    case ContactType::frictionless:
+      refuse_if_given(*app, "--mu", "the frictionless model has no friction");
+      refuse_if_given(*app, "--mu-torsion", "the frictionless model has no torsional friction");
+      refuse_if_given(*app, "--edges", "the frictionless model has one primitive per contact, the normal");
+      refuse_if_given(*app, "--j", "J is a parameter of the sfe model");
+      refuse_if_given(*app, "--k", "K is a parameter of the sfe model");
       break;
   }
 }
@@ -103,12 +110,13 @@ Vec3<Exact> parse_point(const std::string& text, const std::string& field) {
 }
 
 ContactModel ModelOptions::contact_model(bool allow_sandwich) const {
-  if (mu.empty()) throw InputError("mu", "", "the friction coefficient --mu is required");
-  const Exact m = parse_rational(mu, "mu");
   const ContactType type = parse_contact_type(model);
   // "sandwich" (quality only) builds both linearisations from the inner model.
   const Linearisation lin = allow_sandwich && linearisation == "sandwich" ? Linearisation::inner
                                                                           : parse_linearisation(linearisation);
+  if (type == ContactType::frictionless) return ContactModel::frictionless(lin);
+  if (mu.empty()) throw InputError("mu", "", "the friction coefficient --mu is required");
+  const Exact m = parse_rational(mu, "mu");
   auto torsion = [&]() {
     if (mu_torsion.empty())
       throw InputError("mu-torsion", "", "soft-finger models need --mu-torsion");
@@ -124,6 +132,8 @@ ContactModel ModelOptions::contact_model(bool allow_sandwich) const {
       check_grasp_size(0, static_cast<std::size_t>((2L * k - 1) * j + 2));
       return ContactModel::sfe(m, torsion(), j, k, lin);
     }
+    case ContactType::frictionless:
+      break;
   }
   throw InternalError("unknown contact type");
 }
@@ -153,6 +163,15 @@ GraspObject ModelOptions::object() const {
 Json ModelOptions::to_json() const {
   Json j;
   j["model"] = model;
+  if (model == "frictionless") {
+    j["linearisation"] = linearisation;
+    j["points"] = cloud.empty() ? points : std::string("cloud");
+    if (!cloud.empty()) {
+      j["neighbours"] = neighbours;
+      j["cloud_normals"] = cloud_normals;
+    }
+    return j;
+  }
   j["mu"] = mu;
   if (model != "sfe") j["edges"] = edges;
   if (model != "hard") j["mu_torsion"] = mu_torsion;
@@ -208,7 +227,7 @@ void name_option_types(CLI::App& app) {
       {"edges", "INT"},
       {"contacts", "LIST"}, {"initial", "LIST"}, {"center", "X,Y,Z"}, {"size", "WxH"}, {"title", "WORDS"},
       {"arith", "filtered|exact|float"}, {"cloud-normals", "inward|outward"},
-      {"linearisation", "inner|outer|sandwich"}, {"model", "hard|sfl|sfe"}, {"points", "faces|vertices"},
+      {"linearisation", "inner|outer|sandwich"}, {"model", "hard|sfl|sfe|frictionless"}, {"points", "faces|vertices"},
       {"regions", "certified|nominal|maximal"}, {"rule", "primitive|paper"}, {"views", "auto|1|2"}};
   for (CLI::Option* o : app.get_options()) {
     const auto it = types.find(o->get_single_name());

@@ -107,7 +107,7 @@ int run(const GraspOptions& o) {
     std::cout << "certgrasp grasp: " << s.fingers << " contacts on " << o.model.object_path() << " ("
               << object.num_points() << " " << to_string(object.point_kind())
               << (object.point_kind() == PointKind::cloud ? " points" : "") << "), model " << o.model.model
-              << ", mu " << o.model.mu << ", seed " << s.seed << "\n";
+              << (o.model.mu.empty() ? "" : ", mu " + o.model.mu) << ", seed " << s.seed << "\n";
     std::cout << "  search: " << r.restarts_done << " restart(s), " << r.evaluations
               << " float evaluations (" << r.hull_failures << " hull failures), ";
     if (certified) std::cout << r.exact_evaluations << " exact, ";

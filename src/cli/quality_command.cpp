@@ -158,7 +158,7 @@ int run(const QualityOptions& o) {
   std::cout << ")\n";
   if (from_mesh)
     std::cout << "  object: " << o.model.object_path() << ", contacts " << o.contacts << ", model "
-              << o.model.model << ", mu " << o.model.mu << "\n";
+              << o.model.model << (o.model.mu.empty() ? "" : ", mu " + o.model.mu) << "\n";
   auto print_side = [&](const std::string& label, const Json& j) {
     std::cout << "  " << label << "wrenches: " << j["wrenches"].get<std::size_t>() << ", hull facets: "
               << j["facets"].get<std::size_t>() << ", affine rank: " << j["rank"].get<int>() << "\n";

@@ -88,8 +88,20 @@ ContactModel ContactModel::sfe(const Exact& mu, const Exact& mu_e, int J, int K,
   return m;
 }
 
+ContactModel ContactModel::frictionless(Linearisation lin) {
+  ContactModel m;
+  m.type_ = ContactType::frictionless;
+  m.lin_ = lin;
+  m.mu_ = 0;
+  m.mu_t_ = 0;
+  m.build();
+  return m;
+}
+
 ContactModel ContactModel::with_mu(const Exact& mu) const {
   require_positive(mu, "mu");
+  if (type_ == ContactType::frictionless)
+    throw InputError("mu", to_string(mu), "the frictionless model has no friction coefficient");
   ContactModel m = *this;
   m.mu_ = mu;
   return m;
@@ -114,7 +126,7 @@ ContactModel ContactModel::with_force_scale(const Exact& s) const {
 }
 
 ContactModel ContactModel::force_only() const {
-  if (type_ == ContactType::hard) return *this;
+  if (type_ == ContactType::hard || type_ == ContactType::frictionless) return *this;
   ContactModel m = *this;
   m.type_ = ContactType::hard;
   m.mu_t_ = 0;
@@ -125,6 +137,12 @@ ContactModel ContactModel::force_only() const {
 }
 
 void ContactModel::build() {
+  outer_scale_ = 1;
+  if (type_ == ContactType::frictionless) {
+    // One sphere point; with mu = 0 its force is n, whatever its tangential coordinates.
+    sphere_points_ = {{Exact(1), Exact(0), Exact(0)}};
+    return;
+  }
   std::vector<std::array<Exact, 2>> ring;
   for (int j = 0; j < edges_; ++j) ring.push_back(circle_point(j, edges_));
 
@@ -147,7 +165,6 @@ void ContactModel::build() {
   for (const auto& p : sphere_points_)
     CERTGRASP_ASSERT(p[0] * p[0] + p[1] * p[1] + p[2] * p[2] == 1, "sphere point off the sphere");
 
-  outer_scale_ = 1;
   if (lin_ == Linearisation::inner) return;
 
   // Outer: the ring polygon contains the disc of radius d0 (proven edge by edge, with every

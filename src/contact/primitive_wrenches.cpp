@@ -170,6 +170,8 @@ bool primitive_inside_ideal_set(const Vec3<Exact>& normal, const Vec3<Exact>& fo
       const Exact& me = model.mu_torsion();
       return X / (mu * mu) + torsion_factor * torsion_factor * s * s / (me * me) <= fN * fN;
     }
+    case ContactType::frictionless:
+      return sgn(torsion_factor) == 0 && sgn(X) == 0;  // f = f_n n_hat
   }
   return false;
 }

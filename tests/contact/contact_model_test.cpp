@@ -83,8 +83,27 @@ TEST(ContactModel, Accessors) {
   EXPECT_THROW(h.with_mu(-1), InputError);
 }
 
+TEST(ContactModel, Frictionless) {
+  for (Linearisation lin : {Linearisation::inner, Linearisation::outer}) {
+    const auto f = ContactModel::frictionless(lin);
+    EXPECT_EQ(f.type(), ContactType::frictionless);
+    EXPECT_EQ(f.linearisation(), lin);
+    EXPECT_EQ(f.mu(), 0);
+    EXPECT_EQ(f.mu_torsion(), 0);
+    EXPECT_EQ(f.primitives_per_contact(), 1);
+    EXPECT_EQ(f.outer_scale(), 1);  // no cone: nothing to grow
+    EXPECT_EQ(f.min_contacts_for_closure(), 7);
+    EXPECT_EQ(f.with_linearisation(Linearisation::inner).primitives_per_contact(), 1);
+    EXPECT_THROW(f.with_mu(rat(1, 2)), InputError);
+  }
+  const auto f = ContactModel::frictionless();
+  EXPECT_EQ(f.force_only().type(), ContactType::frictionless);
+  EXPECT_FALSE(f.force_only().torsion_dropped());
+  EXPECT_EQ(ContactModel::hard(rat(1, 2), 4).min_contacts_for_closure(), 2);
+}
+
 TEST(ContactModel, NamesRoundTrip) {
-  for (auto t : {ContactType::hard, ContactType::sfl, ContactType::sfe})
+  for (auto t : {ContactType::hard, ContactType::sfl, ContactType::sfe, ContactType::frictionless})
     EXPECT_EQ(parse_contact_type(to_string(t)), t);
   for (auto l : {Linearisation::inner, Linearisation::outer})
     EXPECT_EQ(parse_linearisation(to_string(l)), l);
@@ -287,6 +306,8 @@ bool outer_contains_ideal(const ContactModel& model, const Exact& scale) {
         break;
       case ContactType::sfe:  // support |a|
         if (xy + z > b2) return false;
+        break;
+      case ContactType::frictionless:  // no tangential section
         break;
     }
   }

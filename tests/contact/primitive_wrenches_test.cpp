@@ -124,6 +124,7 @@ bool independent_inside(const V& N, const V& f, const Exact& t, const ContactMod
     case ContactType::hard: return sgn(t) == 0 && ft2 <= mu2 * fn2;
     case ContactType::sfl: return sum_of_roots_leq(ft2 / mu2, tau2 / mt2, fn2);  // |f_t|/mu + |tau|/mu_l <= f_n
     case ContactType::sfe: return ft2 / mu2 + tau2 / mt2 <= fn2;
+    case ContactType::frictionless: return sgn(t) == 0 && sgn(ft2) == 0;  // f = f_n n_hat
   }
   return false;
 }
@@ -257,6 +258,47 @@ TEST(PrimitiveWrenchesInner, IdealSetPredicateRejectsOutsidePoints) {
   EXPECT_FALSE(independent_inside(N, {rat(3, 10), 0, 1}, rat(41, 1000), sfe, true));
 }
 
+// Frictionless (docs/design.md section 2.3): the one primitive is the force along the exact
+// normal, of length h <= 1 (inner) or h >= 1 (outer), with torque (p - c) x f / rho and no
+// torsion; so CH({0, f}) holds the ideal segment {t n_hat : 0 <= t <= 1} for outer, and lies in
+// it for inner.
+TEST(PrimitiveWrenches, FrictionlessPrimitiveIsTheNormalForce) {
+  std::mt19937_64 rng(271828);
+  for (Linearisation lin : {Linearisation::inner, Linearisation::outer}) {
+    const ContactModel model = ContactModel::frictionless(lin);
+    for (const V& N : test_normals()) {
+      SCOPED_TRACE(to_string(lin) + " N=" + str(N));
+      const V p = random_point(rng);
+      TorqueFrame<Exact> frame{random_point(rng), rat(static_cast<long>(rng() % 50) + 1, 3)};
+      GeneratorReport report;
+      const WrenchSet<Exact> w = primitive_wrenches<Exact>({Contact<Exact>{p, N}}, model, frame, &report);
+      ASSERT_EQ(w.size(), 1u);
+      const Decoded d = decode(w.wrenches[0], p, N, frame);
+      EXPECT_EQ(d.t, 0);
+      const V par = cross(d.f, N);
+      EXPECT_TRUE(sgn(par[0]) == 0 && sgn(par[1]) == 0 && sgn(par[2]) == 0) << "force not along the normal";
+      const Exact fN = dot(d.f, N);
+      ASSERT_GT(fN, 0);
+      if (lin == Linearisation::inner) {
+        EXPECT_LE(fN * fN, squared_norm(N)) << "f.n_hat > 1";
+        EXPECT_TRUE(primitive_inside_ideal_set(N, d.f, d.t, model));
+        EXPECT_TRUE(independent_inside(N, d.f, d.t, model, true));
+      } else {
+        EXPECT_GE(fN * fN, squared_norm(N)) << "f.n_hat < 1: the outer segment misses the unit force";
+      }
+      EXPECT_NEAR(normal_component(d.f, N), 1.0, 1e-15);
+      EXPECT_EQ(report.mu_effective, 0);
+    }
+  }
+  // The predicate refuses any tangential force or torsion.
+  const V N{0, 0, 2};
+  const ContactModel fl = ContactModel::frictionless();
+  EXPECT_TRUE(primitive_inside_ideal_set(N, {0, 0, 1}, 0, fl));
+  EXPECT_FALSE(primitive_inside_ideal_set(N, {rat(1, 1000000), 0, 1}, 0, fl));
+  EXPECT_FALSE(primitive_inside_ideal_set(N, {0, 0, 1}, rat(1, 1000000), fl));
+  EXPECT_FALSE(primitive_inside_ideal_set(N, {0, 0, rat(1000001, 1000000)}, 0, fl));
+}
+
 TEST(PrimitiveWrenches, SeveralContactsAreGroupedInOrder) {
   const auto model = ContactModel::sfl(rat(1, 2), rat(1, 10), 5);
   const std::vector<Contact<Exact>> contacts = {
@@ -338,6 +380,7 @@ bool ideal_set_inside(const LocalFacet& F, const V& N, const ContactModel& model
     case ContactType::hard: return leq_with_roots(A, mu2 * X, F.b, s);
     case ContactType::sfl: return leq_with_roots(A, mu2 * X, F.b, s) && leq_with_roots(A, at * at * mt * mt, F.b, s);
     case ContactType::sfe: return leq_with_roots(A, mu2 * X + mt * mt * at * at, F.b, s);
+    case ContactType::frictionless: return leq_with_roots(A, Exact(0), F.b, s);  // max(0, a_f.n_hat) <= b
   }
   return false;
 }

@@ -91,6 +91,7 @@ ContactModel refined(const ContactModel& m, int n) {
     case ContactType::hard: return ContactModel::hard(m.mu(), n);
     case ContactType::sfl: return ContactModel::sfl(m.mu(), m.mu_torsion(), n);
     case ContactType::sfe: return ContactModel::sfe(m.mu(), m.mu_torsion(), n, n <= 4 ? 1 : 2);
+    case ContactType::frictionless: return m;
   }
   return m;
 }

@@ -16,7 +16,8 @@ namespace certgrasp {
 enum class ContactType {
   hard,  ///< hard finger, linearised Coulomb cone with m edges (eq. 1)
   sfl,   ///< soft finger, linear model (eq. 4), eq. 7 primitives: m edges + 2 torsion wrenches
-  sfe    ///< soft finger, elliptic model (eq. 5 in docs/design.md's form), eq. 6 primitives
+  sfe,   ///< soft finger, elliptic model (eq. 5 in docs/design.md's form), eq. 6 primitives
+  frictionless  ///< point contact without friction: one primitive, the unit normal force
 };
 /// How the ideal (non-linear) contact set is replaced by finitely many primitives (docs/design.md
 /// section 6: Q_inner <= Q_true <= Q_outer).
@@ -25,12 +26,14 @@ enum class Linearisation {
   outer   ///< the primitives' hull contains the ideal set truncated at f.n <= 1
 };
 
-/// Names "hard", "sfl" and "sfe" (to_string(ContactType)).
+/// Names "hard", "sfl", "sfe" and "frictionless" (to_string(ContactType)).
 template <>
 struct EnumNames<ContactType> {
   static constexpr std::string_view field = "model";
-  static constexpr std::array<EnumName<ContactType>, 3> names{{
-      {ContactType::hard, "hard"}, {ContactType::sfl, "sfl"}, {ContactType::sfe, "sfe"}}};
+  static constexpr std::array<EnumName<ContactType>, 4> names{{{ContactType::hard, "hard"},
+                                                               {ContactType::sfl, "sfl"},
+                                                               {ContactType::sfe, "sfe"},
+                                                               {ContactType::frictionless, "frictionless"}}};
 };
 /// Names "inner" and "outer" (to_string(Linearisation)).
 template <>
@@ -39,7 +42,7 @@ struct EnumNames<Linearisation> {
   static constexpr std::array<EnumName<Linearisation>, 2> names{{
       {Linearisation::inner, "inner"}, {Linearisation::outer, "outer"}}};
 };
-/// Parses "hard", "sfl" or "sfe"; throws InputError otherwise.
+/// Parses "hard", "sfl", "sfe" or "frictionless"; throws InputError otherwise.
 inline ContactType parse_contact_type(std::string_view text) { return parse_enum<ContactType>(text); }
 /// Parses "inner" or "outer"; throws InputError otherwise.
 inline Linearisation parse_linearisation(std::string_view text) { return parse_enum<Linearisation>(text); }
@@ -60,12 +63,19 @@ public:
   /// J >= 3 points per latitude, K >= 1 latitudes per hemisphere: (2K - 1) J + 2 primitives.
   static ContactModel sfe(const Exact& mu, const Exact& mu_e, int J, int K,
                           Linearisation lin = Linearisation::inner);
+  /// Frictionless point contact: one primitive, the normal force n (mu = 0, no cone to
+  /// linearise). Inner and outer differ only in the directed rounding of |n| (docs/design.md
+  /// section 2.3); both have the direction of the exact normal.
+  static ContactModel frictionless(Linearisation lin = Linearisation::inner);
+  /// Force closure with this model needs at least this many contacts: 7 for frictionless (a
+  /// positive span of R^6), 2 otherwise.
+  int min_contacts_for_closure() const { return type_ == ContactType::frictionless ? 7 : 2; }
 
   ContactType type() const { return type_; }
   Linearisation linearisation() const { return lin_; }
   const Exact& mu() const { return mu_; }
-  const Exact& mu_torsion() const { return mu_t_; }  ///< mu_l or mu_e; 0 for hard
-  int edges() const { return edges_; }                ///< m (hard, SFL) or J (SFE)
+  const Exact& mu_torsion() const { return mu_t_; }  ///< mu_l or mu_e; 0 for hard and frictionless
+  int edges() const { return edges_; }                ///< m (hard, SFL) or J (SFE); 0 frictionless
   int latitudes() const { return latitudes_; }        ///< K (SFE), 0 otherwise
   int primitives_per_contact() const { return static_cast<int>(sphere_points_.size()); }
 
@@ -79,7 +89,7 @@ public:
   ContactModel with_force_scale(const Exact& s) const;
   /// The force primitives only: a soft model (SFL, SFE) becomes the hard cone of its m (or J)
   /// equator edges with the same mu, a subset of the soft set about ANY normal (zero torsion);
-  /// torsion_dropped() then records it. A hard model is returned unchanged.
+  /// torsion_dropped() then records it. A hard or frictionless model is returned unchanged.
   ContactModel force_only() const;
 
   /// The model's primitives in normalised local coordinates (a, b, c) with a^2 + b^2 + c^2 = 1
