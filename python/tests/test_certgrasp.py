@@ -32,6 +32,9 @@ BOX = os.path.join(SOURCE_DIR, "data", "box.off")
 CROSS = os.path.join(SOURCE_DIR, "data", "cross_polytope.txt")
 CLOUD = os.path.join(SOURCE_DIR, "data", "sphere_cloud.xyz")
 GRASP = [2140, 2212, 2408, 2646]
+# Seven frictionless contacts on the box, force closure (tests/quality/frictionless_test.cpp checks it
+# against the brute-force oracle).
+FRICTIONLESS_GRASP = [2074, 2190, 2312, 2640, 259, 1691, 2479]
 
 
 def cross_polytope():
@@ -482,6 +485,32 @@ class CliJsonTest(unittest.TestCase):
                 j = json.loads(run_cli("quality", "--wrenches", path, "--arith", arith, "--json"))
                 q = certgrasp.wrench_quality(cross_polytope(), arith)
                 self.assert_same_fields(j, q, f"wrenches {arith}")
+
+    def test_frictionless_quality_and_icr_fields_agree(self):
+        grasp = FRICTIONLESS_GRASP
+        model = certgrasp.frictionless()
+        for arith in ("filtered", "float"):
+            for lin in ("inner", "sandwich"):
+                j = json.loads(run_cli("quality", "--mesh", BOX, "--contacts", ",".join(map(str, grasp)), "--model",
+                                       "frictionless", "--arith", arith, "--linearisation", lin, "--json"))
+                q = certgrasp.grasp_quality(Box.obj(), grasp, model, arith, linearisation=lin)
+                self.assert_same_fields(j, q, f"frictionless {arith} {lin}")
+        six = certgrasp.grasp_quality(Box.obj(), grasp[:6], model)
+        self.assertEqual((six.status, six.certifies), ("degenerate", "not_force_closure"))
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "r.json")
+            run_cli("icr", "--mesh", BOX, "--contacts", ",".join(map(str, grasp)), "--model", "frictionless",
+                    "--alpha", "1/5", "--normal-uncertainty", "1/2", "--quiet", "--out", out)
+            with open(out) as f:
+                j = json.load(f)
+        icr = certgrasp.independent_contact_regions(Box.obj(), grasp, model, alpha="1/5", theta="1/2")
+        self.assert_same_fields(j, icr, "frictionless icr", minimum=10)
+        self.assertEqual(icr.regions_kind, "minimal")
+        self.assertTrue(icr.minimal.certified)
+        self.assertIsNone(icr.maximal)
+        with self.assertRaises(certgrasp.InputError) as e:
+            certgrasp.synthesize(Box.obj(), model, 6)
+        self.assertEqual(e.exception.field, "fingers")
 
     def test_icr_fields_agree(self):
         model = certgrasp.hard_finger(mu="1/2", edges=8)

@@ -95,9 +95,26 @@ Exact normal_cone_force_scale(const Exact& mu_min, const Exact& theta_degrees) {
   return s;
 }
 
+NormalConeBounds normal_cone_bounds(const Exact& theta_degrees) {
+  if (sgn(theta_degrees) < 0 || theta_degrees >= 90)
+    throw InputError("normal-uncertainty", to_string(theta_degrees), "must be in [0, 90) degrees");
+  if (sgn(theta_degrees) == 0) return {Exact(1), Exact(0)};
+  // x_hi >= theta in radians: cos decreases on [0, pi] and sin increases on [0, pi/2], and
+  // cos(x_hi) > 0 proves x_hi < pi/2.
+  internal::MpfrNumber x_hi(kBits);
+  radians(x_hi, theta_degrees, true);
+  NormalConeBounds b{cos_bound(x_hi, false), sin_bound(x_hi, true)};
+  if (sgn(b.cos_lower) <= 0) throw InputError("normal-uncertainty", to_string(theta_degrees), "too close to 90 degrees");
+  return b;
+}
+
 std::optional<ContactModel> minimal_model(const ContactModel& nominal, const Uncertainty& u) {
   u.validate();
   if (!u.friction_changes()) return nominal;
+  if (nominal.type() == ContactType::frictionless) {
+    if (sgn(u.theta_degrees) > 0) return std::nullopt;
+    return nominal;
+  }
   if (nominal.linearisation() != Linearisation::inner)
     throw InputError("linearisation", to_string(nominal.linearisation()),
                      "friction and normal uncertainty are certified with the inner linearisation only");

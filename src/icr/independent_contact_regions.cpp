@@ -56,13 +56,33 @@ ClosureResult<T> closure_of(const ConvexHull<T>& hull, Arithmetic mode, FilterSt
   }
 }
 
+// Why a start that is not force closure cannot be: the frictionless contact count, if too small.
+std::string closure_hint(const ContactModel& model, std::size_t contacts) {
+  if (contacts >= static_cast<std::size_t>(model.min_contacts_for_closure())) return "";
+  return "; frictionless contacts need at least " + std::to_string(model.min_contacts_for_closure()) +
+         " for force closure (a positive span of R^6), the grasp has " + std::to_string(contacts);
+}
+
+// The cone bounds of the zone test for every normal within theta (P7.5), in T.
+template <class T>
+NormalCone<T> normal_cone_of(const Exact& theta_degrees) {
+  const NormalConeBounds b = normal_cone_bounds(theta_degrees);
+  if constexpr (is_exact_v<T>) {
+    return {b.cos_lower, b.sin_upper};
+  } else {
+    const double theta = to_double(theta_degrees) * M_PI / 180;
+    return {std::cos(theta), std::sin(theta)};
+  }
+}
+
 // One family of regions: hull of the start grasp under model (computed unless given), zones,
-// growth.
+// growth. theta > 0 (frictionless model only): the zone test for every normal within theta.
 template <class T>
 RegionSet<T> region_set(const GraspObject& object, const IcrSettings& s, const ContactModel& model,
                         const std::string& kind, const std::string& not_certified_reason,
                         const Exact& qr_squared, const Exact& dp, FilterStats& filter, const RunControl& control,
-                        std::optional<std::pair<ConvexHull<T>, WrenchSet<T>>> given = {}) {
+                        std::optional<std::pair<ConvexHull<T>, WrenchSet<T>>> given = {},
+                        const Exact& theta_degrees = Exact(0)) {
   RegionSet<T> rs;
   rs.kind = kind;
   rs.certified = not_certified_reason.empty();
@@ -80,24 +100,32 @@ RegionSet<T> region_set(const GraspObject& object, const IcrSettings& s, const C
       given ? std::move(*given) : start_hull<T>(object, model, s.contacts, s.arithmetic, filter, control);
   rs.start = closure_of(hull, s.arithmetic, filter);
   rs.seconds_hull = since(t0);
+  const std::string under = model.type() == ContactType::frictionless
+                                ? std::string("with frictionless contacts")
+                                : "with mu = " + format_double(to_double(model.mu()));
   if (!rs.start.force_closure()) {
     for (auto& r : rs.empty_reasons)
-      r = "with mu = " + format_double(to_double(model.mu())) + " the starting grasp is not force closure (" +
-          to_string(rs.start.status) + ", rank " + std::to_string(rs.start.rank) + ")";
+      r = under + " the starting grasp is not force closure (" + to_string(rs.start.status) + ", rank " +
+          std::to_string(rs.start.rank) + closure_hint(model, s.contacts.size()) + ")";
     return rs;
   }
   if (quality_squared_exact(rs.start) < qr_squared) {
     for (auto& r : rs.empty_reasons)
-      r = "with mu = " + format_double(to_double(model.mu())) + " the starting grasp has quality " +
-          format_double(rs.start.quality) + " < Q_r";
+      r = under + " the starting grasp has quality " + format_double(rs.start.quality) + " < Q_r";
     return rs;
   }
   t0 = Clock::now();
   rs.zones = search_zones(hull, w, qr_squared, s.rule, Exact(dp / object.rho()), control);
   rs.zones->use_filters = s.arithmetic == Arithmetic::filtered;
+  const bool normal_cone = sgn(theta_degrees) > 0;
+  if (normal_cone) {
+    CERTGRASP_ASSERT(model.type() == ContactType::frictionless, "the normal-cone zone test is for frictionless contacts");
+    rs.zones->normal_cone = normal_cone_of<T>(theta_degrees);
+  }
   rs.seconds_zones = since(t0);
   t0 = Clock::now();
-  const bool keep_start = sgn(dp) == 0;
+  // The start's own wrench proves nothing when its position or normal is uncertain (P4.4, P7.5).
+  const bool keep_start = sgn(dp) == 0 && !normal_cone;
   // The n regions are independent: grown on up to `threads` threads, each writing its own slot.
   // The workers' progress reports, one at a time and named after the family ("nominal region 2").
   std::mutex progress_mutex;
@@ -113,7 +141,11 @@ RegionSet<T> region_set(const GraspObject& object, const IcrSettings& s, const C
   });
   for (std::size_t i = 0; i < n; ++i) {
     if (rs.regions[i].empty())
-      rs.empty_reasons[i] = "the starting contact fails the robust zone test under position uncertainty dp = " +
+      rs.empty_reasons[i] =
+          normal_cone ? "the starting contact fails the zone test for every normal within theta = " +
+                            format_double(to_double(theta_degrees)) + " degrees" +
+                            (sgn(dp) > 0 ? " and dp = " + format_double(to_double(dp)) : std::string())
+                      : "the starting contact fails the robust zone test under position uncertainty dp = " +
                             format_double(to_double(dp));
   }
   rs.seconds_growing = since(t0);
@@ -141,7 +173,7 @@ IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSet
   const double nominal_hull_seconds = since(t_hull);
   if (!out.start.force_closure())
     throw GeometryError("the starting grasp is not force closure: status " + to_string(out.start.status) +
-                        ", affine rank " + std::to_string(out.start.rank));
+                        ", affine rank " + std::to_string(out.start.rank) + closure_hint(s.model, s.contacts.size()));
   out.qs_squared = quality_squared_exact(out.start);
   out.qs = out.start.quality;
   if (s.alpha) {
@@ -179,11 +211,14 @@ IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSet
   if (!u.any()) return out;
 
   // Minimal (certified) regions: mu_min together with dp.
-  if (u.friction_changes()) {
+  const bool frictionless = s.model.type() == ContactType::frictionless;
+  if (u.friction_changes() && !frictionless) {
     out.mu_min = certified_mu_min(s.model.mu(), u);
     if (sgn(u.theta_degrees) > 0) out.mu_max = mu_max_upper(s.model.mu(), u);
   }
-  if (u.friction_changes() && !out.mu_min) {
+  const bool no_friction_left = u.friction_changes() && !frictionless && !out.mu_min;
+  const ContactModel fl = ContactModel::frictionless(s.model.linearisation());
+  if (no_friction_left && s.contacts.size() < static_cast<std::size_t>(fl.min_contacts_for_closure())) {
     RegionSet<T> rs;
     rs.kind = "minimal";
     rs.certified = base_reason.empty();
@@ -192,16 +227,22 @@ IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSet
     rs.dp = u.dp;
     rs.regions.assign(s.contacts.size(), {});
     rs.empty_reasons.assign(s.contacts.size(),
-                            "the normal uncertainty theta >= atan(mu / kappa) leaves no friction: no "
-                            "force-closure grasp with " + std::to_string(s.contacts.size()) +
-                                " frictionless contacts is certified");
+                            "the normal uncertainty theta >= atan(mu / kappa) leaves no friction, and "
+                            "frictionless contacts need at least 7 for force closure: the grasp has " +
+                                std::to_string(s.contacts.size()));
     rs.stats.assign(s.contacts.size(), {});
     out.minimal = std::move(rs);
+  } else if (sgn(u.theta_degrees) > 0 && (frictionless || no_friction_left)) {
+    // No force lies along every admissible normal, but every contact, with or without friction,
+    // can push along its true normal: frictionless regions from the frictionless start grasp,
+    // with the zone test for every normal within theta (P7.5).
+    out.minimal = region_set<T>(object, s, fl, "minimal", base_reason, out.qr_squared, u.dp, out.filter, control,
+                                std::nullopt, u.theta_degrees);
   } else {
     // Inner: the certified minimal model (mu_min, and under theta the force scale and no torsion
     // primitives); outer: mu_min only, an estimate like every outer result.
     const ContactModel m = s.model.linearisation() == Linearisation::inner ? *minimal_model(s.model, u)
-                           : u.friction_changes()                          ? s.model.with_mu(*out.mu_min)
+                           : u.friction_changes() && !frictionless         ? s.model.with_mu(*out.mu_min)
                                                                            : s.model;
     out.minimal = region_set<T>(object, s, m, "minimal", base_reason, out.qr_squared, u.dp, out.filter, control);
   }

@@ -115,10 +115,20 @@ Tri interval_passes_rule(const IntervalZones& z, const std::vector<std::array<In
 
 }  // namespace
 
+/// A frictionless point under normal uncertainty: its lever (p - c)/rho and normal (P7.5).
+template <class T>
+bool passes_for_every_normal(const GraspObject& object, const SearchZones<T>& zones, int contact, int index) {
+  const Contact<T> c = object.contact<T>(index);
+  const TorqueFrame<T> frame = object.torque_frame<T>();
+  const T inv_rho = T(1) / frame.rho;
+  return passes_rule_for_every_normal(zones, contact, inv_rho * (c.point - frame.center), c.normal);
+}
+
 template <class T>
 bool point_in_zone(const GraspObject& object, const ContactModel& model, const SearchZones<T>& zones,
                    int contact, int index) {
   if (!object.usable(index)) return false;
+  if (zones.normal_cone) return passes_for_every_normal(object, zones, contact, index);
   return passes_rule(zones, contact, point_wrenches<T>(object, model, index));
 }
 
@@ -140,9 +150,13 @@ std::vector<int> grow_region(const GraspObject& object, const ContactModel& mode
   std::optional<IntervalZones> filter;
   std::vector<Wrench<Interval>> wrenches;  // the filter's enclosures of one point, reused
   if constexpr (is_exact_v<T>) {
-    if (!zones.robust() && zones.use_filters) filter.emplace(object, model, zones, contact);
+    if (!zones.robust() && zones.use_filters && !zones.normal_cone) filter.emplace(object, model, zones, contact);
   }
   auto passes = [&](int s) {
+    if (zones.normal_cone) {
+      ++st.zone_tests.tests;
+      return passes_for_every_normal(object, zones, contact, s);
+    }
     if constexpr (is_exact_v<T>) {
       if (filter) {
         Tri t = Tri::unknown;

@@ -14,6 +14,13 @@ Certifies certifies(ClosureStatus status, Linearisation lin, Arithmetic mode) {
   return interior ? Certifies::nothing : Certifies::not_force_closure;
 }
 
+Certifies certifies(ClosureStatus status, const ContactModel& model, Arithmetic mode) {
+  // P2.4: frictionless primitives have exactly the directions of the true normals, so either
+  // linearisation decides force closure both ways.
+  if (model.type() == ContactType::frictionless) return certifies_wrench_set(status, mode);
+  return certifies(status, model.linearisation(), mode);
+}
+
 Certifies certifies_wrench_set(ClosureStatus status, Arithmetic mode) {
   if (!is_certified(mode)) return Certifies::nothing;
   return status == ClosureStatus::interior ? Certifies::force_closure : Certifies::not_force_closure;
@@ -74,7 +81,8 @@ QualitySide evaluate_side(const Source& grasp, const ContactModel& model, Arithm
 }
 
 template <class Source>
-GraspQuality quality_of(const Source& grasp, const GraspQualitySettings& s, const RunControl& control) {
+GraspQuality quality_of(const Source& grasp, std::size_t grasp_size, const GraspQualitySettings& s,
+                        const RunControl& control) {
   s.uncertainty.validate();
   if (sgn(s.uncertainty.dp) != 0)
     throw InputError("position-uncertainty", to_string(s.uncertainty.dp),
@@ -89,6 +97,11 @@ GraspQuality quality_of(const Source& grasp, const GraspQualitySettings& s, cons
   const bool want_outer = s.linearisation != QualityLinearisation::inner;
   if (want_inner) {
     const std::optional<ContactModel> m = minimal_model(s.model.with_linearisation(Linearisation::inner), s.uncertainty);
+    if (!m && s.model.type() == ContactType::frictionless)
+      throw GeometryError("a frictionless contact whose normal is uncertain by " +
+                          to_string(s.uncertainty.theta_degrees) +
+                          " degrees has no force common to all its possible normals: a single grasp's quality "
+                          "is not certified (icr certifies frictionless regions for every normal in the cone)");
     if (!m)
       throw GeometryError("the normal uncertainty of " + to_string(s.uncertainty.theta_degrees) +
                           " degrees leaves no friction (theta >= atan(mu / kappa)): nothing is certified");
@@ -99,13 +112,15 @@ GraspQuality quality_of(const Source& grasp, const GraspQualitySettings& s, cons
                               control);
 
   // Whichever side decides (both cannot: that would contradict Q_inner <= Q_outer).
-  const Certifies by_inner =
-      out.inner ? certifies(out.inner->status(), Linearisation::inner, s.arithmetic) : Certifies::nothing;
-  const Certifies by_outer =
-      out.outer ? certifies(out.outer->status(), Linearisation::outer, s.arithmetic) : Certifies::nothing;
-  CERTGRASP_ASSERT(!(by_inner == Certifies::force_closure && by_outer == Certifies::not_force_closure),
-                   "inner force closure with outer not force closure: Q_inner <= Q_outer violated");
+  const Certifies by_inner = out.inner ? certifies(out.inner->status(), out.inner->model, s.arithmetic) : Certifies::nothing;
+  const Certifies by_outer = out.outer ? certifies(out.outer->status(), out.outer->model, s.arithmetic) : Certifies::nothing;
+  CERTGRASP_ASSERT(!(by_inner == Certifies::force_closure && by_outer == Certifies::not_force_closure) &&
+                       !(by_inner == Certifies::not_force_closure && by_outer == Certifies::force_closure),
+                   "the two linearisations certify opposite answers: Q_inner <= Q_outer violated");
   out.certifies = by_inner != Certifies::nothing ? by_inner : by_outer;
+  if (grasp_size < static_cast<std::size_t>(s.model.min_contacts_for_closure()))
+    out.note = "frictionless contacts need at least " + std::to_string(s.model.min_contacts_for_closure()) +
+               " for force closure (a positive span of R^6), the grasp has " + std::to_string(grasp_size);
 
   if (s.linearisation == QualityLinearisation::sandwich) {
     if (is_certified(s.arithmetic)) {
@@ -124,7 +139,7 @@ GraspQuality quality_of(const Source& grasp, const GraspQualitySettings& s, cons
 
 GraspQuality grasp_quality(const GraspObject& object, const std::vector<int>& contacts,
                            const GraspQualitySettings& settings, const RunControl& control) {
-  return quality_of(ObjectContacts{object, contacts}, settings, control);
+  return quality_of(ObjectContacts{object, contacts}, contacts.size(), settings, control);
 }
 
 GraspQuality contact_quality(const std::vector<Contact<Exact>>& contacts, const TorqueFrame<Exact>& frame,
@@ -134,7 +149,7 @@ GraspQuality contact_quality(const std::vector<Contact<Exact>>& contacts, const 
     if (is_zero(contacts[i].normal))
       throw InputError("normals", std::to_string(i), "contact " + std::to_string(i) + " has a zero normal");
   if (sgn(frame.rho) <= 0) throw InputError("rho", to_string(frame.rho), "must be > 0");
-  return quality_of(GivenContacts{contacts, frame}, settings, control);
+  return quality_of(GivenContacts{contacts, frame}, contacts.size(), settings, control);
 }
 
 ClosureStatus WrenchSetQuality::status() const { return is_certified(arithmetic) ? exact.status : floating.status; }

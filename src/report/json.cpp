@@ -61,7 +61,9 @@ Json force_closure_json(ClosureStatus status, std::optional<Linearisation> lin) 
 Json quality_side_json(const QualitySide& side, Linearisation lin) {
   const bool exact = side.exact_wrenches.size() > 0;
   Json j = exact ? closure_json(side.exact) : closure_json(side.floating);
-  j["force_closure"] = force_closure_json(side.status(), lin);
+  // Frictionless primitives decide force closure both ways (docs/design.md P2.4).
+  j["force_closure"] = force_closure_json(
+      side.status(), side.model.type() == ContactType::frictionless ? std::nullopt : std::optional(lin));
   j["wrenches"] = exact ? side.exact_wrenches.size() : side.float_wrenches.size();
   if (exact) {
     j["mu_effective"] = to_string(side.generator.mu_effective);
@@ -115,8 +117,13 @@ Json grasp_quality_json(const GraspObject& object, const GraspQuality& g, const 
 
 std::vector<std::string> grasp_quality_notes(const GraspQuality& g, const Uncertainty& u) {
   std::vector<std::string> notes;
+  if (!g.note.empty()) notes.push_back(g.note);
   if (!u.friction_changes()) return notes;
   const ContactModel& m = (g.inner ? *g.inner : *g.outer).model;
+  if (m.type() == ContactType::frictionless) {
+    notes.push_back("frictionless contacts have no friction to reduce: kappa changes nothing");
+    return notes;
+  }
   notes.push_back("the primitives are the certified minimal model: mu_min = " + format_double(to_double(m.mu())) +
                   ", every primitive scaled by s = " + format_double(to_double(m.force_scale())) +
                   ", so the result holds for every true normal within the cone and every friction >= mu / kappa");

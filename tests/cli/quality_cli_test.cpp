@@ -460,6 +460,61 @@ TEST_F(QualityCli, BadModelParameters) {
   expect_error(with({"--model", "hard", "--mu", "0.5", "--arith", "double"}), 2, "arith");
 }
 
+// Frictionless contacts on data/box.off (centred at the origin, rho 1): the status of seven
+// contacts by the brute-force oracle on wrenches (N, p x N) built here from the OFF file (force
+// closure does not depend on their lengths, docs/design.md P2.4) is what the CLI certifies, both
+// ways; six contacts are degenerate with the reason; friction options are refused.
+TEST_F(QualityCli, FrictionlessContactsOnTheBox) {
+  const std::string box = std::string(CERTGRASP_SOURCE_DIR) + "/data/box.off";
+  const OffMesh mesh = read_off(box);
+  auto oracle_interior = [&](const std::vector<int>& idx) {
+    std::vector<Wrench<Exact>> w;
+    for (int f : idx) {
+      const V& a = mesh.vertices[mesh.faces[f][0]];
+      const V& b = mesh.vertices[mesh.faces[f][1]];
+      const V& c = mesh.vertices[mesh.faces[f][2]];
+      const V p = Exact(1, 3) * (a + b + c);
+      const V N = cross(c - a, b - a);  // inward for counter-clockwise faces
+      const V t = cross(p, N);
+      w.push_back({N[0], N[1], N[2], t[0], t[1], t[2]});
+    }
+    return oracle::oracle_status(w) == oracle::Status::interior;
+  };
+  for (const std::vector<int>& idx : {std::vector<int>{2074, 2190, 2312, 2640, 259, 1691, 2479},
+                                      std::vector<int>{2074, 2190, 2312, 2640, 1000, 1691, 2479}}) {
+    std::string list;
+    for (int f : idx) list += (list.empty() ? "" : ",") + std::to_string(f);
+    const bool interior = oracle_interior(idx);
+    for (const char* lin : {"inner", "outer", "sandwich"}) {
+      const Json j = run_json({"quality", "--mesh", box, "--contacts", list, "--model", "frictionless",
+                               "--linearisation", lin});
+      EXPECT_EQ(j["certifies"], interior ? "force_closure" : "not_force_closure") << list << " " << lin;
+      EXPECT_EQ(j["force_closure"], interior) << list << " " << lin;
+      EXPECT_EQ(j["primitives_per_contact"], 1);
+    }
+  }
+  EXPECT_TRUE(oracle_interior({2074, 2190, 2312, 2640, 259, 1691, 2479}));
+  EXPECT_FALSE(oracle_interior({2074, 2190, 2312, 2640, 1000, 1691, 2479}));
+  const Json six = run_json({"quality", "--mesh", box, "--contacts", "2074,2190,2312,2640,259,1691", "--model",
+                             "frictionless"});
+  EXPECT_EQ(six["status"], "degenerate");
+  EXPECT_EQ(six["certifies"], "not_force_closure");
+  ASSERT_TRUE(six.contains("notes"));
+  EXPECT_NE(six["notes"].dump().find("at least 7"), std::string::npos) << six["notes"];
+  const std::vector<std::string> base = {"quality", "--mesh", box, "--contacts", "2074,2190,2312,2640,259,1691,2479",
+                                         "--model", "frictionless"};
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{"--mu", "1/2"}, {"--edges", "4"}, {"--mu-torsion", "1/10"}, {"--j", "4"}}) {
+    std::vector<std::string> a = base;
+    a.insert(a.end(), extra.begin(), extra.end());
+    expect_error(a, 1, extra.front());
+  }
+  std::vector<std::string> tilted = base;
+  for (const char* x : {"--normal-uncertainty", "1"}) tilted.push_back(x);
+  expect_error(tilted, 3, "no force common to all its possible normals");
+  expect_error({"grasp", "--mesh", box, "--model", "frictionless", "--fingers", "6"}, 2, "at least 7");
+}
+
 TEST_F(QualityCli, BadContacts) {
   auto args = [&](const std::string& contacts) {
     return std::vector<std::string>{"quality", "--mesh", kCube, "--contacts", contacts, "--model", "hard", "--mu", "0.5"};

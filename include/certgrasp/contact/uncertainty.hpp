@@ -45,13 +45,23 @@ std::optional<Exact> mu_max_upper(const Exact& mu, const Uncertainty& u);
 /// scaled by s satisfies s f.n' <= 1 for every unit n' within theta of n_hat. s = 1 for theta = 0.
 Exact normal_cone_force_scale(const Exact& mu_min, const Exact& theta_degrees);
 
+/// Rational bounds cos_lower <= cos(theta) and sin_upper >= sin(theta) for theta in degrees,
+/// 0 <= theta < 90 (docs/design.md P7.1); cos_lower > 0 is proven. Throws InputError outside the
+/// range or when cos_lower cannot be proven positive.
+struct NormalConeBounds {
+  Exact cos_lower, sin_upper;
+};
+NormalConeBounds normal_cone_bounds(const Exact& theta_degrees);
+
 /// The certified model of minimal regions and of a single grasp's quality under uncertainty u
 /// (docs/design.md section 7): the nominal (inner) model with mu_min, and under theta > 0 also the
 /// force scale of normal_cone_force_scale and, for SFL and SFE, the force primitives only
 /// (ContactModel::force_only). Its primitives lie in the true contact set, truncated at f.n' <= 1,
 /// of every normal n' within theta and every friction >= mu / kappa. nullopt when no friction is
-/// left (certified_mu_min is nullopt). Throws InputError for an outer model when u changes the
-/// friction.
+/// left (certified_mu_min is nullopt) and, for the frictionless model, under theta > 0 (no force
+/// lies along every admissible normal; docs/design.md P7.5). A frictionless model is its own
+/// minimal model without theta (kappa changes nothing). Throws InputError for an outer model
+/// when u changes the friction.
 std::optional<ContactModel> minimal_model(const ContactModel& nominal, const Uncertainty& u);
 
 }  // namespace certgrasp

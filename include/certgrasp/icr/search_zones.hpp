@@ -8,6 +8,7 @@
 /// {x : a . x - (dp |f| / rho) |a_tau| > Q_r |a|}, f the force part of x and a_tau the torque part
 /// of a, decided exactly as A > sqrt(X) + sqrt(Y) <=> A > 0, D = A^2 - X - Y > 0, D^2 > 4 X Y.
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "certgrasp/enum_names.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
 #include "certgrasp/run_control.hpp"
+#include "certgrasp/vec3.hpp"
 #include "certgrasp/wrench.hpp"
 
 namespace certgrasp {
@@ -56,6 +58,13 @@ struct ZoneFacet {
   bool filter_usable = false;
 };
 
+/// Normal uncertainty for frictionless contacts (docs/design.md P7.5): c <= cos(theta) and
+/// s >= sin(theta) (exact: proven rational bounds; float: the doubles).
+template <class T>
+struct NormalCone {
+  T cos_lower, sin_upper;
+};
+
 template <class T>
 struct SearchZones {
   std::vector<ZoneFacet<T>> facets;   ///< all hull facets (the global list)
@@ -68,6 +77,9 @@ struct SearchZones {
   /// Exact mode only: the double and interval filters answer first (Arithmetic::filtered);
   /// false decides every zone test in rationals (Arithmetic::exact). The same regions.
   bool use_filters = false;
+  /// Set for frictionless contacts under normal uncertainty: a point passes when its unit force
+  /// along EVERY normal within theta of its own lies in the zone (in_zone_for_every_normal).
+  std::optional<NormalCone<T>> normal_cone;
 };
 
 /// Builds the zones from the hull of the starting grasp's wrenches `w`.
@@ -88,6 +100,18 @@ struct ZoneTestCounters {
 template <class T>
 bool in_zone_halfspace(const SearchZones<T>& z, int facet, const Wrench<T>& x,
                        ZoneTestCounters* counters = nullptr);
+
+/// Whether the wrench (n', lever x n') lies in the (robust) half-space of facet k for every unit
+/// n' within z.normal_cone of the direction of N (docs/design.md P7.5): with g = a_f + a_tau x
+/// lever, cos_lower (N.g) > sin_upper sqrt(|g|^2 |N|^2 - (N.g)^2) + |N| (Q_r |a| + (dp/rho) |a_tau|),
+/// the last sum bounded by sqrt(2 (Q_r^2 |a|^2 + (dp/rho)^2 |a_tau|^2)) when dp > 0. lever = (p - c)/rho.
+template <class T>
+bool in_zone_for_every_normal(const SearchZones<T>& z, int facet, const Vec3<T>& lever, const Vec3<T>& N);
+
+/// Contact i's rule for a frictionless point under normal uncertainty: every facet of F(i) passes
+/// in_zone_for_every_normal (a frictionless contact has one primitive, so both rules ask this).
+template <class T>
+bool passes_rule_for_every_normal(const SearchZones<T>& z, int contact, const Vec3<T>& lever, const Vec3<T>& N);
 
 /// Whether a point whose primitive wrenches are `point_wrenches` passes the rule for contact i.
 template <class T>

@@ -38,6 +38,9 @@ struct EnumNames<Certifies> {
 
 /// What the status of CH(W) of primitives of linearisation `lin`, decided in `mode`, proves.
 Certifies certifies(ClosureStatus status, Linearisation lin, Arithmetic mode);
+/// The same for the primitives of `model`: frictionless primitives point exactly along the true
+/// normals, so their status certifies both answers in a certified mode (docs/design.md P2.4).
+Certifies certifies(ClosureStatus status, const ContactModel& model, Arithmetic mode);
 /// What the status of CH(W) of a given wrench set proves about that set itself (a wrench file
 /// is its own contact model): both answers in a certified mode, nothing in float.
 Certifies certifies_wrench_set(ClosureStatus status, Arithmetic mode);
@@ -93,6 +96,9 @@ struct GraspQuality {
   std::optional<Exact> quality_lower_squared, quality_upper_squared;
   double quality_lower = 0, quality_upper = 0;
   FilterStats filter;
+  /// Why the grasp cannot be force closure whatever its geometry (fewer frictionless contacts
+  /// than 7); empty otherwise.
+  std::string note;
 };
 
 /// The quality of the grasp `contacts` (point indices) on `object` (docs/design.md sections 3, 6, 7).

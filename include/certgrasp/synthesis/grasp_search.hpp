@@ -76,7 +76,7 @@ namespace certgrasp {
 /// Settings of synthesize(); the contact model is that of the quality (docs/design.md section 2).
 struct SynthesisSettings {
   ContactModel model;
-  int fingers;                        ///< n >= 2 contacts, at most the number of usable points
+  int fingers;                        ///< n >= 2 contacts (>= 7 frictionless), at most the usable points
   std::uint64_t seed = 1;
   int restarts = 8;                   ///< climbs, >= 1 (restart 0 from `initial` when given)
   int max_iterations = 200;           ///< accepted moves per climb, >= 0
@@ -133,7 +133,7 @@ struct SynthesisResult {
 using SynthesisProgress = std::function<void(int restart, int iteration, double best)>;
 
 /// Finds up to settings.best locally optimal force-closure grasps (see the file comment).
-/// Throws InputError for invalid settings: fingers < 2 or more than the usable points,
+/// Throws InputError for invalid settings: fingers < 2 (< 7 frictionless) or more than the usable points,
 /// restarts < 1, max_iterations < 0, move_radius < 0, time budget negative or not finite, best < 1,
 /// min_spacing < 0, an `initial` of the wrong size or with an invalid, duplicate or degenerate
 /// point. Throws Cancelled when the token of `control` asks (polled before every float and exact
