@@ -1726,6 +1726,11 @@ PYBIND11_MODULE(_certgrasp, m) {
       .def_property_readonly("neighbour_moves_checked",
                              [](const SynthGrasp& g) { return g.grasp.neighbour_moves_checked; })
       .def_property_readonly("refinements", [](const SynthGrasp& g) { return g.grasp.refinements; })
+      .def_property_readonly("region_sizes", [](const SynthGrasp& g) { return g.grasp.region_sizes; },
+                             "the sizes of the certified regions of this start (ICR objectives; else empty)")
+      .def_property_readonly("region_total", [](const SynthGrasp& g) { return g.grasp.region_total; })
+      .def_property_readonly("region_min", [](const SynthGrasp& g) { return g.grasp.region_min; })
+      .def_property_readonly("region_note", [](const SynthGrasp& g) { return g.grasp.region_note; })
       .def("__repr__", [](const SynthGrasp& g) {
         return "SynthesizedGrasp(contacts=" + py::repr(py::cast(g.grasp.contacts)).cast<std::string>() +
                (cg::is_certified(g.arithmetic)
@@ -1760,8 +1765,8 @@ PYBIND11_MODULE(_certgrasp, m) {
       [](const cg::GraspObject& object, const cg::ContactModel& model, int fingers, std::uint64_t seed, int restarts,
          int max_iterations, int move_radius, double time_budget, int best, int min_spacing,
          std::optional<std::vector<int>> initial, bool verify_local_optimum, const std::string& arith,
-         py::object progress) {
-        const cg::SynthesisSettings s{.model = model,
+         const std::string& objective, py::object icr_alpha, py::object icr_qr, int candidates, py::object progress) {
+        cg::SynthesisSettings s{.model = model,
                                       .fingers = fingers,
                                       .seed = seed,
                                       .restarts = restarts,
@@ -1773,6 +1778,14 @@ PYBIND11_MODULE(_certgrasp, m) {
                                       .initial = initial.value_or(std::vector<int>{}),
                                       .verify_local_optimum = verify_local_optimum,
                                       .arithmetic = cg::parse_arithmetic(arith)};
+        s.objective.objective = cg::parse_synthesis_objective(objective);
+        s.objective.alpha = optional_exact(icr_alpha, "icr_alpha");
+        s.objective.qr = optional_exact(icr_qr, "icr_qr");
+        s.objective.candidates = candidates;
+        if (s.objective.objective == cg::SynthesisObjective::quality && (s.objective.alpha || s.objective.qr))
+          throw cg::InputError("objective", objective, "icr_alpha and icr_qr set an ICR objective");
+        if (s.objective.objective != cg::SynthesisObjective::quality && !s.objective.alpha && !s.objective.qr)
+          s.objective.alpha = Exact(1, 2);
         // Called by the search on its worker thread: takes the GIL and forwards.
         cg::SynthesisProgress callback;
         if (!progress.is_none())
@@ -1788,9 +1801,11 @@ PYBIND11_MODULE(_certgrasp, m) {
       py::arg("restarts") = 8, py::arg("max_iterations") = 200, py::arg("move_radius") = 0,
       py::arg("time_budget") = 0.0, py::arg("best") = 1,
       py::arg("min_spacing") = 0, py::arg("initial") = py::none(), py::arg("verify_local_optimum") = true,
-      py::arg("arith") = "filtered", py::arg("progress") = py::none(),
+      py::arg("arith") = "filtered", py::arg("objective") = "quality", py::arg("icr_alpha") = py::none(),
+      py::arg("icr_qr") = py::none(), py::arg("candidates") = 8, py::arg("progress") = py::none(),
       "Locally optimal force-closure grasps by hill climbing with random restarts (float search, exact "
       "certification of the returned grasps with arith 'filtered' or 'exact'; 'float' keeps their float answers, "
-      "not certified). progress(restart, iteration, best_q) is called during the search; "
-      "Ctrl-C interrupts it.");
+      "not certified). objective 'icr-total' or 'icr-min' ranks the `candidates` best-Q certified local optima by "
+      "the size of their certified regions (Q_r = icr_alpha Q_s, default 1/2, or the absolute icr_qr). "
+      "progress(restart, iteration, best_q) is called during the search; Ctrl-C interrupts it.");
 }

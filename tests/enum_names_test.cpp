@@ -18,6 +18,7 @@
 #include "certgrasp/mesh/point_cloud.hpp"
 #include "certgrasp/quality/closure.hpp"
 #include "certgrasp/quality/grasp_quality.hpp"
+#include "certgrasp/synthesis/grasp_search.hpp"
 
 namespace certgrasp {
 namespace {
@@ -69,6 +70,7 @@ TEST(EnumNames, EveryTableIsComplete) {
   expect_complete_table<InclusionRule>(2);
   expect_complete_table<PointKind>(3);
   expect_complete_table<CloudNormals>(2);
+  expect_complete_table<SynthesisObjective>(3);
 }
 
 TEST(EnumNames, TheNamesOfResultsAndSettings) {

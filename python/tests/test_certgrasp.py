@@ -882,6 +882,28 @@ class SynthesisTest(unittest.TestCase):
         with self.assertRaises(ValueError):
             certgrasp.synthesize(Box.obj(), model, 1)
 
+    def test_icr_objective_matches_cli_and_the_regions(self):
+        model = certgrasp.hard_finger(mu="1/2", edges=4)
+        r = certgrasp.synthesize(Box.obj(), model, 4, seed=3, restarts=3, max_iterations=20, objective="icr-total",
+                                 icr_qr="0.05", candidates=3, best=2)
+        self.assertTrue(r.grasps)
+        totals = [g.region_total for g in r.grasps]
+        self.assertEqual(totals, sorted(totals, reverse=True))
+        for g in r.grasps:
+            icr = certgrasp.independent_contact_regions(Box.obj(), list(g.contacts), model, qr="0.05")
+            self.assertEqual(list(g.region_sizes), [len(x) for x in icr.regions])
+            self.assertEqual(g.region_total, sum(len(x) for x in icr.regions))
+        j = json.loads(run_cli("grasp", "--mesh", BOX, "--fingers", "4", "--mu", "1/2", "--edges", "4", "--seed", "3",
+                               "--restarts", "3", "--iterations", "20", "--objective", "icr-total", "--icr-qr", "0.05",
+                               "--candidates", "3", "--best", "2", "--json", "-q"))
+        self.assertEqual(j["objective"], "icr-total")
+        self.assertEqual([g["contacts"] for g in j["grasps"]], [list(g.contacts) for g in r.grasps])
+        self.assertEqual([g["region_sizes"] for g in j["grasps"]], [list(g.region_sizes) for g in r.grasps])
+        with self.assertRaises(certgrasp.InputError):
+            certgrasp.synthesize(Box.obj(), model, 4, restarts=1, objective="icr-min", arith="float")
+        with self.assertRaises(certgrasp.InputError):
+            certgrasp.synthesize(Box.obj(), model, 4, restarts=1, icr_qr="0.05")
+
     def test_progress_exception_propagates(self):
         def stop(*_):
             raise KeyError("stop")

@@ -29,6 +29,9 @@ struct GraspOptions {
   std::string min_spacing = "0";
   std::string initial;
   std::string arith = "filtered";
+  std::string objective = "quality";
+  std::string icr_alpha, icr_qr;
+  std::string candidates = "8";
   bool no_verify = false;
   ResultOutput result;
   bool quiet = false;
@@ -69,6 +72,17 @@ int run(const GraspOptions& o) {
   if (!o.initial.empty()) s.initial = parse_index_list(o.initial, "initial");
   s.verify_local_optimum = !o.no_verify;
   s.arithmetic = parse_arithmetic(o.arith);
+  s.objective.objective = parse_synthesis_objective(o.objective);
+  const bool by_regions = s.objective.objective != SynthesisObjective::quality;
+  if (!by_regions)
+    for (const char* name : {"--icr-alpha", "--icr-qr", "--candidates"})
+      refuse_if_given(*o.model.app, name, "it sets an ICR objective (--objective icr-total or icr-min)");
+  if (by_regions) {
+    if (!o.icr_alpha.empty()) s.objective.alpha = parse_rational(o.icr_alpha, "icr-alpha");
+    if (!o.icr_qr.empty()) s.objective.qr = parse_rational(o.icr_qr, "icr-qr");
+    if (!s.objective.alpha && !s.objective.qr) s.objective.alpha = Exact(1, 2);
+    s.objective.candidates = parse_int(o.candidates, "candidates", 1, 100000);
+  }
   const bool certified = is_certified(s.arithmetic);
 
   // Progress on stderr: one line per restart, and at most one per second within a climb.
@@ -125,7 +139,16 @@ int run(const GraspOptions& o) {
                   << ", exact; float Q " << format_double(g.float_quality) << ")\n";
       else
         std::cout << "\n    quality Q = " << format_double(g.float_quality) << "   (float, not certified)\n";
+      if (by_regions) {
+        std::cout << "    certified regions: sizes";
+        for (std::size_t n : g.region_sizes) std::cout << " " << n;
+        std::cout << " (total " << g.region_total << ", smallest " << g.region_min << ")"
+                  << (g.region_note.empty() ? "" : "; " + g.region_note) << "\n";
+      }
     }
+    if (by_regions)
+      std::cout << "  objective " << o.objective << ": " << r.candidates_ranked << " certified candidates ranked, "
+                << format_double(r.seconds_regions) << " s growing their regions\n";
     if (!r.message.empty()) std::cout << "  note: " << r.message << "\n";
     for (const auto& n : object.notes()) std::cout << "  note: " << n << "\n";
   }
@@ -151,7 +174,8 @@ void register_grasp(CLI::App& app, int& result) {
       "Examples:\n"
       "  certgrasp grasp --mesh data/box.off --fingers 4 --model hard --mu 1/2 --json\n"
       "  certgrasp grasp --mesh data/cylinder.off --fingers 3 --model sfl --mu 0.3 --mu-torsion 0.1 \\\n"
-      "      --seed 7 --restarts 16 --best 3 --min-spacing 4 --time-budget 30");
+      "      --seed 7 --restarts 16 --best 3 --min-spacing 4 --time-budget 30\n"
+      "  certgrasp grasp --mesh data/box.off --fingers 4 --mu 1/2 --objective icr-total --icr-qr 0.05");
   opts->model.add_to(*sub, true);
   sub->add_option("--fingers,-n", opts->fingers, "number of contacts n >= 2")->required();
   sub->add_option("--seed", opts->seed, "random seed (the result is deterministic for a seed)")
@@ -174,6 +198,14 @@ void register_grasp(CLI::App& app, int& result) {
                                          "in front), exact, or float (not certified)")
       ->capture_default_str();
   sub->add_flag("--no-verify", opts->no_verify, "skip the exact local-optimum check of the result");
+  sub->add_option("--objective", opts->objective,
+                  "quality (largest certified Q), icr-total or icr-min (largest certified ICRs, all points or the "
+                  "smallest region, among the --candidates best-Q local optima)")
+      ->capture_default_str();
+  sub->add_option("--icr-alpha", opts->icr_alpha, "ICR objectives: Q_r = alpha Q_s of each candidate (default 1/2)");
+  sub->add_option("--icr-qr", opts->icr_qr, "ICR objectives: an absolute Q_r instead of --icr-alpha");
+  sub->add_option("--candidates", opts->candidates, "ICR objectives: how many certified local optima are ranked")
+      ->capture_default_str();
   add_result_options(*sub, opts->result, "the grasps found");
   sub->add_flag("--quiet,-q", opts->quiet, "no progress on stderr");
   sub->callback([opts, &result]() { result = run(*opts); });

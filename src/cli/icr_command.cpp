@@ -32,6 +32,8 @@ struct IcrOptions {
   std::string seed = "1";
   std::string restarts = "8";
   std::string time_budget = "0";
+  std::string start_objective = "quality";
+  std::string candidates = "8";
   std::string threads = "0";
   bool quiet = false;
 };
@@ -60,6 +62,9 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
     ss.seed = static_cast<std::uint64_t>(parse_int(o.seed, "seed", 0, 2000000000));
     ss.restarts = parse_int(o.restarts, "restarts", 1, 100000);
     ss.time_budget_seconds = parse_seconds(o.time_budget);
+    // Chosen for its quality, or for the size of the regions this command certifies.
+    ss.objective = {parse_synthesis_objective(o.start_objective), s.alpha, s.qr, s.rule, s.uncertainty,
+                    parse_int(o.candidates, "candidates", 1, 100000)};
     const SynthesisResult found = synthesize(object, ss);
     if (found.grasps.empty())
       throw GeometryError("--contacts auto found no force-closure grasp: " + found.message);
@@ -96,9 +101,11 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
 int run(const IcrOptions& o) {
   o.model.refuse_options_that_do_not_apply();
   if (o.contacts != "auto")
-    for (const char* name : {"--fingers", "--seed", "--restarts", "--time-budget"})
+    for (const char* name : {"--fingers", "--seed", "--restarts", "--time-budget", "--start-objective", "--candidates"})
       refuse_if_given(*o.model.app, name, "it sets the synthesis of the starting grasp, which runs only with "
                                           "--contacts auto");
+  if (parse_synthesis_objective(o.start_objective) == SynthesisObjective::quality)
+    refuse_if_given(*o.model.app, "--candidates", "it sets an ICR start objective (--start-objective icr-total or icr-min)");
   if (o.alpha.empty() == o.qr.empty()) throw InputError("icr", "", "give exactly one of --alpha A or --qr Q");
   if (!o.result.given())
     throw InputError("out", "", "--out RESULT.json (or --json for stdout) is required");
@@ -128,6 +135,12 @@ void register_icr(CLI::App& app, int& result) {
   sub->add_option("--restarts", opts->restarts, "--contacts auto: restarts of the local search")
       ->capture_default_str();
   sub->add_option("--time-budget", opts->time_budget, "--contacts auto: wall-time bound of the search in seconds (0 = none)")
+      ->capture_default_str();
+  sub->add_option("--start-objective", opts->start_objective,
+                  "--contacts auto: the start with the best quality, or with the largest regions of this command "
+                  "(icr-total: all points, icr-min: the smallest region) among --candidates local optima")
+      ->capture_default_str();
+  sub->add_option("--candidates", opts->candidates, "--contacts auto with an ICR objective: local optima ranked")
       ->capture_default_str();
   sub->add_option("--alpha", opts->alpha, "Q_r = alpha Q_s, 0 < alpha <= 1");
   sub->add_option("--qr", opts->qr, "absolute required quality Q_r");

@@ -220,11 +220,18 @@ Json icr_settings_json(const IcrSettings& s) {
 }
 
 Json starting_grasp_json(const SynthesisResult& found, const SynthesisSettings& s) {
-  return {{"seed", s.seed},
-          {"restarts", found.restarts_done},
-          {"evaluations", found.evaluations},
-          {"local_optimum_verified", !found.grasps.empty() && found.grasps.front().local_optimum_verified},
-          {"seconds", found.seconds}};
+  Json j{{"seed", s.seed},
+         {"restarts", found.restarts_done},
+         {"evaluations", found.evaluations},
+         {"local_optimum_verified", !found.grasps.empty() && found.grasps.front().local_optimum_verified},
+         {"seconds", found.seconds},
+         {"objective", to_string(s.objective.objective)}};
+  if (s.objective.objective != SynthesisObjective::quality) {
+    j["candidates"] = s.objective.candidates;
+    j["candidates_ranked"] = found.candidates_ranked;
+    j["seconds_regions"] = found.seconds_regions;
+  }
+  return j;
 }
 
 template <class T>
@@ -322,6 +329,12 @@ Json synthesis_settings_json(const SynthesisSettings& s) {
   out["best"] = s.best;
   out["min_spacing"] = s.min_spacing;
   if (!s.initial.empty()) out["initial"] = s.initial;
+  out["objective"] = to_string(s.objective.objective);
+  if (s.objective.objective != SynthesisObjective::quality) {
+    if (s.objective.alpha) out["icr_alpha"] = to_string(*s.objective.alpha);
+    if (s.objective.qr) out["icr_qr"] = to_string(*s.objective.qr);
+    out["candidates"] = s.objective.candidates;
+  }
   return out;
 }
 
@@ -339,6 +352,12 @@ Json synthesized_grasp_json(const SynthesizedGrasp& g, Arithmetic arithmetic, bo
   j["restart"] = g.restart;
   j["mu_effective"] = to_string(g.mu_effective);
   j["mu_effective_double"] = to_double(g.mu_effective);
+  if (!g.region_sizes.empty()) {
+    j["region_sizes"] = g.region_sizes;
+    j["region_total"] = g.region_total;
+    j["region_min"] = g.region_min;
+    if (!g.region_note.empty()) j["region_note"] = g.region_note;
+  }
   return j;
 }
 
@@ -366,6 +385,10 @@ Json synthesis_result_json(const GraspObject& object, const SynthesisSettings& s
   out["local_optima"] = r.local_optima;
   out["budget_exhausted"] = r.budget_exhausted;
   out["message"] = r.message;
+  if (s.objective.objective != SynthesisObjective::quality) {
+    out["candidates_ranked"] = r.candidates_ranked;
+    out["seconds_regions"] = r.seconds_regions;
+  }
   return out;
 }
 

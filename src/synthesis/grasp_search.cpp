@@ -16,6 +16,7 @@
 #include "certgrasp/hull/convex_hull.hpp"
 #include "run_stage.hpp"
 #include "contact/point_wrench_cache.hpp"
+#include "synthesis/region_objective.hpp"
 
 namespace certgrasp {
 
@@ -567,6 +568,8 @@ SynthesisResult Search::run() {
 
 SynthesisResult synthesize(const GraspObject& object, const SynthesisSettings& settings,
                            const SynthesisProgress& progress, const RunControl& control) {
+  if (settings.objective.objective != SynthesisObjective::quality)
+    return internal::synthesize_for_regions(object, settings, progress, control);
   const SynthesisSettings& s = settings;
   if (s.model.linearisation() != Linearisation::inner)
     throw InputError("linearisation", to_string(s.model.linearisation()),

@@ -260,6 +260,30 @@ TEST_F(IcrCli, FilteredAndExactWriteTheSameResult) {
   }
 }
 
+// --contacts auto --start-objective icr-total: the start with the largest certified regions of this
+// very command among the candidates, never smaller than the best-Q start's (same seed and search);
+// the objective is echoed in the synthesis record; options of the objective need --contacts auto.
+TEST_F(IcrCli, StartChosenForLargeRegions) {
+  const std::string base = "--mesh '" + data_file("box.off") +
+                           "' --contacts auto --fingers 4 --seed 3 --restarts 4 --mu 1/2 --edges 4 --qr 0.05 --quiet";
+  ASSERT_EQ(icr(base + " --out '" + path("q.json") + "'"), 0) << err_;
+  ASSERT_EQ(icr(base + " --start-objective icr-total --candidates 4 --out '" + path("r.json") + "'"), 0) << err_;
+  const Json by_q = read_json("q.json"), by_r = read_json("r.json");
+  auto total = [](const Json& j) {
+    std::size_t n = 0;
+    for (const auto& r : j.at("regions")) n += r.size();
+    return n;
+  };
+  EXPECT_GE(total(by_r), total(by_q));
+  EXPECT_EQ(by_r.at("synthesis").at("objective"), "icr-total");
+  EXPECT_EQ(by_q.at("synthesis").at("objective"), "quality");
+  EXPECT_GE(by_r.at("synthesis").at("candidates_ranked").get<int>(), 2);
+  EXPECT_EQ(icr("--mesh '" + data_file("box.off") + "' --contacts " + kBoxStart +
+                " --mu 1/2 --qr 0.05 --start-objective icr-total --out '" + path("x.json") + "' --quiet"),
+            1);
+  EXPECT_EQ(icr(base + " --candidates 4 --out '" + path("y.json") + "'"), 1) << "--candidates without an ICR objective";
+}
+
 TEST_F(IcrCli, ResultJsonKeysRecheckAndPlyBoxHard) {
   const std::string mesh = data_file("box.off");
   ASSERT_EQ(icr("--mesh '" + mesh + "' --contacts " + kBoxStart + " --model hard --mu 1/2 --edges 4 --alpha 1/2 --out '" +

@@ -63,15 +63,48 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "certgrasp/quality/closure.hpp"
 #include "certgrasp/contact/contact_model.hpp"
+#include "certgrasp/contact/uncertainty.hpp"
+#include "certgrasp/enum_names.hpp"
+#include "certgrasp/icr/search_zones.hpp"
 #include "certgrasp/grasp_object.hpp"
 #include "certgrasp/run_control.hpp"
 
 namespace certgrasp {
+
+/// What the returned grasps are chosen for: the largest certified Q (the search above), or the
+/// largest certified independent contact regions they start (icr-total: the number of region
+/// points; icr-min: the smallest region), for a given Q_r.
+enum class SynthesisObjective { quality, icr_total, icr_min };
+/// Names "quality", "icr-total" and "icr-min" (to_string(SynthesisObjective)).
+template <>
+struct EnumNames<SynthesisObjective> {
+  static constexpr std::string_view field = "objective";
+  static constexpr std::array<EnumName<SynthesisObjective>, 3> names{{{SynthesisObjective::quality, "quality"},
+                                                                     {SynthesisObjective::icr_total, "icr-total"},
+                                                                     {SynthesisObjective::icr_min, "icr-min"}}};
+};
+/// Parses "quality", "icr-total" or "icr-min"; throws InputError otherwise.
+inline SynthesisObjective parse_synthesis_objective(std::string_view text) {
+  return parse_enum<SynthesisObjective>(text);
+}
+
+/// The ICR objectives (docs/design.md section 6, "Starting grasps for large regions"): the search
+/// above runs with best = max(best, candidates), and its certified grasps are ranked by the size of
+/// the certified regions independent_contact_regions grows from each (minimal ones under
+/// uncertainty), with Q_r = alpha Q_s of the candidate or the absolute qr (exactly one).
+struct RegionObjective {
+  SynthesisObjective objective = SynthesisObjective::quality;
+  std::optional<Exact> alpha, qr;
+  InclusionRule rule = InclusionRule::primitive;
+  Uncertainty uncertainty;
+  int candidates = 8;  ///< K >= 1: certified local optima of the quality search that are ranked
+};
 
 /// Settings of synthesize(); the contact model is that of the quality (docs/design.md section 2).
 struct SynthesisSettings {
@@ -90,6 +123,8 @@ struct SynthesisSettings {
   /// (the same answers); ::floating returns their float answers, uncertified, with the
   /// local-optimum check done on float scores and no exact hull at all.
   Arithmetic arithmetic = Arithmetic::filtered;
+  /// quality (default) or an ICR objective, which needs a certified arithmetic.
+  RegionObjective objective = {};
 };
 
 /// One returned grasp with its exact certificate (Ferrari-Canny Q^2, docs/design.md section 3).
@@ -107,6 +142,11 @@ struct SynthesizedGrasp {
   int restart = -1;                   ///< the climb that found it (0-based)
   std::size_t neighbour_moves_checked = 0;  ///< exact hulls of the verification (last round)
   int refinements = 0;                ///< exact-improving moves taken after float convergence
+  /// ICR objectives: the sizes of the certified regions of this start (grasp order), their sum
+  /// and minimum, and why they are empty when they are.
+  std::vector<std::size_t> region_sizes;
+  std::size_t region_total = 0, region_min = 0;
+  std::string region_note;
 };
 
 /// All returned grasps and the counters of the search.
@@ -121,6 +161,8 @@ struct SynthesisResult {
   std::size_t local_optima = 0;       ///< distinct float-force-closure climb end points
   bool budget_exhausted = false;      ///< the time budget stopped the search
   double seconds = 0;                 ///< wall time, search and certification
+  std::size_t candidates_ranked = 0;  ///< ICR objectives: certified grasps whose regions were grown
+  double seconds_regions = 0;         ///< ICR objectives: wall time of growing their regions
   /// Why nothing (or fewer than `best` grasps) was found, and other remarks; empty otherwise.
   std::string message;
 };
@@ -132,7 +174,11 @@ struct SynthesisResult {
 /// (e.g. a user interrupt) propagates out of synthesize.
 using SynthesisProgress = std::function<void(int restart, int iteration, double best)>;
 
-/// Finds up to settings.best locally optimal force-closure grasps (see the file comment).
+/// Finds up to settings.best locally optimal force-closure grasps (see the file comment), best
+/// first by the objective (ICR objectives: region size, ties by exact Q^2, then contacts).
+/// ICR objectives also throw InputError in float arithmetic, for candidates < 1, and for a Q_r
+/// setting that independent_contact_regions refuses (not exactly one of alpha, qr; alpha outside
+/// (0, 1]; qr <= 0; bad uncertainty).
 /// Throws InputError for invalid settings: fingers < 2 (< 7 frictionless) or more than the usable points,
 /// restarts < 1, max_iterations < 0, move_radius < 0, time budget negative or not finite, best < 1,
 /// min_spacing < 0, an `initial` of the wrong size or with an invalid, duplicate or degenerate
