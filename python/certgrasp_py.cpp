@@ -1648,9 +1648,10 @@ PYBIND11_MODULE(_certgrasp, m) {
       "independent_contact_regions",
       [](const cg::GraspObject& object, const std::vector<int>& contacts, const cg::ContactModel& model,
          py::object alpha, py::object qr, const std::string& rule, py::object kappa, py::object theta, py::object dp,
-         const std::string& arith, int threads, py::object progress) {
+         const std::string& arith, int threads, py::object progress, py::object task_wrenches) {
         cg::IcrSettings s{model, contacts, optional_exact(alpha, "alpha"), optional_exact(qr, "qr"),
                           cg::parse_inclusion_rule(rule), {}};
+        if (!task_wrenches.is_none()) s.task = cg::read_task_wrench_file(py::str(task_wrenches));
         s.uncertainty.kappa = to_exact(kappa, "kappa");
         s.uncertainty.theta_degrees = to_exact(theta, "normal-uncertainty");
         s.uncertainty.dp = to_exact(dp, "position-uncertainty");
@@ -1670,8 +1671,10 @@ PYBIND11_MODULE(_certgrasp, m) {
       py::arg("object"), py::arg("contacts"), py::arg("model"), py::kw_only(), py::arg("alpha") = py::none(),
       py::arg("qr") = py::none(), py::arg("rule") = "primitive", py::arg("kappa") = 1, py::arg("theta") = 0,
       py::arg("dp") = 0, py::arg("arith") = "filtered", py::arg("threads") = 0, py::arg("progress") = py::none(),
+      py::arg("task_wrenches") = py::none(),
       "ICRs around the starting grasp `contacts` (paper Algorithm 1, as `certgrasp icr`): exactly one of alpha "
-      "(Q_r = alpha Q_s, 0 < alpha <= 1) or qr (absolute Q_r); rule 'primitive', 'paper' or 'lp'; friction "
+      "(Q_r = alpha Q_s, 0 < alpha <= 1), qr (absolute Q_r) or task_wrenches (a task wrench file, as "
+      "--task-wrenches); rule 'primitive', 'paper' or 'lp'; friction "
       "uncertainty kappa >= 1 (mu_min = mu / kappa, eq. 3); normal uncertainty theta (degrees); position "
       "uncertainty dp (mesh units, eqs. 8-9); arith 'filtered' (default), 'exact' or 'float'; threads growing the "
       "regions side by side (0: all cores, 1: serial; the same regions). progress(stage, done, total) is called "

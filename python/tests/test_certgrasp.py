@@ -629,6 +629,21 @@ class IcrTest(unittest.TestCase):
                 self.assertGreaterEqual(f["lp_threshold"], 0)
                 self.assertGreaterEqual(f["lp_threshold"] ** 2, lp.q_r_squared * a2)
 
+    def test_task_wrenches_match_cli(self):
+        # A small cross-polytope task set (inside the start hull): Python and the CLI agree.
+        model = certgrasp.hard_finger(mu="1/2", edges=8)
+        with tempfile.TemporaryDirectory() as d:
+            task = os.path.join(d, "task.txt")
+            with open(task, "w") as f:
+                for i in range(6):
+                    for s in ("1/100", "-1/100"):
+                        f.write(" ".join(s if k == i else "0" for k in range(6)) + "\n")
+            icr = certgrasp.independent_contact_regions(Box.obj(), GRASP, model, task_wrenches=task)
+            cli = cli_icr("--mu", "1/2", "--task-wrenches", task)
+        self.assertEqual(regions_as_lists(icr.regions), cli["regions"])
+        self.assertEqual(cli["settings"]["task_wrenches"]["kind"], "polytope")
+        self.assertTrue(icr.nominal.certified)
+
     def test_paper_rule_and_float_match_cli(self):
         model = certgrasp.hard_finger(mu="1/2", edges=8)
         icr = certgrasp.independent_contact_regions(Box.obj(), GRASP, model, alpha="1/2", rule="paper")

@@ -199,7 +199,7 @@ void add_result_options(CLI::App& app, ResultOutput& r, const std::string& what)
 void name_option_types(CLI::App& app) {
   static const std::map<std::string, std::string> types = {
       {"mesh", "FILE"}, {"cloud", "FILE"}, {"out", "FILE"}, {"ply", "FILE"}, {"png", "FILE"}, {"pdf", "FILE"}, {"svg", "FILE"},
-      {"dump-wrenches", "FILE"}, {"wrenches", "FILE"}, {"python", "FILE"}, {"result", "FILE"},
+      {"dump-wrenches", "FILE"}, {"wrenches", "FILE"}, {"task-wrenches", "FILE"}, {"python", "FILE"}, {"result", "FILE"},
       {"mu", "NUMBER"}, {"mu-torsion", "NUMBER"}, {"alpha", "NUMBER"}, {"qr", "NUMBER"}, {"kappa", "NUMBER"},
       {"normal-uncertainty", "DEGREES"}, {"position-uncertainty", "NUMBER"}, {"rho", "NUMBER|auto"},
       {"azim", "DEGREES"}, {"elev", "DEGREES"}, {"time-budget", "SECONDS"},

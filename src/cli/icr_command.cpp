@@ -8,6 +8,7 @@
 #include "certgrasp/errors.hpp"
 #include "certgrasp/icr/independent_contact_regions.hpp"
 #include "certgrasp/io/output_path.hpp"
+#include "certgrasp/quality/task_wrench_space.hpp"
 #include "certgrasp/report/json.hpp"
 #include "certgrasp/report/region_ply.hpp"
 #include "certgrasp/synthesis/grasp_search.hpp"
@@ -23,6 +24,7 @@ struct IcrOptions {
   ModelOptions model;
   std::string contacts;
   std::string alpha, qr;
+  std::string task;  ///< --task-wrenches FILE
   std::string kappa = "1", theta = "0", dp = "0";
   std::string rule = "primitive";
   std::string arith = "filtered";
@@ -45,6 +47,7 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
                 parse_inclusion_rule(o.rule), {}};
   if (!o.alpha.empty()) s.alpha = parse_rational(o.alpha, "alpha");
   if (!o.qr.empty()) s.qr = parse_rational(o.qr, "qr");
+  if (!o.task.empty()) s.task = read_task_wrench_file(o.task);
   s.uncertainty.kappa = parse_rational(o.kappa, "kappa");
   s.uncertainty.theta_degrees = parse_rational(o.theta, "normal-uncertainty");
   s.uncertainty.dp = parse_rational(o.dp, "position-uncertainty");
@@ -99,10 +102,11 @@ int run(const IcrOptions& o) {
     for (const char* name : {"--fingers", "--seed", "--restarts", "--time-budget"})
       refuse_if_given(*o.model.app, name, "it sets the synthesis of the starting grasp, which runs only with "
                                           "--contacts auto");
-  if (o.alpha.empty() == o.qr.empty()) throw InputError("icr", "", "give exactly one of --alpha A or --qr Q");
+  if (int(!o.alpha.empty()) + int(!o.qr.empty()) + int(!o.task.empty()) != 1)
+    throw InputError("icr", "", "give exactly one of --alpha A, --qr Q or --task-wrenches FILE");
   if (!o.result.given())
     throw InputError("out", "", "--out RESULT.json (or --json for stdout) is required");
-  check_output_paths({o.model.mesh, o.model.cloud}, {o.result.file(), o.ply});
+  check_output_paths({o.model.mesh, o.model.cloud, o.task}, {o.result.file(), o.ply});
   const Arithmetic arith = parse_arithmetic(o.arith);
   return is_certified(arith) ? run_mode<Exact>(o, arith) : run_mode<Float>(o, arith);
 }
@@ -131,6 +135,8 @@ void register_icr(CLI::App& app, int& result) {
       ->capture_default_str();
   sub->add_option("--alpha", opts->alpha, "Q_r = alpha Q_s, 0 < alpha <= 1");
   sub->add_option("--qr", opts->qr, "absolute required quality Q_r");
+  sub->add_option("--task-wrenches", opts->task,
+                  "required task wrench set (polytope vertices, or 'ellipsoid' then centre and matrix rows) instead of Q_r");
   sub->add_option("--kappa", opts->kappa, "friction uncertainty: mu_min = mu / kappa (eq. 3)")->capture_default_str();
   sub->add_option("--normal-uncertainty", opts->theta, "half-angle theta of the normal cone, degrees (eqs. 12-13)")
       ->capture_default_str();

@@ -14,6 +14,7 @@
 #include "certgrasp/io/output_path.hpp"
 #include "certgrasp/io/wrench_file.hpp"
 #include "certgrasp/quality/grasp_quality.hpp"
+#include "certgrasp/quality/task_wrench_space.hpp"
 #include "cli_common.hpp"
 #include "progress.hpp"
 #include "commands.hpp"
@@ -29,6 +30,7 @@ struct QualityOptions {
   std::string arith = "filtered";
   std::string dump;
   std::string kappa = "1", theta = "0";
+  std::string task;  ///< --task-wrenches FILE
   ResultOutput result;
   bool cross = false;
   bool quiet = false;
@@ -100,7 +102,7 @@ int run(const QualityOptions& o) {
                       "it describes a grasp on an object (--mesh or --cloud); a wrench file is its own contact "
                       "model");
   }
-  check_output_paths({o.model.mesh, o.model.cloud, o.wrenches}, {o.dump, o.result.file()});
+  check_output_paths({o.model.mesh, o.model.cloud, o.wrenches, o.task}, {o.dump, o.result.file()});
   Uncertainty u;
   u.kappa = parse_rational(o.kappa, "kappa");
   u.theta_degrees = parse_rational(o.theta, "normal-uncertainty");
@@ -141,6 +143,46 @@ int run(const QualityOptions& o) {
     out.update(report::wrench_set_quality_json(q));
   }
   if (!o.dump.empty()) write_dump(o.dump, arith, exact_w, float_w);
+  std::string task_line;
+  if (!o.task.empty()) {
+    // T ⊆ CH(W) and the largest scale (docs/design.md section 3.2), on the exact hull of the
+    // wrenches decided (the inner side of a sandwich). Certifies only an inner side or a wrench set.
+    if (!is_certified(arith))
+      throw InputError("task-wrenches", o.task, "needs a certified arithmetic (--arith filtered or exact)");
+    const TaskWrenchSpace task = read_task_wrench_file(o.task);
+    const ConvexHull<Exact> hull = certified_convex_hull(exact_w.wrenches, arith);
+    Json t;
+    t["file"] = o.task;
+    t["kind"] = to_string(task.kind);
+    const bool proves = !g || g->inner.has_value();
+    if (hull.affine_rank < 6) {
+      t["contained"] = nullptr;
+      t["certified"] = false;
+      t["reason"] = "the wrench hull is not full-dimensional (affine rank " + std::to_string(hull.affine_rank) + ")";
+      task_line = "task wrench set: not decided (" + t["reason"].get<std::string>() + ")";
+    } else {
+      const TaskContainment c = task_containment(hull, task);
+      t["contained"] = c.contained;
+      if (!c.contained) t["violated_facet"] = c.violated_facet;
+      t["certified"] = proves && c.contained;
+      t["scale_exists"] = c.scale_exists;
+      t["scale_unbounded"] = c.scale_unbounded;
+      t["scale_exact"] = c.scale_exact;
+      if (c.scale_exists && !c.scale_unbounded) {
+        t["scale"] = to_string(c.scale);
+        t["scale_double"] = to_double(c.scale);
+      }
+      const std::string about = from_mesh ? "the true grasp's wrench space" : "the hull of the given wrenches";
+      task_line = c.contained ? (proves ? "certified: the task wrench set lies inside " + about
+                                        : "the task wrench set lies inside the outer hull (nothing is certified)")
+                              : std::string("the task wrench set is NOT inside the hull computed (facet ") +
+                                    std::to_string(c.violated_facet) + ")" +
+                                    (from_mesh ? "; nothing is certified about the true grasp" : "");
+      if (c.scale_exists && !c.scale_unbounded)
+        task_line += "; largest scale " + std::string(c.scale_exact ? "t = " : "t >= ") + format_double(to_double(c.scale));
+    }
+    out["task"] = t;
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out["seconds"] = seconds;
   if (o.cross) {
@@ -184,6 +226,7 @@ int run(const QualityOptions& o) {
   }
   std::cout << "  " << certifies_sentence(certified, arith, !from_mesh,
                                                 g && g->linearisation == QualityLinearisation::sandwich) << "\n";
+  if (!task_line.empty()) std::cout << "  " << task_line << "\n";
   for (const auto& n : notes) std::cout << "  note: " << n << "\n";
   if (o.cross) {
     const auto& cj = out["cross_check"];
@@ -211,6 +254,8 @@ void register_quality(CLI::App& app, int& result) {
   sub->add_option("--wrenches", opts->wrenches, "wrench file: six numbers per line, '#' comments");
   sub->add_option("--contacts", opts->contacts, "contact point indices i,j,k,... (0-based)");
   sub->add_option("--arith", opts->arith, "arithmetic: filtered (exact answers, double filter in front), exact or float")->capture_default_str();
+  sub->add_option("--task-wrenches", opts->task,
+                  "required task wrench set: does the hull contain it, and its largest scale (vertices, or 'ellipsoid')");
   sub->add_option("--dump-wrenches", opts->dump,
                   "write the primitive wrenches used (exact rationals; the inner ones of a sandwich)");
   sub->add_option("--kappa", opts->kappa, "friction uncertainty: mu_min = mu / kappa (eq. 3)")->capture_default_str();

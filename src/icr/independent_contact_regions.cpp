@@ -86,7 +86,7 @@ RegionSet<T> region_set(const GraspObject& object, const IcrSettings& s, const C
           to_string(rs.start.status) + ", rank " + std::to_string(rs.start.rank) + ")";
     return rs;
   }
-  if (quality_squared_exact(rs.start) < qr_squared) {
+  if (!s.task && quality_squared_exact(rs.start) < qr_squared) {
     for (auto& r : rs.empty_reasons)
       r = "with mu = " + format_double(to_double(model.mu())) + " the starting grasp has quality " +
           format_double(rs.start.quality) + " < Q_r";
@@ -95,6 +95,18 @@ RegionSet<T> region_set(const GraspObject& object, const IcrSettings& s, const C
   t0 = Clock::now();
   rs.zones = search_zones(hull, w, qr_squared, s.rule, Exact(dp / object.rho()), control);
   rs.zones->use_filters = s.arithmetic == Arithmetic::filtered;
+  if (s.task) {
+    use_task_wrench_space(*rs.zones, *s.task);
+    const int k = facet_excluding_task(*rs.zones);
+    if (k >= 0) {
+      for (auto& r : rs.empty_reasons)
+        r = "with mu = " + format_double(to_double(model.mu())) + " the task wrench set is not inside the starting "
+            "grasp's hull (facet " + std::to_string(k) + ")";
+      rs.zones.reset();
+      rs.seconds_zones = since(t0);
+      return rs;
+    }
+  }
   rs.seconds_zones = since(t0);
   t0 = Clock::now();
   const bool keep_start = sgn(dp) == 0;
@@ -125,8 +137,9 @@ RegionSet<T> region_set(const GraspObject& object, const IcrSettings& s, const C
 template <class T>
 IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSettings& s, const RunControl& control) {
   s.uncertainty.validate();
-  if (s.alpha.has_value() == s.qr.has_value())
-    throw InputError("quality", "", "give exactly one of alpha (Q_r = alpha Q_s) or an absolute Q_r");
+  if (int(s.alpha.has_value()) + int(s.qr.has_value()) + int(s.task.has_value()) != 1)
+    throw InputError("quality", "", "give exactly one of alpha (Q_r = alpha Q_s), an absolute Q_r or a task wrench set");
+  if (s.task) s.task->validate();
   if (s.alpha && (sgn(*s.alpha) <= 0 || *s.alpha > 1))
     throw InputError("alpha", to_string(*s.alpha), "must be in (0, 1]");
   if (s.qr && sgn(*s.qr) <= 0) throw InputError("qr", to_string(*s.qr), "must be > 0");
@@ -144,7 +157,9 @@ IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSet
                         ", affine rank " + std::to_string(out.start.rank));
   out.qs_squared = quality_squared_exact(out.start);
   out.qs = out.start.quality;
-  if (s.alpha) {
+  if (s.task) {
+    out.qr_squared = 0;  // not used: the zones follow h_T (section 4.3)
+  } else if (s.alpha) {
     if constexpr (is_exact_v<T>) {
       out.qr_squared = *s.alpha * *s.alpha * out.qs_squared;
     } else {
@@ -176,6 +191,8 @@ IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSet
   out.nominal = region_set<T>(object, s, s.model, "nominal", nominal_reason, out.qr_squared, Exact(0),
                               out.filter, control, std::move(nominal_hull));
   out.nominal.seconds_hull += nominal_hull_seconds;
+  if (s.task && !out.nominal.zones)
+    throw InputError("task-wrenches", "", out.nominal.empty_reasons.front());
   if (!u.any()) return out;
 
   // Minimal (certified) regions: mu_min together with dp.

@@ -153,7 +153,7 @@ std::vector<int> grow_region(const GraspObject& object, const ContactModel& mode
   std::optional<IntervalZones> filter;
   std::vector<Wrench<Interval>> wrenches;  // the filter's enclosures of one point, reused
   if constexpr (is_exact_v<T>) {
-    if (!zones.robust() && zones.use_filters) filter.emplace(object, model, zones, contact);
+    if (!zones.robust() && zones.use_filters && !zones.task) filter.emplace(object, model, zones, contact);
   }
   auto passes = [&](int s) {
     if constexpr (is_exact_v<T>) {

@@ -121,7 +121,7 @@ bool in_zone_halfspace(const SearchZones<T>& z, int facet, const Wrench<T>& x, Z
   const ZoneFacet<T>& f = z.facets[facet];
   if (counters) ++counters->tests;
   if constexpr (is_exact_v<T>) {
-    if (!z.robust() && z.use_filters) {
+    if (!z.robust() && z.use_filters && !z.task) {
       const std::array<double, 6> xd = to_filter(x);
       if (finite_filter_input(xd)) {
         const int decided = filter_zone_test(f, xd);
@@ -130,7 +130,7 @@ bool in_zone_halfspace(const SearchZones<T>& z, int facet, const Wrench<T>& x, Z
       if (counters) ++counters->exact_fallbacks;
     }
   }
-  const T A = dot6(f.normal, x);
+  const T A = dot6(f.normal, x) - f.shift;
   if constexpr (is_exact_v<T>) {
     if (sgn(A) <= 0) return false;
     if (!z.robust()) return A * A > f.threshold;
@@ -229,6 +229,45 @@ bool passes_rule(const SearchZones<T>& z, int contact, const std::vector<Wrench<
   return true;
 }
 
+template <class T>
+void use_task_wrench_space(SearchZones<T>& z, const TaskWrenchSpace& task) {
+  z.task = true;
+  z.use_filters = false;
+  for (ZoneFacet<T>& f : z.facets) {
+    if constexpr (is_exact_v<T>) {
+      const TaskThreshold h = task_threshold(task, f.normal);
+      f.shift = h.shift;
+      f.threshold = h.root_argument;
+      f.filter_usable = false;
+      f.lp_threshold = h.shift + internal::sqrt_upper_bound(h.root_argument);
+    } else {
+      Wrench<Exact> a;
+      for (int i = 0; i < 6; ++i) a[i] = exact_from_double(f.normal[i]);
+      const TaskThreshold h = task_threshold(task, a);
+      f.threshold = to_double(h.shift) + std::sqrt(to_double(h.root_argument));
+      f.lp_threshold = f.threshold;
+    }
+  }
+}
+
+template <class T>
+int facet_excluding_task(const SearchZones<T>& z) {
+  for (std::size_t k = 0; k < z.facets.size(); ++k) {
+    const ZoneFacet<T>& f = z.facets[k];
+    if constexpr (is_exact_v<T>) {
+      const Exact d = f.offset - f.shift;  // h_T(a) <= b <=> d >= 0 and d^2 >= Y (P3.5)
+      if (sgn(d) < 0 || d * d < f.threshold) return static_cast<int>(k);
+    } else {
+      if (f.threshold > f.offset) return static_cast<int>(k);
+    }
+  }
+  return -1;
+}
+
+template void use_task_wrench_space<Exact>(SearchZones<Exact>&, const TaskWrenchSpace&);
+template void use_task_wrench_space<Float>(SearchZones<Float>&, const TaskWrenchSpace&);
+template int facet_excluding_task<Exact>(const SearchZones<Exact>&);
+template int facet_excluding_task<Float>(const SearchZones<Float>&);
 template SearchZones<Exact> search_zones<Exact>(const ConvexHull<Exact>&, const WrenchSet<Exact>&,
                                                 const Exact&, InclusionRule, const Exact&, const RunControl&);
 template SearchZones<Float> search_zones<Float>(const ConvexHull<Float>&, const WrenchSet<Float>&,

@@ -161,6 +161,11 @@ Json search_zones_json(const SearchZones<T>& z) {
       Json facet{{"normal", normal}, {"offset", number_string(f.offset)}};
       // lp: the LP's right-hand side, an upper bound of Q_r |a| (docs/design.md P4.8).
       if (z.rule == InclusionRule::lp) facet["lp_threshold"] = number_string(f.lp_threshold);
+      // Task wrench space: the test a.x - task_shift > sqrt(task_root_argument) (section 4.3).
+      if (z.task) {
+        facet["task_shift"] = number_string(f.shift);
+        facet["task_root_argument"] = number_string(f.threshold);
+      }
       facets.push_back(std::move(facet));
     }
     c["facets"] = facets;
@@ -208,6 +213,14 @@ Json icr_settings_json(const IcrSettings& s) {
   j["rule"] = to_string(s.rule);
   if (s.alpha) j["alpha"] = to_string(*s.alpha);
   if (s.qr) j["qr"] = to_string(*s.qr);
+  if (s.task) {
+    Json t;
+    t["kind"] = to_string(s.task->kind);
+    if (s.task->kind == TaskKind::polytope) {
+      t["vertices"] = s.task->vertices.size();
+    }
+    j["task_wrenches"] = t;
+  }
   j["kappa"] = to_string(s.uncertainty.kappa);
   j["normal_uncertainty_degrees"] = to_string(s.uncertainty.theta_degrees);
   j["position_uncertainty"] = to_string(s.uncertainty.dp);

@@ -475,6 +475,80 @@ TEST_F(IcrCli, LpRuleRecheckBoxSfl) {
   EXPECT_GT(rc.neighbours, 0);
 }
 
+TEST_F(IcrCli, TaskEllipsoidRecheckBoxHard) {
+  // --task-wrenches with an ellipsoid: each facet's task_shift = a.c and task_root_argument =
+  // a^T M a, recomputed here from the file's c and M; every region point has a wrench in each of
+  // its primitive zones (a.x - shift > 0 and (a.x - shift)^2 > a^T M a, decided here), every
+  // neighbour outside fails that. Both --alpha and --task-wrenches: refused.
+  const std::string mesh = data_file("box.off");
+  const ContactModel m = ContactModel::hard(rat(1, 2), 4);
+  const Exact r2 = rat(1, 40000);  // M = r^2 I, r = 1/200, centre (1/1000, 0, ..)
+  std::string text = "ellipsoid\n1/1000 0 0 0 0 0\n";
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 6; ++j) text += (j ? " " : "") + std::string(i == j ? "1/40000" : "0");
+    text += "\n";
+  }
+  const std::string task = write("task.txt", text);
+  ASSERT_EQ(icr("--mesh '" + mesh + "' --contacts " + kBoxStart + " --model hard --mu 1/2 --edges 4 --task-wrenches '" +
+                task + "' --out '" + path("t.json") + "' --quiet"),
+            0)
+      << err_;
+  const Json j = read_json("t.json");
+  EXPECT_EQ(j.at("settings").at("task_wrenches").at("kind"), "ellipsoid");
+  EXPECT_EQ(j.at("certified"), true);
+  const GraspObject object = object_from(mesh, j);
+  const auto nb = face_neighbours(read_mesh(mesh));
+  const auto regions = j.at("regions").get<std::vector<std::vector<int>>>();
+  const std::vector<int> contacts = j.at("contacts").get<std::vector<int>>();
+  int checked = 0;
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    const Json& zj = j.at("zones")[i];
+    std::vector<std::array<Exact, 6>> normals;
+    std::vector<Exact> shift, root;
+    for (const auto& f : zj.at("facets")) {
+      std::array<Exact, 6> a;
+      for (int k = 0; k < 6; ++k) a[k] = q(f.at("normal")[k]);
+      EXPECT_EQ(q(f.at("task_shift")), a[0] / 1000);
+      EXPECT_EQ(q(f.at("task_root_argument")), r2 * dot_exact(a, a));
+      normals.push_back(a);
+      shift.push_back(a[0] / 1000);
+      root.push_back(r2 * dot_exact(a, a));
+    }
+    const auto zones = zj.at("primitive_zones").get<std::vector<std::vector<int>>>();
+    auto passes = [&](int p) {
+      const auto pw = point_wrenches<Exact>(object, m, p);
+      for (const auto& zone : zones) {
+        bool served = false;
+        for (const auto& x : pw) {
+          bool all = true;
+          for (int k : zone) {
+            const Exact d = dot_exact(normals[k], x) - shift[k];
+            all = all && sgn(d) > 0 && d * d > root[k];
+          }
+          served = served || all;
+        }
+        if (!served) return false;
+      }
+      return true;
+    };
+    const std::set<int> in(regions[i].begin(), regions[i].end());
+    for (int p : regions[i]) {
+      if (p == contacts[i]) continue;
+      EXPECT_TRUE(passes(p)) << "region point " << p;
+      ++checked;
+      for (int s : nb[p])
+        if (!in.count(s) && !is_zero(object.contact<Exact>(s).normal)) {
+          EXPECT_FALSE(passes(s)) << "neighbour " << s;
+        }
+    }
+  }
+  EXPECT_GT(checked, 0);
+  EXPECT_NE(icr("--mesh '" + mesh + "' --contacts " + kBoxStart + " --mu 1/2 --alpha 1/2 --task-wrenches '" + task +
+                "' --out '" + path("u.json") + "' --quiet"),
+            0);
+  EXPECT_NE(err_.find("--task-wrenches"), std::string::npos) << err_;
+}
+
 // The review's case: outer regions were written as certified. Every certified field of
 // RESULT.json and the notes must now say they are not.
 TEST_F(IcrCli, OuterLinearisationRegionsAreNotCertified) {

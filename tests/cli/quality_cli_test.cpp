@@ -423,6 +423,39 @@ TEST_F(QualityCli, DumpWrenchesSatisfyTheContract) {
 
 // ------------------------------------------------------------------ bad input
 
+TEST_F(QualityCli, TaskWrenchesOnTheCrossPolytope) {
+  // CH(+-e_i): facets s.x <= 1. The box [-r, r]^6 has h(s) = 6r, the ball of radius r (M = r^2 I)
+  // h(s) = r sqrt(6): closed forms of containment and of the largest scale.
+  const std::string w = wrench_file("cp.txt", cross_polytope());
+  std::vector<Wrench<Exact>> box;
+  for (int m = 0; m < 64; ++m) {
+    Wrench<Exact> v;
+    for (int i = 0; i < 6; ++i) v[i] = (m >> i & 1) ? rat(1, 8) : rat(-1, 8);
+    box.push_back(v);
+  }
+  const Json jb = run_json({"quality", "--wrenches", w, "--task-wrenches", wrench_file("box.txt", box)});
+  ASSERT_TRUE(jb.contains("task"));
+  EXPECT_EQ(jb["task"]["kind"], "polytope");
+  EXPECT_EQ(jb["task"]["contained"], true);
+  EXPECT_EQ(jb["task"]["certified"], true);
+  EXPECT_EQ(jb["task"]["scale"], "4/3");
+  EXPECT_EQ(jb["task"]["scale_exact"], true);
+  const std::string ball = write("ball.txt", "ellipsoid\n0 0 0 0 0 0\n1/4 0 0 0 0 0\n0 1/4 0 0 0 0\n0 0 1/4 0 0 0\n"
+                                             "0 0 0 1/4 0 0\n0 0 0 0 1/4 0\n0 0 0 0 0 1/4\n");
+  const Json je = run_json({"quality", "--wrenches", w, "--task-wrenches", ball});
+  EXPECT_EQ(je["task"]["kind"], "ellipsoid");
+  EXPECT_EQ(je["task"]["contained"], false) << "r = 1/2: 6 r^2 = 3/2 > 1";
+  EXPECT_EQ(je["task"]["certified"], false);
+  EXPECT_EQ(je["task"]["scale_exact"], false);
+  const Exact t(je["task"]["scale"].get<std::string>());
+  EXPECT_LE(6 * t * t / 4, 1) << "t_low (1/2) sqrt(6) <= 1";
+  EXPECT_GT(6 * t * t / 4 * (1 + Exact(1, mpz_class(1) << 40)), 1) << "t_low tight";
+  expect_error({"quality", "--wrenches", w, "--task-wrenches", write("bad.txt", "ellipsoid\n0 0 0 0 0 0\n")}, 2, "7 rows");
+  expect_error({"quality", "--wrenches", w, "--task-wrenches", path("none.txt")}, 2, "none.txt");
+  expect_error({"quality", "--wrenches", w, "--arith", "float", "--task-wrenches", wrench_file("b2.txt", box)}, 2,
+               "certified arithmetic");
+}
+
 TEST_F(QualityCli, BadWrenchFiles) {
   expect_error({"quality", "--wrenches", path("missing.txt")}, 2, "missing.txt");
   expect_error({"quality", "--wrenches", write("num.txt", "1 0 0 0 0 0\n1 2 x 4 5 6\n")}, 2, ":2");

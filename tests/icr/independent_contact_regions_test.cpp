@@ -25,6 +25,7 @@
 
 #include "certgrasp/contact/primitive_wrenches.hpp"
 #include "certgrasp/errors.hpp"
+#include "certgrasp/quality/task_wrench_space.hpp"
 #include "icr/icr_test_support.hpp"
 #include "oracle/cdd_hull.hpp"
 
@@ -351,6 +352,138 @@ TEST(IcrCertification, LpRulePositionUncertaintyBoxHard) {
 }
 TEST(IcrCertification, LpRulePositionUncertaintyFandiskHard) {
   lp_case("fandisk hard dp=1/200", fandisk(), hard4(), start_of(fandisk()), rat(1, 3), 2, 117, rat(1, 200));
+}
+
+// ---- task wrench spaces (P4.9): T inside the hull of every grasp from the regions ----------------
+
+/// Whether T lies in the hull of the grasp's wrenches, decided on cddlib's hull with code written
+/// here: every vertex below every facet (polytope), or b - a.c >= 0 and (b - a.c)^2 >= a^T M a.
+bool task_inside_oracle(const oracle::CddHull& h, const TaskWrenchSpace& t) {
+  if (h.affine_rank != 6) return false;
+  for (const auto& f : h.facets) {
+    if (t.kind == TaskKind::polytope) {
+      for (const auto& v : t.vertices)
+        if (dot_exact(f.normal, v) > f.offset) return false;
+    } else {
+      const Exact d = f.offset - dot_exact(f.normal, t.centre);
+      Exact q = 0;
+      for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j) q += f.normal[i] * t.matrix[i][j] * f.normal[j];
+      if (sgn(d) < 0 || d * d < q) return false;
+    }
+  }
+  return true;
+}
+
+/// T scaled by s >= 0 (vertices, or centre s c and matrix s^2 M).
+TaskWrenchSpace scaled_task(TaskWrenchSpace t, const Exact& s) {
+  for (auto& v : t.vertices)
+    for (auto& x : v) x *= s;
+  for (auto& x : t.centre) x *= s;
+  for (auto& r : t.matrix)
+    for (auto& x : r) x *= s * s;
+  return t;
+}
+
+/// Regions for T = `shape` scaled to half its largest scale in the start hull; random grasps,
+/// boundary members and the farthest members, T inside each grasp's hull by cddlib.
+void task_case(const std::string& name, const GraspObject& object, const ContactModel& model,
+               const std::vector<int>& start, const TaskWrenchSpace& shape, InclusionRule rule, int grasps,
+               unsigned seed) {
+  ASSERT_EQ(start.size(), 4u);
+  const WrenchSet<Exact> w = primitive_wrenches(object.contacts<Exact>(start), model, object.torque_frame<Exact>());
+  const TaskContainment c = task_containment(convex_hull(w.wrenches), shape);
+  ASSERT_TRUE(c.scale_exists && !c.scale_unbounded) << name;
+  const TaskWrenchSpace t = scaled_task(shape, c.scale / 2);
+  ASSERT_TRUE(task_inside_oracle(oracle::cdd_convex_hull(w.wrenches), t)) << name << ": T not in the start hull";
+  IcrSettings s{.model = model, .contacts = start, .rule = rule};
+  s.task = t;
+  const IcrResult<Exact> r = independent_contact_regions<Exact>(object, s);
+  ASSERT_TRUE(r.nominal.certified);
+  std::mt19937 rng(seed);
+  auto gs = draw_grasps(object, r.nominal.regions, grasps, rng);
+  std::vector<int> far;
+  for (const auto& reg : r.nominal.regions) far.push_back(farthest_member(object, reg));
+  if (std::set<int>(far.begin(), far.end()).size() == far.size()) gs.push_back(far);
+  const TorqueFrame<Exact> frame = object.torque_frame<Exact>();
+  for (const auto& g : gs) {
+    const WrenchSet<Exact> wg = primitive_wrenches(object.contacts<Exact>(g), model, frame);
+    EXPECT_TRUE(task_inside_oracle(oracle::cdd_convex_hull(wg.wrenches), t)) << name << ": T leaves a grasp's hull";
+  }
+  report(name + " task " + to_string(t.kind) + " " + to_string(rule),
+         sizes_string(r.nominal.regions) + ", " + std::to_string(gs.size()) + " grasps hold T");
+}
+
+TaskWrenchSpace task_polytope() {
+  // An asymmetric polytope around a point off the origin: +-e_i and a longer push along e_3.
+  TaskWrenchSpace t;
+  for (int i = 0; i < 6; ++i)
+    for (int sgn_i : {1, -1}) {
+      Wrench<Exact> v;
+      for (auto& x : v) x = 0;
+      v[i] = sgn_i;
+      v[0] += rat(1, 5);
+      t.vertices.push_back(v);
+    }
+  Wrench<Exact> push;
+  for (auto& x : push) x = 0;
+  push[2] = 3;
+  t.vertices.push_back(push);
+  return t;
+}
+
+TaskWrenchSpace task_ellipsoid() {
+  TaskWrenchSpace t;
+  t.kind = TaskKind::ellipsoid;
+  for (int i = 0; i < 6; ++i) {
+    t.centre[i] = i == 1 ? rat(1, 4) : Exact(0);
+    for (int j = 0; j < 6; ++j) t.matrix[i][j] = i == j ? (i < 3 ? Exact(1) : rat(1, 4)) : i + j == 5 ? rat(1, 10) : Exact(0);
+  }
+  t.validate();
+  return t;
+}
+
+TEST(IcrCertification, TaskPolytopeBoxHardAndFandisk) {
+  task_case("box hard", box(), hard4(), kBoxStart, task_polytope(), InclusionRule::primitive, 4, 131);
+  task_case("fandisk hard", fandisk(), hard4(), start_of(fandisk()), task_polytope(), InclusionRule::primitive, 3, 132);
+  task_case("box sfl lp", box(), sfl4(), kBoxStart, task_polytope(), InclusionRule::lp, 3, 133);
+}
+
+TEST(IcrCertification, TaskEllipsoidBoxSflAndFandisk) {
+  task_case("box sfl", box(), sfl4(), kBoxStart, task_ellipsoid(), InclusionRule::primitive, 3, 141);
+  task_case("fandisk hard", fandisk(), hard4(), start_of(fandisk()), task_ellipsoid(), InclusionRule::primitive, 3, 142);
+}
+
+TEST(IcrCertification, TaskInsideTheBallGivesLargerRegions) {
+  // T = CH(+-r e_i) lies in the ball B(0, r), so h_T(a) = r max|a_i| <= r |a| and every zone of T
+  // contains the zone of Q_r = r: the regions contain the Q_r regions.
+  const ContactModel m = hard4();
+  const Exact qs2 = exact_closure(box(), m, kBoxStart).quality_squared;
+  const Exact r = sqrt_lower(qs2 / 4, 40);
+  TaskWrenchSpace t;
+  for (int i = 0; i < 6; ++i)
+    for (int sg : {1, -1}) {
+      Wrench<Exact> v;
+      for (auto& x : v) x = 0;
+      v[i] = sg * r;
+      t.vertices.push_back(v);
+    }
+  IcrSettings sq{.model = m, .contacts = kBoxStart, .qr = r};
+  IcrSettings st{.model = m, .contacts = kBoxStart};
+  st.task = t;
+  const auto ball = independent_contact_regions<Exact>(box(), sq);
+  const auto task = independent_contact_regions<Exact>(box(), st);
+  for (std::size_t i = 0; i < kBoxStart.size(); ++i)
+    EXPECT_TRUE(subset(ball.nominal.regions[i], task.nominal.regions[i])) << "region " << i;
+  report("box hard cross-polytope task vs ball", sizes_string(task.nominal.regions) + " vs " + sizes_string(ball.nominal.regions));
+}
+
+TEST(IcrSettingsErrors, TaskWrenchSpaceErrors) {
+  IcrSettings s{.model = hard4(), .contacts = kBoxStart, .alpha = rat(1, 2)};
+  s.task = task_polytope();
+  EXPECT_THROW(independent_contact_regions<Exact>(box(), s), InputError) << "alpha and a task set together";
+  s.alpha.reset();
+  EXPECT_THROW(independent_contact_regions<Exact>(box(), s), InputError) << "a task set larger than the start hull";
 }
 
 // ---- paper regions larger than the start: six hard contacts with little friction ---------------

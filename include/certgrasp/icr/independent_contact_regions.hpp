@@ -28,6 +28,9 @@ struct IcrSettings {
   Arithmetic arithmetic = Arithmetic::filtered;
   /// Threads growing the n regions side by side: 0 = the hardware's, 1 = serial. Same result.
   int threads = 0;
+  /// Instead of alpha or qr: a required task wrench set T (docs/design.md section 4.3); regions
+  /// then certify T ⊆ CH(W') for every grasp from them.
+  std::optional<TaskWrenchSpace> task;
 };
 
 /// One family of regions (nominal, minimal or maximal) with everything needed to re-check it.
@@ -70,8 +73,8 @@ struct IcrResult {
   const RegionSet<T>& certified() const { return minimal ? *minimal : nominal; }
 };
 
-/// Runs Algorithm 1. Throws InputError for bad settings (alpha outside (0, 1], Q_r <= 0,
-/// Q_r > Q_s, kappa < 1, theta < 0, dp < 0, threads < 0) and GeometryError when the starting
+/// Runs Algorithm 1. Throws InputError for bad settings (not exactly one of alpha, qr and task;
+/// alpha outside (0, 1], Q_r <= 0, Q_r > Q_s, a task set not inside the start hull, kappa < 1, theta < 0, dp < 0, threads < 0) and GeometryError when the starting
 /// grasp is not force closure (the message gives its status and rank), and Cancelled when the
 /// token of `control` asks (run_control.hpp: the hulls, the zones and the growth of every region
 /// poll it; the regions report their progress as stages "nominal region 1", "minimal region 2", ...).

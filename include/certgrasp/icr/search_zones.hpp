@@ -16,6 +16,7 @@
 
 #include "certgrasp/enum_names.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
+#include "certgrasp/quality/task_wrench_space.hpp"
 #include "certgrasp/run_control.hpp"
 #include "certgrasp/wrench.hpp"
 
@@ -51,6 +52,8 @@ struct ZoneFacet {
   T offset;           ///< b
   T threshold;        ///< exact: Q_r^2 |a|^2; float: Q_r |a|
   T torque_norm_sq;   ///< |a_tau|^2
+  /// Task wrench space (P4.9): the test is a.x - shift > sqrt(threshold); 0 otherwise.
+  T shift = T(0);
   /// Rule lp only: exact, a rational upper bound t >= Q_r |a| (t^2 >= Q_r^2 |a|^2, P4.8); float, Q_r |a|.
   T lp_threshold = T(0);
   /// Exact mode only, a semi-static filter in front of the exact test: a scaled by a power of
@@ -73,6 +76,8 @@ struct SearchZones {
   /// Exact mode only: the double and interval filters answer first (Arithmetic::filtered);
   /// false decides every zone test in rationals (Arithmetic::exact). The same regions.
   bool use_filters = false;
+  /// Zones of a task wrench space T (h_T(a) instead of Q_r |a|): decided in rationals only.
+  bool task = false;
 };
 
 /// Builds the zones from the hull of the starting grasp's wrenches `w`.
@@ -81,6 +86,16 @@ struct SearchZones {
 template <class T>
 SearchZones<T> search_zones(const ConvexHull<T>& hull, const WrenchSet<T>& w, const Exact& qr_squared,
                             InclusionRule rule, const Exact& dp_over_rho = Exact(0), const RunControl& control = {});
+
+/// Replaces the thresholds Q_r |a| by the support function h_T(a) of a task wrench space
+/// (docs/design.md section 4.3): exact, shift and threshold as in task_threshold, lp thresholds
+/// shift + an upper bound of the root; float, threshold = h_T(a) in double.
+template <class T>
+void use_task_wrench_space(SearchZones<T>& z, const TaskWrenchSpace& task);
+
+/// The first facet k with h_T(a_k) > b_k (T not inside the start hull), -1 when T ⊆ CH(W).
+template <class T>
+int facet_excluding_task(const SearchZones<T>& z);
 
 /// Counts of zone tests (exact mode: how many the double filter could not decide).
 struct ZoneTestCounters {
