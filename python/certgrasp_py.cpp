@@ -41,6 +41,7 @@
 #include "certgrasp/errors.hpp"
 #include "certgrasp/grasp_object.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
+#include "certgrasp/quality/task_wrench_space.hpp"
 #include "certgrasp/icr/independent_contact_regions.hpp"
 #include "certgrasp/io/atomic_file.hpp"
 #include "certgrasp/io/output_path.hpp"
@@ -1370,6 +1371,39 @@ PYBIND11_MODULE(_certgrasp, m) {
       py::arg("wrenches"), py::arg("arith") = "filtered",
       "Status and quality of a wrench set: Wrenches, a k x 6 array (each double exactly) or rows of numbers "
       "(str such as '1/3', int, Fraction, float).");
+
+  m.def(
+      "task_containment",
+      [](py::object wrenches, const std::string& task_wrenches, const std::string& arith) {
+        const cg::Arithmetic a = cg::parse_arithmetic(arith);
+        if (!cg::is_certified(a))
+          throw cg::InputError("task-wrenches", task_wrenches, "needs a certified arithmetic (filtered or exact)");
+        const cg::TaskWrenchSpace t = cg::read_task_wrench_file(task_wrenches);
+        const cg::WrenchSet<Exact> w = py::isinstance<Wrenches>(wrenches) && wrenches.cast<const Wrenches&>().arith != cg::Arithmetic::floating
+                                           ? wrenches.cast<const Wrenches&>().exact
+                                           : to_exact_wrenches(wrenches);
+        const cg::ConvexHull<Exact> hull = cg::certified_convex_hull(w.wrenches, a);
+        py::dict d;
+        d["kind"] = cg::to_string(t.kind);
+        if (hull.affine_rank < 6) {
+          d["contained"] = py::none();
+          d["reason"] = "the wrench hull is not full-dimensional (affine rank " + std::to_string(hull.affine_rank) + ")";
+          return d;
+        }
+        const cg::TaskContainment c = cg::task_containment(hull, t);
+        d["contained"] = c.contained;
+        d["violated_facet"] = c.violated_facet;
+        d["scale_exists"] = c.scale_exists;
+        d["scale_unbounded"] = c.scale_unbounded;
+        d["scale_exact"] = c.scale_exact;
+        d["scale"] = c.scale_exists && !c.scale_unbounded ? fraction(c.scale) : py::none();
+        return d;
+      },
+      py::arg("wrenches"), py::arg("task_wrenches"), py::arg("arith") = "filtered",
+      "Whether the task wrench set in the file `task_wrenches` (format of --task-wrenches) lies in CH(W), decided "
+      "exactly, and the largest scale t with t T inside (exact for a polytope, a certified lower bound for an "
+      "ellipsoid), as `certgrasp quality --task-wrenches`: a dict. W: Wrenches (e.g. grasp_wrenches of an inner "
+      "model) or a k x 6 array / rows of numbers.");
 
   py::class_<QualityBatch>(m, "QualityBatch",
                            "The answers of grasp_quality_batch / wrench_quality_batch, one row per grasp, as numpy arrays.")

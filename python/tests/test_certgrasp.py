@@ -644,6 +644,30 @@ class IcrTest(unittest.TestCase):
         self.assertEqual(cli["settings"]["task_wrenches"]["kind"], "polytope")
         self.assertTrue(icr.nominal.certified)
 
+    def test_task_containment_matches_the_closed_form_and_cli(self):
+        # CH(+-e_i) holds the box [-1/8, 1/8]^6 with largest scale 1 / (6/8) = 4/3.
+        cross = [[(1 if k == i else 0) * s for k in range(6)] for i in range(6) for s in (1, -1)]
+        with tempfile.TemporaryDirectory() as d:
+            task = os.path.join(d, "box.txt")
+            wf = os.path.join(d, "cross.txt")
+            with open(task, "w") as f:
+                for m in range(64):
+                    f.write(" ".join("1/8" if m >> i & 1 else "-1/8" for i in range(6)) + "\n")
+            with open(wf, "w") as f:
+                for row in cross:
+                    f.write(" ".join(map(str, row)) + "\n")
+            t = certgrasp.task_containment(cross, task)
+            out = os.path.join(d, "q.json")
+            run_cli("quality", "--wrenches", wf, "--task-wrenches", task, "--out", out)
+            with open(out) as f:
+                cli = json.load(f)["task"]
+        self.assertTrue(t["contained"])
+        self.assertEqual(t["scale"], Fraction(4, 3))
+        self.assertEqual(cli["contained"], t["contained"])
+        self.assertEqual(Fraction(cli["scale"]), t["scale"])
+        with self.assertRaises(ValueError):
+            certgrasp.task_containment(cross, task, arith="float")
+
     def test_paper_rule_and_float_match_cli(self):
         model = certgrasp.hard_finger(mu="1/2", edges=8)
         icr = certgrasp.independent_contact_regions(Box.obj(), GRASP, model, alpha="1/2", rule="paper")
