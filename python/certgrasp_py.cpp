@@ -41,6 +41,7 @@
 #include "certgrasp/errors.hpp"
 #include "certgrasp/grasp_object.hpp"
 #include "certgrasp/hull/convex_hull.hpp"
+#include "certgrasp/quality/task_wrench_space.hpp"
 #include "certgrasp/icr/independent_contact_regions.hpp"
 #include "certgrasp/io/atomic_file.hpp"
 #include "certgrasp/io/output_path.hpp"
@@ -1392,6 +1393,39 @@ PYBIND11_MODULE(_certgrasp, m) {
       "Status and quality of a wrench set: Wrenches, a k x 6 array (each double exactly) or rows of numbers "
       "(str such as '1/3', int, Fraction, float).");
 
+  m.def(
+      "task_containment",
+      [](py::object wrenches, const std::string& task_wrenches, const std::string& arith) {
+        const cg::Arithmetic a = cg::parse_arithmetic(arith);
+        if (!cg::is_certified(a))
+          throw cg::InputError("task-wrenches", task_wrenches, "needs a certified arithmetic (filtered or exact)");
+        const cg::TaskWrenchSpace t = cg::read_task_wrench_file(task_wrenches);
+        const cg::WrenchSet<Exact> w = py::isinstance<Wrenches>(wrenches) && wrenches.cast<const Wrenches&>().arith != cg::Arithmetic::floating
+                                           ? wrenches.cast<const Wrenches&>().exact
+                                           : to_exact_wrenches(wrenches);
+        const cg::ConvexHull<Exact> hull = cg::certified_convex_hull(w.wrenches, a);
+        py::dict d;
+        d["kind"] = cg::to_string(t.kind);
+        if (hull.affine_rank < 6) {
+          d["contained"] = py::none();
+          d["reason"] = "the wrench hull is not full-dimensional (affine rank " + std::to_string(hull.affine_rank) + ")";
+          return d;
+        }
+        const cg::TaskContainment c = cg::task_containment(hull, t);
+        d["contained"] = c.contained;
+        d["violated_facet"] = c.violated_facet;
+        d["scale_exists"] = c.scale_exists;
+        d["scale_unbounded"] = c.scale_unbounded;
+        d["scale_exact"] = c.scale_exact;
+        d["scale"] = c.scale_exists && !c.scale_unbounded ? fraction(c.scale) : py::none();
+        return d;
+      },
+      py::arg("wrenches"), py::arg("task_wrenches"), py::arg("arith") = "filtered",
+      "Whether the task wrench set in the file `task_wrenches` (format of --task-wrenches) lies in CH(W), decided "
+      "exactly, and the largest scale t with t T inside (exact for a polytope, a certified lower bound for an "
+      "ellipsoid), as `certgrasp quality --task-wrenches`: a dict. W: Wrenches (e.g. grasp_wrenches of an inner "
+      "model) or a k x 6 array / rows of numbers.");
+
   py::class_<QualityBatch>(m, "QualityBatch",
                            "The answers of grasp_quality_batch / wrench_quality_batch, one row per grasp, as numpy arrays.")
       .def("__len__", [](const QualityBatch& b) { return b.rows.size(); })
@@ -1669,9 +1703,10 @@ PYBIND11_MODULE(_certgrasp, m) {
       "independent_contact_regions",
       [](const cg::GraspObject& object, const std::vector<int>& contacts, const cg::ContactModel& model,
          py::object alpha, py::object qr, const std::string& rule, py::object kappa, py::object theta, py::object dp,
-         const std::string& arith, int threads, py::object progress) {
+         const std::string& arith, int threads, py::object progress, py::object task_wrenches) {
         cg::IcrSettings s{model, contacts, optional_exact(alpha, "alpha"), optional_exact(qr, "qr"),
                           cg::parse_inclusion_rule(rule), {}};
+        if (!task_wrenches.is_none()) s.task = cg::read_task_wrench_file(py::str(task_wrenches));
         s.uncertainty.kappa = to_exact(kappa, "kappa");
         s.uncertainty.theta_degrees = to_exact(theta, "normal-uncertainty");
         s.uncertainty.dp = to_exact(dp, "position-uncertainty");
@@ -1691,8 +1726,10 @@ PYBIND11_MODULE(_certgrasp, m) {
       py::arg("object"), py::arg("contacts"), py::arg("model"), py::kw_only(), py::arg("alpha") = py::none(),
       py::arg("qr") = py::none(), py::arg("rule") = "primitive", py::arg("kappa") = 1, py::arg("theta") = 0,
       py::arg("dp") = 0, py::arg("arith") = "filtered", py::arg("threads") = 0, py::arg("progress") = py::none(),
+      py::arg("task_wrenches") = py::none(),
       "ICRs around the starting grasp `contacts` (paper Algorithm 1, as `certgrasp icr`): exactly one of alpha "
-      "(Q_r = alpha Q_s, 0 < alpha <= 1) or qr (absolute Q_r); rule 'primitive', 'paper' or 'lp'; friction "
+      "(Q_r = alpha Q_s, 0 < alpha <= 1), qr (absolute Q_r) or task_wrenches (a task wrench file, as "
+      "--task-wrenches); rule 'primitive', 'paper' or 'lp'; friction "
       "uncertainty kappa >= 1 (mu_min = mu / kappa, eq. 3); normal uncertainty theta (degrees); position "
       "uncertainty dp (mesh units, eqs. 8-9); arith 'filtered' (default), 'exact' or 'float'; threads growing the "
       "regions side by side (0: all cores, 1: serial; the same regions). progress(stage, done, total) is called "

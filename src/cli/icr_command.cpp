@@ -8,6 +8,7 @@
 #include "certgrasp/errors.hpp"
 #include "certgrasp/icr/independent_contact_regions.hpp"
 #include "certgrasp/io/output_path.hpp"
+#include "certgrasp/quality/task_wrench_space.hpp"
 #include "certgrasp/report/json.hpp"
 #include "certgrasp/report/region_ply.hpp"
 #include "certgrasp/synthesis/grasp_search.hpp"
@@ -23,6 +24,7 @@ struct IcrOptions {
   ModelOptions model;
   std::string contacts;
   std::string alpha, qr;
+  std::string task;  ///< --task-wrenches FILE
   std::string kappa = "1", theta = "0", dp = "0";
   std::string rule = "primitive";
   std::string arith = "filtered";
@@ -47,6 +49,7 @@ int run_mode(const IcrOptions& o, const Arithmetic arith) {
                 parse_inclusion_rule(o.rule), {}};
   if (!o.alpha.empty()) s.alpha = parse_rational(o.alpha, "alpha");
   if (!o.qr.empty()) s.qr = parse_rational(o.qr, "qr");
+  if (!o.task.empty()) s.task = read_task_wrench_file(o.task);
   s.uncertainty.kappa = parse_rational(o.kappa, "kappa");
   s.uncertainty.theta_degrees = parse_rational(o.theta, "normal-uncertainty");
   s.uncertainty.dp = parse_rational(o.dp, "position-uncertainty");
@@ -106,10 +109,11 @@ int run(const IcrOptions& o) {
                                           "--contacts auto");
   if (parse_synthesis_objective(o.start_objective) == SynthesisObjective::quality)
     refuse_if_given(*o.model.app, "--candidates", "it sets an ICR start objective (--start-objective icr-total or icr-min)");
-  if (o.alpha.empty() == o.qr.empty()) throw InputError("icr", "", "give exactly one of --alpha A or --qr Q");
+  if (int(!o.alpha.empty()) + int(!o.qr.empty()) + int(!o.task.empty()) != 1)
+    throw InputError("icr", "", "give exactly one of --alpha A, --qr Q or --task-wrenches FILE");
   if (!o.result.given())
     throw InputError("out", "", "--out RESULT.json (or --json for stdout) is required");
-  check_output_paths({o.model.mesh, o.model.cloud}, {o.result.file(), o.ply});
+  check_output_paths({o.model.mesh, o.model.cloud, o.task}, {o.result.file(), o.ply});
   const Arithmetic arith = parse_arithmetic(o.arith);
   return is_certified(arith) ? run_mode<Exact>(o, arith) : run_mode<Float>(o, arith);
 }
@@ -144,6 +148,8 @@ void register_icr(CLI::App& app, int& result) {
       ->capture_default_str();
   sub->add_option("--alpha", opts->alpha, "Q_r = alpha Q_s, 0 < alpha <= 1");
   sub->add_option("--qr", opts->qr, "absolute required quality Q_r");
+  sub->add_option("--task-wrenches", opts->task,
+                  "required task wrench set (polytope vertices, or 'ellipsoid' then centre and matrix rows) instead of Q_r");
   sub->add_option("--kappa", opts->kappa, "friction uncertainty: mu_min = mu / kappa (eq. 3)")->capture_default_str();
   sub->add_option("--normal-uncertainty", opts->theta, "half-angle theta of the normal cone, degrees (eqs. 12-13)")
       ->capture_default_str();

@@ -109,7 +109,7 @@ RegionSet<T> region_set(const GraspObject& object, const IcrSettings& s, const C
           std::to_string(rs.start.rank) + closure_hint(model, s.contacts.size()) + ")";
     return rs;
   }
-  if (quality_squared_exact(rs.start) < qr_squared) {
+  if (!s.task && quality_squared_exact(rs.start) < qr_squared) {
     for (auto& r : rs.empty_reasons)
       r = under + " the starting grasp has quality " + format_double(rs.start.quality) + " < Q_r";
     return rs;
@@ -120,7 +120,19 @@ RegionSet<T> region_set(const GraspObject& object, const IcrSettings& s, const C
   const bool normal_cone = sgn(theta_degrees) > 0;
   if (normal_cone) {
     CERTGRASP_ASSERT(model.type() == ContactType::frictionless, "the normal-cone zone test is for frictionless contacts");
+    CERTGRASP_ASSERT(!s.task, "task wrench spaces are refused with the normal-cone zone test");
     rs.zones->normal_cone = normal_cone_of<T>(theta_degrees);
+  }
+  if (s.task) {
+    use_task_wrench_space(*rs.zones, *s.task);
+    const int k = facet_excluding_task(*rs.zones);
+    if (k >= 0) {
+      for (auto& r : rs.empty_reasons)
+        r = under + " the task wrench set is not inside the starting grasp's hull (facet " + std::to_string(k) + ")";
+      rs.zones.reset();
+      rs.seconds_zones = since(t0);
+      return rs;
+    }
   }
   rs.seconds_zones = since(t0);
   t0 = Clock::now();
@@ -157,8 +169,9 @@ RegionSet<T> region_set(const GraspObject& object, const IcrSettings& s, const C
 template <class T>
 IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSettings& s, const RunControl& control) {
   s.uncertainty.validate();
-  if (s.alpha.has_value() == s.qr.has_value())
-    throw InputError("quality", "", "give exactly one of alpha (Q_r = alpha Q_s) or an absolute Q_r");
+  if (int(s.alpha.has_value()) + int(s.qr.has_value()) + int(s.task.has_value()) != 1)
+    throw InputError("quality", "", "give exactly one of alpha (Q_r = alpha Q_s), an absolute Q_r or a task wrench set");
+  if (s.task) s.task->validate();
   if (s.alpha && (sgn(*s.alpha) <= 0 || *s.alpha > 1))
     throw InputError("alpha", to_string(*s.alpha), "must be in (0, 1]");
   if (s.qr && sgn(*s.qr) <= 0) throw InputError("qr", to_string(*s.qr), "must be > 0");
@@ -176,7 +189,9 @@ IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSet
                         ", affine rank " + std::to_string(out.start.rank) + closure_hint(s.model, s.contacts.size()));
   out.qs_squared = quality_squared_exact(out.start);
   out.qs = out.start.quality;
-  if (s.alpha) {
+  if (s.task) {
+    out.qr_squared = 0;  // not used: the zones follow h_T (section 4.3)
+  } else if (s.alpha) {
     if constexpr (is_exact_v<T>) {
       out.qr_squared = *s.alpha * *s.alpha * out.qs_squared;
     } else {
@@ -208,6 +223,8 @@ IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSet
   out.nominal = region_set<T>(object, s, s.model, "nominal", nominal_reason, out.qr_squared, Exact(0),
                               out.filter, control, std::move(nominal_hull));
   out.nominal.seconds_hull += nominal_hull_seconds;
+  if (s.task && !out.nominal.zones)
+    throw InputError("task-wrenches", "", out.nominal.empty_reasons.front());
   if (!u.any()) return out;
 
   // Minimal (certified) regions: mu_min together with dp.
@@ -236,6 +253,10 @@ IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSet
     // No force lies along every admissible normal, but every contact, with or without friction,
     // can push along its true normal: frictionless regions from the frictionless start grasp,
     // with the zone test for every normal within theta (P7.5).
+    if (s.task)
+      throw InputError("task wrenches", "",
+                       "a task wrench space is not supported with the zone test for every normal within theta "
+                       "(frictionless contacts, or theta >= atan(mu / kappa)); use --qr or --alpha");
     out.minimal = region_set<T>(object, s, fl, "minimal", base_reason, out.qr_squared, u.dp, out.filter, control,
                                 std::nullopt, u.theta_degrees);
   } else {
