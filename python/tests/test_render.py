@@ -109,12 +109,18 @@ class RenderTest(unittest.TestCase):
         seen = [hue_pixels(img, rgb) > 100 for rgb in REGION_RGB]
         self.assertEqual(seen, [False, True, False, True])
 
-    def test_grasp_json(self):
-        grasp = self.path("grasp.json")
-        p = run("grasp", "--mesh", BOX, "--fingers", "4", "--mu", "1/2", "--restarts", "1", "--json", "--quiet")
+    def grasp_json(self, name, restarts):
+        """The JSON of `grasp --json` on the box (4 fingers), written to `name`."""
+        path = self.path(name)
+        p = run("grasp", "--mesh", BOX, "--fingers", "4", "--mu", "1/2", "--restarts", str(restarts), "--json",
+                "--quiet")
         self.assertEqual(p.returncode, 0, p.stderr)
-        with open(grasp, "w") as f:
+        with open(path, "w") as f:
             f.write(p.stdout)
+        return path
+
+    def test_grasp_json(self):
+        grasp = self.grasp_json("grasp.json", 1)
         out = self.path("grasp.png")
         p = run("render", grasp, "--png", out, "--quiet")
         self.assertEqual(p.returncode, 0, p.stderr)
@@ -339,11 +345,7 @@ class RenderTest(unittest.TestCase):
         p = run("render", soft, "--png", out, "--outline", self.result, "--outline-label", "hard", "--quiet")
         self.assertEqual(p.returncode, 0, p.stderr)
         self.assertEqual(self.read_png(out).shape[:2], (600, 800))
-        grasp = self.path("grasp.json")
-        p = run("grasp", "--mesh", BOX, "--mu", "1/2", "--fingers", "4", "--restarts", "2", "--json", "--quiet")
-        self.assertEqual(p.returncode, 0, p.stderr)
-        with open(grasp, "w") as f:
-            f.write(p.stdout)
+        grasp = self.grasp_json("grasp-outline.json", 2)
         other = self.path("other.json")
         ellipsoid = os.path.join(SOURCE_DIR, "data", "ellipsoid.off")
         p = run("grasp", "--mesh", ellipsoid, "--mu", "1/2", "--fingers", "4", "--restarts", "2", "--json", "--quiet")

@@ -163,21 +163,14 @@ GraspObject ModelOptions::object() const {
 Json ModelOptions::to_json() const {
   Json j;
   j["model"] = model;
-  if (model == "frictionless") {
-    j["linearisation"] = linearisation;
-    j["points"] = cloud.empty() ? points : std::string("cloud");
-    if (!cloud.empty()) {
-      j["neighbours"] = neighbours;
-      j["cloud_normals"] = cloud_normals;
+  if (model != "frictionless") {
+    j["mu"] = mu;
+    if (model != "sfe") j["edges"] = edges;
+    if (model != "hard") j["mu_torsion"] = mu_torsion;
+    if (model == "sfe") {
+      j["J"] = J;
+      j["K"] = K;
     }
-    return j;
-  }
-  j["mu"] = mu;
-  if (model != "sfe") j["edges"] = edges;
-  if (model != "hard") j["mu_torsion"] = mu_torsion;
-  if (model == "sfe") {
-    j["J"] = J;
-    j["K"] = K;
   }
   j["linearisation"] = linearisation;
   j["points"] = cloud.empty() ? points : std::string("cloud");
@@ -227,6 +220,7 @@ void name_option_types(CLI::App& app) {
       {"move-radius", "INT"}, {"neighbours", "INT"}, {"restarts", "INT"}, {"seed", "INT"}, {"threads", "INT"},
       {"edges", "INT"},
       {"contacts", "LIST"}, {"initial", "LIST"}, {"center", "X,Y,Z"}, {"size", "WxH"}, {"title", "WORDS"},
+      {"outline", "FILE"}, {"outline-regions", "certified|nominal|maximal"}, {"outline-label", "WORDS"},
       {"arith", "filtered|exact|float"}, {"cloud-normals", "inward|outward"},
       {"linearisation", "inner|outer|sandwich"}, {"model", "hard|sfl|sfe|frictionless"}, {"points", "faces|vertices"},
       {"regions", "certified|nominal|maximal"}, {"rule", "primitive|paper|lp"}, {"views", "auto|1|2"}};

@@ -21,7 +21,9 @@
 #include <string>
 #include <vector>
 
+#include "certgrasp/errors.hpp"
 #include "certgrasp/icr/independent_contact_regions.hpp"
+#include "certgrasp/quality/task_wrench_space.hpp"
 #include "icr/icr_test_support.hpp"
 #include "oracle/brute_force_hull.hpp"
 
@@ -38,18 +40,8 @@ std::vector<int> box_start() {
   const std::vector<D3> targets = {{1.0, -0.25, -0.125}, {-1.0, -0.375, 0.125}, {-0.75, 0.5, -0.125},
                                    {-0.5, -0.5, -0.0625}, {-0.5, -0.375, 0.25}, {0.25, 0.375, -0.25},
                                    {0.5, 0.5, 0.0625}};
-  const auto& pts = box().float_points().points;
   std::vector<int> out;
-  for (const auto& t : targets) {
-    int best = -1;
-    double best_d = 1e300;
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      double d = 0;
-      for (int k = 0; k < 3; ++k) d += (pts[i][k] - t[k]) * (pts[i][k] - t[k]);
-      if (d < best_d) best_d = d, best = static_cast<int>(i);
-    }
-    out.push_back(best);
-  }
+  for (const auto& t : targets) out.push_back(nearest_point(box(), t));
   return out;
 }
 
@@ -337,5 +329,29 @@ TEST(FrictionlessIcr, FloatRegionsUnderNormalUncertaintyAreNotCertified) {
   EXPECT_FALSE(f.minimal->not_certified_reason.empty());
 }
 
+// A task wrench space has no zone test for every normal within theta: refused with a typed error
+// under normal uncertainty, while the same task without it grows nominal regions.
+TEST(FrictionlessIcr, TaskWrenchSpaceUnderNormalUncertaintyIsRefused) {
+  const std::vector<int> start = box_start();
+  IcrSettings s{.model = ContactModel::frictionless(), .contacts = start};
+  std::string text;
+  for (int k = 0; k < 6; ++k)
+    for (int sign : {1, -1}) {
+      for (int i = 0; i < 6; ++i) text += (i ? " " : "") + std::string(i == k ? (sign > 0 ? "1/1000000" : "-1/1000000") : "0");
+      text += "\n";
+    }
+  s.task = parse_task_wrenches(text, "cross-polytope");
+  const IcrResult<Exact> nominal = independent_contact_regions<Exact>(box(), s);
+  EXPECT_FALSE(nominal.nominal.empty()) << nominal.nominal.empty_reasons.front();
+  s.uncertainty.theta_degrees = rat(1, 2);
+  try {
+    independent_contact_regions<Exact>(box(), s);
+    FAIL() << "a task wrench space with the every-normal zone test was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "task wrenches");
+  }
+}
+
 }  // namespace
 }  // namespace certgrasp
+

@@ -28,6 +28,19 @@
 
 namespace certgrasp::icr_test {
 
+/// The contact point of `object` nearest to the position t (brute force over the float points).
+inline int nearest_point(const GraspObject& object, const std::array<double, 3>& t) {
+  const auto& pts = object.float_points().points;
+  int best = -1;
+  double best_d = 1e300;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    double d = 0;
+    for (int k = 0; k < 3; ++k) d += (pts[i][k] - t[k]) * (pts[i][k] - t[k]);
+    if (d < best_d) best_d = d, best = static_cast<int>(i);
+  }
+  return best;
+}
+
 inline std::string data_file(const std::string& name) {
   return std::string(CERTGRASP_SOURCE_DIR) + "/data/" + name;
 }

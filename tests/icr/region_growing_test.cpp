@@ -306,17 +306,19 @@ void expect_subsets(const std::string& what, const std::vector<std::vector<int>>
                                             << " points) is not inside the larger one (" << large[i].size() << ")";
 }
 
+/// One setting of the rule-containment tests.
+struct RuleCase {
+  std::string name;
+  const GraspObject* object;
+  ContactModel model;
+  std::vector<int> start;
+  Exact alpha;
+};
+
 TEST(IcrRegionGrowing, PrimitiveRegionsContainPaperRegions) {
-  struct Case {
-    std::string name;
-    const GraspObject* object;
-    ContactModel model;
-    std::vector<int> start;
-    Exact alpha;
-  };
   ASSERT_EQ(start_of(cylinder()).size(), 4u);
   ASSERT_EQ(start_of(fandisk()).size(), 4u);
-  const std::vector<Case> cases{{"box hard 1/2", &box(), hard4(), kBoxStart, rat(1, 2)},
+  const std::vector<RuleCase> cases{{"box hard 1/2", &box(), hard4(), kBoxStart, rat(1, 2)},
                                 {"box hard 1/20", &box(), hard4(), kBoxStart, rat(1, 20)},
                                 {"box sfl 1/10", &box(), sfl4(), kBoxStart, rat(1, 10)},
                                 {"cylinder hard 1/10", &cylinder(), hard4(), start_of(cylinder()), rat(1, 10)},
@@ -339,16 +341,9 @@ TEST(IcrRegionGrowing, LpRegionsContainPrimitiveRegionsAndAreMaximal) {
   // here (one wrench per zone, or cddlib's LP, tests/icr/icr_test_support.hpp) on zones rebuilt
   // from a hull recomputed here: every member passes it, every outer neighbour fails it. The LP's
   // right-hand sides are the library's, checked here to be tight upper bounds of Q_r |a_k|.
-  struct Case {
-    std::string name;
-    const GraspObject* object;
-    ContactModel model;
-    std::vector<int> start;
-    Exact alpha;
-  };
   ASSERT_EQ(start_of(fandisk()).size(), 4u);
   ASSERT_EQ(start_of(cylinder()).size(), 4u);
-  const std::vector<Case> cases{{"box hard 1/2", &box(), hard4(), kBoxStart, rat(1, 2)},
+  const std::vector<RuleCase> cases{{"box hard 1/2", &box(), hard4(), kBoxStart, rat(1, 2)},
                                 {"box sfl 1/10", &box(), sfl4(), kBoxStart, rat(1, 10)},
                                 {"cylinder hard 1/3", &cylinder(), hard4(), start_of(cylinder()), rat(1, 3)},
                                 {"fandisk hard 1/2", &fandisk(), hard4(), start_of(fandisk()), rat(1, 2)}};

@@ -94,16 +94,6 @@ void expect_consistent(const ClosureResult<T>& r, const ConvexHull<T>& h) {
   }
 }
 
-ClosureStatus from_oracle(oracle::Status s) {
-  switch (s) {
-    case oracle::Status::interior: return ClosureStatus::interior;
-    case oracle::Status::boundary: return ClosureStatus::boundary;
-    case oracle::Status::outside: return ClosureStatus::outside;
-    case oracle::Status::degenerate: return ClosureStatus::degenerate;
-  }
-  return ClosureStatus::degenerate;
-}
-
 // ----------------------------------------------------------------------------------------------
 
 template <class T>

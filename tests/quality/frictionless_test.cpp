@@ -20,11 +20,13 @@
 #include "certgrasp/synthesis/grasp_search.hpp"
 #include "icr/icr_test_support.hpp"
 #include "oracle/brute_force_hull.hpp"
+#include "support/hull_checks.hpp"
 
 namespace certgrasp {
 namespace {
 
 using namespace icr_test;
+using test_support::from_oracle;
 
 /// Seven contacts on the 2 x 1 x 0.5 box: the faces nearest to these surface points. The first
 /// two sets are force closure by a hand search on the ideal box (the oracle decides for the mesh).
@@ -40,18 +42,6 @@ const std::vector<std::vector<std::array<double, 3>>> kBoxSets = {
     {{1.0, -0.25, -0.125}, {-1.0, -0.375, 0.125}, {-0.75, 0.5, -0.125}, {-0.5, -0.5, -0.0625},
      {0.5, -0.375, -0.25}, {0.25, 0.375, -0.25}, {0.5, 0.5, 0.0625}},
 };
-
-int nearest_point(const GraspObject& object, const std::array<double, 3>& t) {
-  const auto& pts = object.float_points().points;
-  int best = -1;
-  double best_d = 1e300;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    double d = 0;
-    for (int k = 0; k < 3; ++k) d += (pts[i][k] - t[k]) * (pts[i][k] - t[k]);
-    if (d < best_d) best_d = d, best = static_cast<int>(i);
-  }
-  return best;
-}
 
 /// (N, (p - c) x N / rho) for each contact, with the exact (unnormalised) normal N.
 std::vector<Wrench<Exact>> unnormalised_wrenches(const GraspObject& object, const std::vector<int>& grasp) {
@@ -102,16 +92,6 @@ std::optional<bool> seven_vectors_span_positively(const std::vector<Wrench<Exact
     neg = neg && sgn(e) < 0;
   }
   return pos || neg;
-}
-
-ClosureStatus from_oracle(oracle::Status s) {
-  switch (s) {
-    case oracle::Status::interior: return ClosureStatus::interior;
-    case oracle::Status::boundary: return ClosureStatus::boundary;
-    case oracle::Status::outside: return ClosureStatus::outside;
-    case oracle::Status::degenerate: return ClosureStatus::degenerate;
-  }
-  return ClosureStatus::degenerate;
 }
 
 GraspQuality quality(const GraspObject& object, const std::vector<int>& grasp, QualityLinearisation lin,
