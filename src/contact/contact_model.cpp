@@ -88,6 +88,13 @@ ContactModel ContactModel::sfe(const Exact& mu, const Exact& mu_e, int J, int K,
   return m;
 }
 
+std::string ContactModel::too_few_contacts(std::size_t contacts) const {
+  const auto need = static_cast<std::size_t>(min_contacts_for_closure());
+  if (contacts >= need) return "";
+  return "frictionless contacts need at least " + std::to_string(need) +
+         " for force closure (a positive span of R^6), the grasp has " + std::to_string(contacts);
+}
+
 ContactModel ContactModel::frictionless(Linearisation lin) {
   ContactModel m;
   m.type_ = ContactType::frictionless;

@@ -58,9 +58,8 @@ ClosureResult<T> closure_of(const ConvexHull<T>& hull, Arithmetic mode, FilterSt
 
 // Why a start that is not force closure cannot be: the frictionless contact count, if too small.
 std::string closure_hint(const ContactModel& model, std::size_t contacts) {
-  if (contacts >= static_cast<std::size_t>(model.min_contacts_for_closure())) return "";
-  return "; frictionless contacts need at least " + std::to_string(model.min_contacts_for_closure()) +
-         " for force closure (a positive span of R^6), the grasp has " + std::to_string(contacts);
+  const std::string why = model.too_few_contacts(contacts);
+  return why.empty() ? why : "; " + why;
 }
 
 // The cone bounds of the zone test for every normal within theta (P7.5), in T.
@@ -244,9 +243,8 @@ IcrResult<T> independent_contact_regions(const GraspObject& object, const IcrSet
     rs.dp = u.dp;
     rs.regions.assign(s.contacts.size(), {});
     rs.empty_reasons.assign(s.contacts.size(),
-                            "the normal uncertainty theta >= atan(mu / kappa) leaves no friction, and "
-                            "frictionless contacts need at least 7 for force closure: the grasp has " +
-                                std::to_string(s.contacts.size()));
+                            "the normal uncertainty theta >= atan(mu / kappa) leaves no friction, and " +
+                                fl.too_few_contacts(s.contacts.size()));
     rs.stats.assign(s.contacts.size(), {});
     out.minimal = std::move(rs);
   } else if (sgn(u.theta_degrees) > 0 && (frictionless || no_friction_left)) {

@@ -6,18 +6,13 @@
 
 #include "certgrasp/errors.hpp"
 #include "certgrasp/icr/search_zones.hpp"
+#include "icr/root_free.hpp"
 
 namespace certgrasp {
 
 namespace {
 
-/// A > sqrt(X) + sqrt(Y) for X, Y >= 0: exactly as A > 0, D = A^2 - X - Y > 0, D^2 > 4 X Y (P4.6).
-bool exceeds_sum_of_roots(const Exact& A, const Exact& X, const Exact& Y) {
-  if (sgn(A) <= 0) return false;
-  const Exact D = A * A - X - Y;
-  if (sgn(D) <= 0) return false;
-  return D * D > 4 * X * Y;
-}
+using internal::exceeds_sum_of_roots;
 bool exceeds_sum_of_roots(double A, double X, double Y) { return A > std::sqrt(X) + std::sqrt(Y); }
 
 }  // namespace
@@ -35,7 +30,11 @@ bool in_zone_for_every_normal(const SearchZones<T>& z, int facet, const Vec3<T>&
   const T A = z.normal_cone->cos_lower * Ng;
   // |N|^2 |g_perp|^2, non-negative by Cauchy-Schwarz (exactly in rationals).
   T perp = squared_norm(g) * N2 - Ng * Ng;
-  if (perp < T(0)) perp = T(0);
+  if constexpr (is_exact_v<T>) {
+    CERTGRASP_ASSERT(sgn(perp) >= 0, "Cauchy-Schwarz: |N|^2 |g|^2 >= (N.g)^2");
+  } else if (perp < 0) {
+    perp = 0;  // rounding
+  }
   const T X = z.normal_cone->sin_upper * z.normal_cone->sin_upper * perp;
   T Y;
   if constexpr (is_exact_v<T>) {

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "certgrasp/errors.hpp"
+#include "icr/root_free.hpp"
 #include "icr/zone_lp.hpp"
 #include "numeric/scaled_double.hpp"
 
@@ -136,10 +137,7 @@ bool in_zone_halfspace(const SearchZones<T>& z, int facet, const Wrench<T>& x, Z
     if (!z.robust()) return A * A > f.threshold;
     // X = (dp/rho)^2 |f|^2 |a_tau|^2, Y = Q_r^2 |a|^2.
     const Exact X = z.position_term * (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) * f.torque_norm_sq;
-    const Exact& Y = f.threshold;
-    const Exact D = A * A - X - Y;
-    if (sgn(D) <= 0) return false;
-    return D * D > 4 * X * Y;
+    return internal::exceeds_sum_of_roots(A, X, f.threshold);
   } else {
     if (!z.robust()) return A > f.threshold;
     const double force = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);

@@ -118,9 +118,7 @@ GraspQuality quality_of(const Source& grasp, std::size_t grasp_size, const Grasp
                        !(by_inner == Certifies::not_force_closure && by_outer == Certifies::force_closure),
                    "the two linearisations certify opposite answers: Q_inner <= Q_outer violated");
   out.certifies = by_inner != Certifies::nothing ? by_inner : by_outer;
-  if (grasp_size < static_cast<std::size_t>(s.model.min_contacts_for_closure()))
-    out.note = "frictionless contacts need at least " + std::to_string(s.model.min_contacts_for_closure()) +
-               " for force closure (a positive span of R^6), the grasp has " + std::to_string(grasp_size);
+  out.note = s.model.too_few_contacts(grasp_size);
 
   if (s.linearisation == QualityLinearisation::sandwich) {
     if (is_certified(s.arithmetic)) {

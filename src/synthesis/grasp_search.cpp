@@ -576,10 +576,8 @@ SynthesisResult synthesize(const GraspObject& object, const SynthesisSettings& s
                      "synthesis certifies force closure, which only the inner linearisation proves");
   if (s.fingers < 2)
     throw InputError("fingers", std::to_string(s.fingers), "at least 2 contacts are needed");
-  if (s.fingers < s.model.min_contacts_for_closure())
-    throw InputError("fingers", std::to_string(s.fingers),
-                     "frictionless contacts need at least " + std::to_string(s.model.min_contacts_for_closure()) +
-                         " for force closure (a positive span of R^6 has at least 7 vectors)");
+  if (const std::string why = s.model.too_few_contacts(static_cast<std::size_t>(s.fingers)); !why.empty())
+    throw InputError("fingers", std::to_string(s.fingers), why);
   if (s.restarts < 1) throw InputError("restarts", std::to_string(s.restarts), "must be >= 1");
   if (s.max_iterations < 0)
     throw InputError("iterations", std::to_string(s.max_iterations), "must be >= 0");

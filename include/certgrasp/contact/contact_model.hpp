@@ -70,6 +70,8 @@ public:
   /// Force closure with this model needs at least this many contacts: 7 for frictionless (a
   /// positive span of R^6), 2 otherwise.
   int min_contacts_for_closure() const { return type_ == ContactType::frictionless ? 7 : 2; }
+  /// Why `contacts` contacts of this model cannot be force closure (P2.5), or "" when they may be.
+  std::string too_few_contacts(std::size_t contacts) const;
 
   ContactType type() const { return type_; }
   Linearisation linearisation() const { return lin_; }
